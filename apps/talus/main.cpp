@@ -1,0 +1,31 @@
+// talus: command-line entry point. Each command lives in its own cmd_*.cpp and registers itself here.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Talus: 2D DEM of crushable angular rock particles with per-particle FE breakage"};
+  app.set_version_flag("--version", std::string("talus ") + TALUS_VERSION);
+  app.require_subcommand(1);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "talus: error: %s (see talus --help)\n", e.what());
+    return 2;
+  } catch (const talus::InputError& e) {
+    std::fprintf(stderr, "talus: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "talus: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

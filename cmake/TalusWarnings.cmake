@@ -1,0 +1,15 @@
+# Warning and sanitizer flags shared by every Talus target (applied through talus_options).
+add_library(talus_options INTERFACE)
+target_compile_options(talus_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
+  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+if(TALUS_WERROR)
+  target_compile_options(talus_options INTERFACE -Werror)
+endif()
+if(TALUS_SANITIZE)
+  target_compile_options(talus_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                                                 -fno-sanitize-recover=undefined)
+  target_link_options(talus_options INTERFACE -fsanitize=address,undefined)
+endif()
+# Debug-only internal invariants (TALUS_ASSERT) are on unless NDEBUG.

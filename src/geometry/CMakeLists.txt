@@ -1,0 +1,2 @@
+add_library(talus_geometry STATIC polygon.cpp intersection.cpp split.cpp)
+target_link_libraries(talus_geometry PUBLIC talus_core)
