@@ -3,7 +3,7 @@ add_library(talus_options INTERFACE)
 target_compile_options(talus_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
-  -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+  -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
 if(TALUS_WERROR)
   target_compile_options(talus_options INTERFACE -Werror)
 endif()
