@@ -6,4 +6,5 @@ find_package(Boost 1.74 REQUIRED)
 talus_add_test(test_geometry_reference SOURCES test_reference.cpp LIBS talus_geometry Boost::headers LABEL unit)
 # Boost 1.74 rescales overlay inputs to an integer grid by default, which costs it ~1e-7 relative accuracy:
 # far too coarse for a reference. NO_ROBUSTNESS makes it intersect in plain doubles.
-target_compile_definitions(test_geometry_reference PRIVATE BOOST_GEOMETRY_NO_ROBUSTNESS)
+target_compile_definitions(test_geometry_reference PRIVATE BOOST_GEOMETRY_NO_ROBUSTNESS
+                                                           BOOST_ALLOW_DEPRECATED_HEADERS)
