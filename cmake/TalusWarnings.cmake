@@ -2,6 +2,8 @@
 add_library(talus_options INTERFACE)
 target_compile_options(talus_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  # -Wno-restrict: GCC 12 false positives on std::string concatenation at -O3 (GCC bug 105329).
+  -Wno-restrict
   -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
   -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
 if(TALUS_WERROR)

@@ -3,12 +3,16 @@
 #include <cstdio>
 #include <exception>
 
+#include "commands.hpp"
 #include "core/error.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"Talus: 2D DEM of crushable angular rock particles with per-particle FE breakage"};
   app.set_version_flag("--version", std::string("talus ") + TALUS_VERSION);
   app.require_subcommand(1);
+  register_run_command(app);
+  register_bench_command(app);
+  register_plot_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -17,6 +21,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command that already reported its failure
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "talus: error: %s (see talus --help)\n", e.what());
     return 2;

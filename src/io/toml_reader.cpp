@@ -268,6 +268,12 @@ Vec2 TomlView::point(std::string_view key, Dim dim, std::optional<Vec2> def) {
   if (!has(key)) {
     known_.insert(std::string(key));
     if (!def) fail(key, "missing required value", "a point [x, y]");
+    if (record_) {
+      toml::array rec;
+      rec.push_back(def->x);
+      rec.push_back(def->y);
+      table_at(doc_->resolved(), prefix_).insert_or_assign(std::string(key), rec);
+    }
     return *def;
   }
   const std::vector<double> v = numbers(key, dim);

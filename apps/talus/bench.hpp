@@ -1,0 +1,12 @@
+#pragma once
+// Built-in performance scenarios of `talus bench`. Each returns one JSON object with at least
+// scenario, particles, steps, threads, wall_s, particle_steps_per_s.
+#include <nlohmann/json.hpp>
+
+namespace talus::app {
+
+// A dense assembly confined by servo walls and sheared slowly (top wall moving down), no breakage.
+// The preparation (compaction) is not timed.
+nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int steps);
+
+}  // namespace talus::app

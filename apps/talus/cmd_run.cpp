@@ -1,0 +1,87 @@
+// `talus run CASE.toml`: one case from its config file to its result folder.
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "io/case_config.hpp"
+#include "io/files.hpp"
+#include "io/results.hpp"
+#include "run_observer.hpp"
+
+namespace {
+
+struct RunOptions {
+  std::string case_file;
+  std::string out;
+  int threads = 0;
+  std::vector<std::string> overrides;
+  bool force = false;
+  bool quiet = false;
+};
+
+int run(const RunOptions& o) {
+  namespace fs = std::filesystem;
+  using namespace talus;
+  std::vector<std::string> overrides = o.overrides;
+  if (o.threads > 0) overrides.push_back("run.threads=" + std::to_string(o.threads));
+  // 1. Read and validate everything before touching the output folder.
+  const io::LoadedCase loaded = io::load_case(o.case_file, overrides);
+  const protocols::Case& c = loaded.value;
+  const fs::path out = o.out.empty() ? fs::path("out") / fs::path(o.case_file).stem() : fs::path(o.out);
+  io::prepare_output_dir(out, o.force);
+  io::write_file_atomic(out / "config.resolved.toml", loaded.resolved_toml);
+  omp_set_num_threads(c.threads);
+  // 2. Build and run.
+  const auto t0 = std::chrono::steady_clock::now();
+  dem::World world = protocols::build_world(c);
+  app::CaseObserver obs(c, out, o.quiet);
+  const protocols::RunOutcome outcome = protocols::run_case(c, world, obs);
+  obs.finish(world, c.test.kind == protocols::TestKind::kDeposition ? "deposition" : "compression");
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // 3. Final results.
+  io::write_file_atomic(out / "particles_final.csv", io::particles_csv(world.particles()));
+  nlohmann::ordered_json s;
+  s["talus_version"] = TALUS_VERSION;
+  s["case"] = c.name;
+  s["seed"] = c.sample.seed;
+  s["status"] = outcome.completed ? "completed" : "interrupted";
+  s["stop_reason"] = outcome.stop_reason;
+  s["steps"] = outcome.steps;
+  s["wall_time_s"] = wall;
+  s["threads"] = c.threads;
+  s["n_particles_initial"] = c.sample.n_particles;
+  s["n_particles_final"] = world.particles().size_n();
+  s["n_break_events"] = 0;
+  s["n_vetoed_splits"] = 0;
+  const auto st = world.stats();
+  s["kinetic_energy_final_j"] = st.kinetic_energy;
+  s["max_overlap_ratio_final"] = st.max_overlap_ratio;
+  s["coordination_number_final"] = st.coordination;
+  io::write_file_atomic(out / "summary.json", s.dump(2) + "\n");
+  if (!o.quiet)
+    fmt::print(stderr, "talus run: {} ({}) after {} steps; results in {}\n", s["status"].get<std::string>(),
+               outcome.stop_reason, outcome.steps, out.string());
+  return outcome.completed ? 0 : 1;
+}
+
+}  // namespace
+
+void register_run_command(CLI::App& app) {
+  auto opts = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand("run", "Run one case from its TOML config file");
+  cmd->add_option("case", opts->case_file, "Case config file (TOML)")->required();
+  cmd->add_option("--out", opts->out, "Output folder (default out/<case file stem>)");
+  cmd->add_option("--threads", opts->threads, "OpenMP threads (overrides run.threads)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--set", opts->overrides, "Override a config key: --set KEY=VALUE (repeatable)");
+  cmd->add_flag("--force", opts->force, "Overwrite an output folder that already holds results");
+  cmd->add_flag("--quiet", opts->quiet, "No progress output");
+  cmd->callback([opts]() {
+    const int rc = run(*opts);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}

@@ -1,0 +1,7 @@
+#pragma once
+// Each `talus` command registers itself on the CLI11 app; the callback does the work.
+#include <CLI/CLI.hpp>
+
+void register_run_command(CLI::App& app);
+void register_bench_command(CLI::App& app);
+void register_plot_command(CLI::App& app);

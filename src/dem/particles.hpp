@@ -1,0 +1,76 @@
+#pragma once
+// The particle state of the DEM, structure-of-arrays (the step loops stream over it).
+// Particle i's vertices are local_vertices[offset[i] .. offset[i] + count[i]) in the body frame (centroid
+// at the origin, counter-clockwise); world_vertices holds the same ranges in world coordinates, refreshed
+// at the start of each step. Ids are stable and never reused; indices change only when the topology
+// changes (breakage), and index order always follows id order.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/vec2.hpp"
+#include "geometry/polygon.hpp"
+
+namespace talus::dem {
+
+enum class Motion : std::uint8_t {
+  kFree = 0,       // integrated from forces
+  kKinematic = 1,  // boundary particle: centroid follows the affine boundary field, no rotation
+};
+
+struct Particles {
+  // identity
+  std::vector<std::int64_t> id;
+  std::vector<std::int64_t> parent_id;  // -1 for original particles
+  std::vector<int> generation;          // 0 for originals, parent's + 1 for fragments
+  std::vector<std::int64_t> origin_id;  // id of the generation-0 ancestor
+  std::vector<Motion> motion;
+  // kinematics (SI)
+  std::vector<Vec2> position;  // centroid, m
+  std::vector<double> angle;   // rad
+  std::vector<Vec2> velocity;  // m/s
+  std::vector<double> omega;   // rad/s
+  // loads of the current step
+  std::vector<Vec2> force;     // N
+  std::vector<double> torque;  // N m
+  // properties
+  std::vector<double> mass;     // kg (possibly scaled, see DemParams::target_dt)
+  std::vector<double> inertia;  // kg m^2 about the centroid
+  std::vector<double> area;     // m^2
+  std::vector<double> size;     // min Feret width, m
+  std::vector<double> radius;   // bounding radius about the centroid, m
+  // shape
+  std::vector<std::uint32_t> offset;
+  std::vector<std::uint32_t> count;
+  std::vector<Vec2> local_vertices;
+  std::vector<Vec2> world_vertices;
+
+  std::size_t size_n() const { return id.size(); }
+  std::span<const Vec2> local(std::size_t i) const { return {local_vertices.data() + offset[i], count[i]}; }
+  std::span<const Vec2> world(std::size_t i) const { return {world_vertices.data() + offset[i], count[i]}; }
+  Polygon world_polygon(std::size_t i) const {
+    auto w = world(i);
+    return {w.begin(), w.end()};
+  }
+};
+
+struct NewParticle {
+  Polygon shape_world;  // counter-clockwise, world coordinates
+  std::int64_t id = -1;
+  std::int64_t parent_id = -1;
+  std::int64_t origin_id = -1;  // -1: itself
+  int generation = 0;
+  Vec2 velocity;
+  double omega = 0.0;
+  Motion motion = Motion::kFree;
+};
+
+// Appends a particle: moves its shape to the body frame and computes area, mass, inertia and sizes.
+// density in kg/m^3, thickness in m.
+void append_particle(Particles& p, const NewParticle& np, double density, double thickness);
+// Removes the particles whose flag is set, keeping the order of the others.
+void remove_particles(Particles& p, const std::vector<std::uint8_t>& remove);
+// Recomputes world_vertices from position and angle for every particle.
+void update_world_vertices(Particles& p);
+
+}  // namespace talus::dem

@@ -1,0 +1,301 @@
+#include "dem/world.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/assert.hpp"
+#include "core/hash.hpp"
+
+namespace talus::dem {
+namespace {
+
+// Velocity of the material point x of particle i.
+inline Vec2 point_velocity(const Particles& p, std::size_t i, Vec2 x) {
+  return p.velocity[i] + cross(p.omega[i], x - p.position[i]);
+}
+
+// Concatenates per-thread buffers in thread order. With schedule(static) thread t owns the t-th
+// contiguous block of iterations, so the result is in iteration order whatever the thread count.
+template <class T>
+void gather(std::vector<std::vector<T>>& parts, std::vector<T>& out) {
+  out.clear();
+  for (auto& part : parts) out.insert(out.end(), part.begin(), part.end());
+}
+
+bool key_less(std::int64_t a0, std::int64_t a1, std::int64_t b0, std::int64_t b1) {
+  return a0 < b0 || (a0 == b0 && a1 < b1);
+}
+
+}  // namespace
+
+double critical_time_step(const Particles& p, const DemParams& params) {
+  double m_min = INFINITY;
+  for (std::size_t i = 0; i < p.size_n(); ++i) {
+    if (p.motion[i] == Motion::kFree) m_min = std::min(m_min, p.mass[i]);
+  }
+  if (!std::isfinite(m_min)) m_min = 1.0;
+  return params.dt_safety * 2.0 * std::sqrt(m_min / params.contact.kn);
+}
+
+World::World(DemParams params, Particles particles, std::vector<Wall> walls)
+    : params_(params), p_(std::move(particles)), walls_(std::move(walls)) {
+  normal_law_ = normal_law_fn(params_.contact.normal_law);
+  if (params_.contact.normal_law == NormalLaw::kArea && params_.contact.area_ref_length <= 0.0) {
+    double sum = 0.0;
+    for (double s : p_.size) sum += s;
+    params_.contact.area_ref_length = p_.size_n() ? sum / static_cast<double>(p_.size_n()) : 1.0;
+  }
+  for (std::int64_t id : p_.id) next_id_ = std::max(next_id_, id + 1);
+  update_time_step();
+}
+
+void World::update_time_step() {
+  if (params_.target_dt > 0.0) {
+    // Mass scaling: the lightest mass with dt >= target_dt is m = kn (target_dt / (2 c))^2.
+    const double r = params_.target_dt / (2.0 * params_.dt_safety);
+    const double m_floor = params_.contact.kn * r * r;
+    for (std::size_t i = 0; i < p_.size_n(); ++i) {
+      const double m_phys = params_.density * params_.thickness * p_.area[i];
+      const double m = std::max(m_phys, m_floor);
+      p_.inertia[i] *= m / p_.mass[i];
+      p_.mass[i] = m;
+    }
+  }
+  dt_ = critical_time_step(p_, params_);
+}
+
+void World::step() {
+  // 1. Geometry of this step's configuration.
+  update_world_vertices(p_);
+  // 2. Contacts: broad phase, exact narrow phase, contact laws (parallel, order-preserving).
+  detect_particle_contacts();
+  detect_wall_contacts();
+  // 3. Forces on particles and walls, summed serially in contact order (bit-reproducible).
+  accumulate_forces();
+  // 4. Boundary control: servo walls pick their speed from the stress they just measured.
+  control_walls();
+  // 5. Integration of free particles, kinematic boundary particles and walls.
+  integrate();
+  time_ += dt_;
+  ++step_;
+}
+
+void World::detect_particle_contacts() {
+  build_grid(p_, grid_);
+  std::swap(previous_, contacts_);
+  const int nthreads = omp_get_max_threads();
+  static thread_local std::vector<std::vector<Contact>> parts;
+  parts.resize(static_cast<std::size_t>(nthreads));
+  const auto n = static_cast<std::ptrdiff_t>(p_.size_n());
+  const ContactParams& cp = params_.contact;
+  const double dt = dt_;
+#pragma omp parallel num_threads(nthreads)
+  {
+    auto& mine = parts[static_cast<std::size_t>(omp_get_thread_num())];
+    mine.clear();
+    std::vector<std::uint32_t> near;
+    Overlap ov;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<std::uint32_t>(ii);
+      neighbours_above(p_, grid_, i, near);
+      for (std::uint32_t j : near) {
+        if (p_.motion[i] == Motion::kKinematic && p_.motion[j] == Motion::kKinematic) continue;
+        if (!convex_overlap(p_.world(i), p_.world(j), ov)) continue;
+        Contact c;
+        c.i = i;
+        c.j = j;
+        c.id_i = p_.id[i];
+        c.id_j = p_.id[j];
+        c.geom = make_contact_geometry(ov, p_.position[j] - p_.position[i]);
+        // History: the previous step's contact of the same pair (ids), found by binary search.
+        Vec2 ft_old{};
+        auto it = std::lower_bound(
+            previous_.begin(), previous_.end(), c,
+            [](const Contact& a, const Contact& b) { return key_less(a.id_i, a.id_j, b.id_i, b.id_j); });
+        if (it != previous_.end() && it->id_i == c.id_i && it->id_j == c.id_j) ft_old = it->ft;
+        const Vec2 v_rel = point_velocity(p_, j, c.geom.point) - point_velocity(p_, i, c.geom.point);
+        const double m_eff = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
+        const double fn_spring = normal_law_(c.geom, cp);
+        c.fn = std::max(fn_spring + normal_damping(c.geom.normal, v_rel, m_eff, cp), 0.0);
+        c.ft = tangential_force(ft_old, c.geom.normal, v_rel, dt, fn_spring, cp, &c.slipped);
+        c.force = c.fn * c.geom.normal + c.ft;
+        mine.push_back(c);
+      }
+    }
+  }
+  gather(parts, contacts_);
+}
+
+void World::detect_wall_contacts() {
+  std::swap(previous_wall_, wall_contacts_);
+  wall_contacts_.clear();
+  if (walls_.empty()) return;
+  const int nthreads = omp_get_max_threads();
+  static thread_local std::vector<std::vector<WallContact>> parts;
+  parts.resize(static_cast<std::size_t>(nthreads));
+  const auto n = static_cast<std::ptrdiff_t>(p_.size_n());
+  const ContactParams& cp = params_.contact;
+  const double dt = dt_;
+#pragma omp parallel num_threads(nthreads)
+  {
+    auto& mine = parts[static_cast<std::size_t>(omp_get_thread_num())];
+    mine.clear();
+    Overlap ov;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+      const auto i = static_cast<std::uint32_t>(ii);
+      if (p_.motion[i] == Motion::kKinematic) continue;
+      for (int k = 0; k < static_cast<int>(walls_.size()); ++k) {
+        const Wall& w = walls_[static_cast<std::size_t>(k)];
+        // Quick reject: the bounding circle is entirely on the sample side.
+        if (dot(w.normal, p_.position[i] - w.point) >= p_.radius[i]) continue;
+        if (!halfplane_overlap(p_.world(i), w.point, w.normal, ov)) continue;
+        WallContact c;
+        c.i = i;
+        c.id = p_.id[i];
+        c.wall = k;
+        c.geom = make_contact_geometry(ov, w.normal);
+        c.geom.normal = w.normal;  // a wall pushes along its own normal
+        Vec2 ft_old{};
+        auto it = std::lower_bound(
+            previous_wall_.begin(), previous_wall_.end(), c,
+            [](const WallContact& a, const WallContact& b) { return key_less(a.id, a.wall, b.id, b.wall); });
+        if (it != previous_wall_.end() && it->id == c.id && it->wall == k) ft_old = it->ft;
+        const Vec2 v_wall = w.velocity * w.normal;
+        const Vec2 v_rel = point_velocity(p_, i, c.geom.point) - v_wall;
+        const double fn_spring = normal_law_(c.geom, cp);
+        c.fn = std::max(fn_spring + normal_damping(c.geom.normal, v_rel, p_.mass[i], cp), 0.0);
+        c.ft = tangential_force(ft_old, c.geom.normal, v_rel, dt, fn_spring, cp, &c.slipped);
+        c.force = c.fn * c.geom.normal + c.ft;
+        mine.push_back(c);
+      }
+    }
+  }
+  gather(parts, wall_contacts_);
+}
+
+void World::accumulate_forces() {
+  const std::size_t n = p_.size_n();
+  std::fill(p_.force.begin(), p_.force.end(), Vec2{});
+  std::fill(p_.torque.begin(), p_.torque.end(), 0.0);
+  for (const Contact& c : contacts_) {
+    p_.force[c.j] += c.force;
+    p_.force[c.i] -= c.force;
+    p_.torque[c.j] += cross(c.geom.point - p_.position[c.j], c.force);
+    p_.torque[c.i] -= cross(c.geom.point - p_.position[c.i], c.force);
+  }
+  for (Wall& w : walls_) {
+    w.force = {};
+    w.normal_force = 0.0;
+    w.n_contacts = 0;
+  }
+  for (const WallContact& c : wall_contacts_) {
+    p_.force[c.i] += c.force;
+    p_.torque[c.i] += cross(c.geom.point - p_.position[c.i], c.force);
+    Wall& w = walls_[static_cast<std::size_t>(c.wall)];
+    w.force -= c.force;
+    w.normal_force += c.fn;
+    ++w.n_contacts;
+  }
+  (void)n;
+}
+
+void World::control_walls() {
+  for (Wall& w : walls_) {
+    if (w.control == WallControl::kServo) {
+      w.velocity = servo_velocity(w, params_.thickness, params_.contact.kn, dt_);
+    }
+  }
+}
+
+void World::integrate() {
+  const auto n = static_cast<std::ptrdiff_t>(p_.size_n());
+  const double dt = dt_;
+  const double alpha = params_.local_damping;
+  const Vec2 g = params_.gravity;
+  const AffineField f = field_;
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    if (p_.motion[i] == Motion::kKinematic) {
+      const Vec2 r = p_.position[i] - f.center;
+      p_.velocity[i] = {f.exx * r.x, f.eyy * r.y};
+      p_.omega[i] = 0.0;
+      p_.position[i] += dt * p_.velocity[i];
+      continue;
+    }
+    Vec2 F = p_.force[i] + p_.mass[i] * g;
+    double T = p_.torque[i];
+    // Cundall's local damping: each component is reduced by alpha |F| against the velocity.
+    if (alpha > 0.0) {
+      const Vec2 v = p_.velocity[i];
+      F.x -= alpha * std::abs(F.x) * (v.x > 0.0 ? 1.0 : v.x < 0.0 ? -1.0 : 0.0);
+      F.y -= alpha * std::abs(F.y) * (v.y > 0.0 ? 1.0 : v.y < 0.0 ? -1.0 : 0.0);
+      const double w = p_.omega[i];
+      T -= alpha * std::abs(T) * (w > 0.0 ? 1.0 : w < 0.0 ? -1.0 : 0.0);
+    }
+    // Semi-implicit (symplectic) Euler: the leapfrog scheme with velocities at half steps.
+    p_.velocity[i] += (dt / p_.mass[i]) * F;
+    p_.omega[i] += dt * T / p_.inertia[i];
+    p_.position[i] += dt * p_.velocity[i];
+    p_.angle[i] += dt * p_.omega[i];
+  }
+  for (Wall& w : walls_) w.point += (dt * w.velocity) * w.normal;
+}
+
+StepStats World::stats() const {
+  StepStats s;
+  std::size_t n_free = 0;
+  for (std::size_t i = 0; i < p_.size_n(); ++i) {
+    if (p_.motion[i] != Motion::kFree) continue;
+    ++n_free;
+    s.kinetic_energy +=
+        0.5 * p_.mass[i] * length_squared(p_.velocity[i]) + 0.5 * p_.inertia[i] * p_.omega[i] * p_.omega[i];
+  }
+  for (const Contact& c : contacts_) {
+    s.max_overlap_ratio = std::max(s.max_overlap_ratio, c.geom.depth / std::min(p_.size[c.i], p_.size[c.j]));
+  }
+  for (const WallContact& c : wall_contacts_) {
+    s.max_overlap_ratio = std::max(s.max_overlap_ratio, c.geom.depth / p_.size[c.i]);
+  }
+  s.n_contacts = contacts_.size();
+  s.n_wall_contacts = wall_contacts_.size();
+  s.coordination =
+      n_free ? (2.0 * static_cast<double>(contacts_.size()) + static_cast<double>(wall_contacts_.size())) /
+                   static_cast<double>(n_free)
+             : 0.0;
+  return s;
+}
+
+std::uint64_t World::state_hash() const {
+  StateHash h;
+  for (std::size_t i = 0; i < p_.size_n(); ++i) {
+    h.add(p_.id[i]);
+    h.add(p_.position[i].x);
+    h.add(p_.position[i].y);
+    h.add(p_.angle[i]);
+    h.add(p_.velocity[i].x);
+    h.add(p_.velocity[i].y);
+    h.add(p_.omega[i]);
+    h.add(p_.force[i].x);
+    h.add(p_.force[i].y);
+    h.add(p_.torque[i]);
+  }
+  for (const Contact& c : contacts_) {
+    h.add(c.id_i);
+    h.add(c.id_j);
+    h.add(c.ft.x);
+    h.add(c.ft.y);
+  }
+  for (const Wall& w : walls_) {
+    h.add(w.point.x);
+    h.add(w.point.y);
+    h.add(w.velocity);
+  }
+  h.add(time_);
+  return h.value();
+}
+
+}  // namespace talus::dem

@@ -1,0 +1,110 @@
+#pragma once
+// The DEM world: particles, walls, contacts with their history, and the explicit time step.
+#include <cstdint>
+#include <vector>
+
+#include "dem/broad_phase.hpp"
+#include "dem/contact.hpp"
+#include "dem/params.hpp"
+#include "dem/particles.hpp"
+#include "dem/walls.hpp"
+
+namespace talus::dem {
+
+// A particle-particle contact of the current step. i < j are indices, id_i < id_j their stable ids.
+struct Contact {
+  std::uint32_t i = 0;
+  std::uint32_t j = 0;
+  std::int64_t id_i = 0;
+  std::int64_t id_j = 0;
+  ContactGeometry geom;
+  double fn = 0;  // normal force magnitude (spring + damping, >= 0), N
+  Vec2 ft;        // tangential force on j (history variable), N
+  Vec2 force;     // total force on j (on i: -force), N
+  bool slipped = false;
+};
+
+// A wall-particle contact; the force is the one on the particle.
+struct WallContact {
+  std::uint32_t i = 0;
+  std::int64_t id = 0;
+  int wall = 0;
+  ContactGeometry geom;
+  double fn = 0;
+  Vec2 ft;
+  Vec2 force;
+  bool slipped = false;
+};
+
+// Velocity field of the kinematic boundary particles: v = diag(exx, eyy) (x - center).
+struct AffineField {
+  Vec2 center;
+  double exx = 0;  // 1/s, negative shortens
+  double eyy = 0;
+};
+
+struct StepStats {
+  double kinetic_energy = 0;     // J (free particles, translational + rotational)
+  double max_overlap_ratio = 0;  // largest contact depth / smaller particle size
+  double coordination = 0;       // (2 particle contacts + wall contacts) / free particles
+  std::size_t n_contacts = 0;
+  std::size_t n_wall_contacts = 0;
+};
+
+class World {
+ public:
+  World(DemParams params, Particles particles, std::vector<Wall> walls = {});
+
+  // One explicit step of length dt(). Phases: geometry, contacts (broad + narrow phase and contact
+  // laws), force accumulation, boundary control, integration.
+  void step();
+
+  const DemParams& params() const { return params_; }
+  Particles& particles() { return p_; }
+  const Particles& particles() const { return p_; }
+  std::vector<Wall>& walls() { return walls_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  const std::vector<Contact>& contacts() const { return contacts_; }
+  const std::vector<WallContact>& wall_contacts() const { return wall_contacts_; }
+  AffineField& boundary_field() { return field_; }
+
+  double dt() const { return dt_; }
+  double time() const { return time_; }
+  std::int64_t step_count() const { return step_; }
+  std::int64_t next_id() const { return next_id_; }
+  std::int64_t take_id() { return next_id_++; }
+
+  // Recomputes dt (and, with mass scaling, the scaled masses) after particles were added or removed.
+  void update_time_step();
+  // Statistics of the state after the last step (computed on demand; cheap).
+  StepStats stats() const;
+  // Hash of every state variable, for determinism tests.
+  std::uint64_t state_hash() const;
+
+ private:
+  void detect_particle_contacts();
+  void detect_wall_contacts();
+  void accumulate_forces();
+  void control_walls();
+  void integrate();
+
+  DemParams params_;
+  Particles p_;
+  std::vector<Wall> walls_;
+  AffineField field_;
+  NormalLawFn normal_law_;
+  Grid grid_;
+  std::vector<Contact> contacts_;
+  std::vector<Contact> previous_;
+  std::vector<WallContact> wall_contacts_;
+  std::vector<WallContact> previous_wall_;
+  double dt_ = 0;
+  double time_ = 0;
+  std::int64_t step_ = 0;
+  std::int64_t next_id_ = 0;
+};
+
+// Time step of METHOD.md section 3: c * 2 sqrt(m_min / kn) over the free particles.
+double critical_time_step(const Particles& p, const DemParams& params);
+
+}  // namespace talus::dem

@@ -1,0 +1,114 @@
+#include "io/case_config.hpp"
+
+#include <algorithm>
+
+namespace talus::io {
+namespace {
+
+void read_sample(TomlView t, dem::GenerationParams& g, double& thickness) {
+  g.n_particles = static_cast<int>(t.integer("n_particles", 500, 1, 1000000));
+  g.seed = static_cast<std::uint64_t>(t.integer("seed", 1, 0));
+  g.d_min = t.number("d_min", Dim::kLength, 0.002, Range::positive());
+  g.d_max = t.number("d_max", Dim::kLength, 0.004, Range::positive());
+  if (g.d_min > g.d_max) t.fail("d_min", "d_min is larger than d_max", "d_min <= d_max");
+  g.vertices_min = static_cast<int>(t.integer("vertices_min", 5, 3, 16));
+  g.vertices_max = static_cast<int>(t.integer("vertices_max", 8, 3, 16));
+  if (g.vertices_min > g.vertices_max) {
+    t.fail("vertices_min", "vertices_min is larger than vertices_max", "vertices_min <= vertices_max");
+  }
+  g.aspect_min = t.number("aspect_min", Dim::kNone, 0.6, {0.0, 1.0, false, true});
+  g.aspect_max = t.number("aspect_max", Dim::kNone, 1.0, {0.0, 1.0, false, true});
+  if (g.aspect_min > g.aspect_max)
+    t.fail("aspect_min", "aspect_min is larger than aspect_max", "aspect_min <= aspect_max");
+  thickness = t.number("thickness", Dim::kLength, 0.01, Range::positive());
+  const std::string dist = t.choice("distribution", {"uniform", "log_uniform", "gradation"}, "uniform");
+  g.distribution = dist == "uniform"       ? dem::SizeDistribution::kUniform
+                   : dist == "log_uniform" ? dem::SizeDistribution::kLogUniform
+                                           : dem::SizeDistribution::kGradation;
+  if (g.distribution == dem::SizeDistribution::kGradation) {
+    const std::vector<Vec2> pts = t.points("gradation", Dim::kNone);
+    if (pts.size() < 2)
+      t.fail("gradation", "needs at least two [size_m, percent_passing] points", "[[size_m, percent], ...]");
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      if (pts[k].x <= 0.0 || pts[k].y < 0.0 || pts[k].y > 100.0 ||
+          (k && (pts[k].x <= pts[k - 1].x || pts[k].y < pts[k - 1].y))) {
+        t.fail("gradation", "point " + std::to_string(k + 1) + " is invalid",
+               "sizes > 0 ascending, percent passing in [0, 100] non-decreasing");
+      }
+      g.gradation.push_back({pts[k].x, pts[k].y});
+    }
+    g.d_min = g.gradation.front().size;
+    g.d_max = g.gradation.back().size;
+  }
+  g.spacing = t.number("spacing", Dim::kNone, 1.1, {1.0, 10.0, false, true});
+  g.box_aspect = t.number("box_aspect", Dim::kNone, 1.0, {0.05, 20.0, true, true});
+  t.finish();
+}
+
+void read_material(TomlView t, dem::DemParams& d) {
+  d.density = t.number("density", Dim::kDensity, 2500.0, Range::positive());
+  d.contact.kn = t.number("kn", Dim::kStiffness, 2e7, Range::positive());
+  d.contact.ks = t.number("ks", Dim::kStiffness, 2e7, Range::non_negative());
+  d.contact.friction = t.number("friction", Dim::kNone, 0.5, Range::non_negative());
+  const std::string law = t.choice("normal_law", {"depth", "area"}, "depth");
+  d.contact.normal_law = law == "depth" ? dem::NormalLaw::kDepth : dem::NormalLaw::kArea;
+  d.contact.area_ref_length = t.number("area_ref_length", Dim::kLength, 0.0, Range::non_negative());
+  d.contact.viscous_damping = t.number("viscous_damping", Dim::kNone, 0.0, Range::closed(0.0, 1.0));
+  d.local_damping = t.number("local_damping", Dim::kNone, 0.7, Range::half_open(0.0, 1.0));
+  t.finish();
+}
+
+void read_dem(TomlView t, dem::DemParams& d, protocols::TestKind kind) {
+  d.dt_safety = t.number("dt_safety", Dim::kNone, 0.1, {0.0, 1.0, false, true});
+  d.target_dt = t.number("target_dt", Dim::kTime, 0.0, Range::non_negative());
+  // A deposition settles under gravity; the laboratory tests are weightless as in the reference.
+  const Vec2 g0 = kind == protocols::TestKind::kDeposition ? Vec2{0.0, -9.81} : Vec2{0.0, 0.0};
+  d.gravity = t.point("gravity", Dim::kAcceleration, g0);
+  t.finish();
+}
+
+void read_test(TomlView t, protocols::TestParams& p) {
+  const std::string kind = t.choice("kind", {"deposition", "compression"}, "deposition");
+  p.kind = kind == "deposition" ? protocols::TestKind::kDeposition : protocols::TestKind::kCompression;
+  p.max_steps = t.integer("max_steps", 200000, 1);
+  p.min_steps = t.integer("min_steps", 1000, 0);
+  p.settle_ratio = t.number("settle_ratio", Dim::kNone, 1e-6, {0.0, 1.0, false, false});
+  p.strain_rate = t.number("strain_rate", Dim::kStrainRate, 0.05, Range::positive());
+  p.axial_strain_max = t.number("axial_strain_max", Dim::kFraction, 0.05, {0.0, 0.9, false, true});
+  t.finish();
+}
+
+LoadedCase load(TomlDocument doc, const std::vector<std::string>& overrides) {
+  for (const std::string& o : overrides) doc.set_override(o);
+  LoadedCase out;
+  protocols::Case& c = out.value;
+  TomlView root = doc.root();
+  c.name = root.string("name", "case");
+  read_sample(root.table("sample"), c.sample, c.dem.thickness);
+  read_material(root.table("material"), c.dem);
+  read_test(root.table("test"), c.test);
+  read_dem(root.table("dem"), c.dem, c.test.kind);
+  TomlView output = root.table("output");
+  c.output.every = output.integer("every", 1000, 1);
+  c.output.vtk_every = output.integer("vtk_every", 0, 0);
+  output.finish();
+  TomlView run = root.table("run");
+  c.threads = static_cast<int>(run.integer("threads", 1, 1, 1024));
+  run.finish();
+  root.finish();
+  out.resolved_toml = doc.resolved_toml();
+  return out;
+}
+
+}  // namespace
+
+LoadedCase load_case(const std::string& path, const std::vector<std::string>& overrides) {
+  return load(TomlDocument::load(path), overrides);
+}
+
+LoadedCase load_case_text(const std::string& text, const std::string& name,
+                          const std::vector<std::string>& overrides) {
+  return load(TomlDocument::parse(text, name), overrides);
+}
+
+}  // namespace talus::io

@@ -1,0 +1,35 @@
+#pragma once
+// Safe output: results are written to a temporary name and renamed into place, so a run killed at any
+// moment leaves the old file or the new one, never a torn one; an output folder that already holds
+// results is refused unless the user asked to overwrite.
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace talus::io {
+
+// Writes `content` to `path` atomically (temporary file in the same folder, then rename).
+void write_file_atomic(const std::filesystem::path& path, const std::string& content);
+
+// A text file written incrementally under a temporary name and renamed into place by commit().
+// If the object is destroyed without commit() the partial file stays under its temporary name.
+class AtomicStream {
+ public:
+  explicit AtomicStream(std::filesystem::path path);
+  std::ofstream& stream() { return out_; }
+  void commit();
+
+ private:
+  std::filesystem::path path_;
+  std::filesystem::path tmp_;
+  std::ofstream out_;
+};
+
+// Creates `dir` if needed. Throws InputError if it is a non-empty folder and `force` is false; with
+// `force`, removes what is in it first.
+void prepare_output_dir(const std::filesystem::path& dir, bool force);
+
+// Shortest decimal text that reads back to the same double (empty for "no value").
+std::string format_double(double v);
+
+}  // namespace talus::io

@@ -1,0 +1,44 @@
+#include "protocols/box.hpp"
+
+namespace talus::protocols {
+
+std::vector<dem::Wall> make_box_walls(double x0, double x1, double y0, double y1) {
+  std::vector<dem::Wall> w(4);
+  w[kLeft].point = {x0, y0};
+  w[kLeft].normal = {1.0, 0.0};
+  w[kRight].point = {x1, y0};
+  w[kRight].normal = {-1.0, 0.0};
+  w[kBottom].point = {x0, y0};
+  w[kBottom].normal = {0.0, 1.0};
+  w[kTop].point = {x0, y1};
+  w[kTop].normal = {0.0, -1.0};
+  update_box_lengths(w);
+  return w;
+}
+
+double box_width(const std::vector<dem::Wall>& walls) {
+  return walls[kRight].point.x - walls[kLeft].point.x;
+}
+double box_height(const std::vector<dem::Wall>& walls) {
+  return walls[kTop].point.y - walls[kBottom].point.y;
+}
+
+void update_box_lengths(std::vector<dem::Wall>& walls) {
+  const double w = box_width(walls);
+  const double h = box_height(walls);
+  walls[kLeft].length = walls[kRight].length = h;
+  walls[kBottom].length = walls[kTop].length = w;
+}
+
+dem::Particles particles_from_sample(const dem::Sample& s, double density, double thickness) {
+  dem::Particles p;
+  for (std::size_t k = 0; k < s.shapes.size(); ++k) {
+    dem::NewParticle np;
+    np.shape_world = s.shapes[k];
+    np.id = static_cast<std::int64_t>(k);
+    dem::append_particle(p, np, density, thickness);
+  }
+  return p;
+}
+
+}  // namespace talus::protocols

@@ -1,0 +1,80 @@
+#include "protocols/run.hpp"
+
+#include <algorithm>
+
+#include "protocols/box.hpp"
+
+namespace talus::protocols {
+
+dem::World build_world(const Case& c) {
+  const dem::Sample s = dem::generate_sample(c.sample);
+  dem::Particles p = particles_from_sample(s, c.dem.density, c.dem.thickness);
+  // Deposition gets a lid well above the loose sample; compression closes the box on the outline.
+  const double top = c.test.kind == TestKind::kDeposition ? 1.5 * s.height : s.height;
+  return dem::World(c.dem, std::move(p), make_box_walls(0.0, s.width, 0.0, top));
+}
+
+namespace {
+
+RunOutcome run_deposition(const Case& c, dem::World& world, Observer& obs) {
+  RunOutcome out;
+  double peak = 0.0;
+  while (world.step_count() < c.test.max_steps) {
+    world.step();
+    obs.on_step(world, "deposition");
+    const double ke = world.stats().kinetic_energy;
+    peak = std::max(peak, ke);
+    if (obs.stop_requested()) {
+      out.stop_reason = "interrupted";
+      out.steps = world.step_count();
+      return out;
+    }
+    if (world.step_count() >= c.test.min_steps && ke <= c.test.settle_ratio * peak) {
+      out.stop_reason = "settled";
+      break;
+    }
+  }
+  if (out.stop_reason.empty()) out.stop_reason = "max_steps";
+  out.completed = true;
+  out.steps = world.step_count();
+  return out;
+}
+
+RunOutcome run_compression(const Case& c, dem::World& world, Observer& obs) {
+  RunOutcome out;
+  auto& walls = world.walls();
+  const double h0 = box_height(walls);
+  walls[kTop].velocity = c.test.strain_rate * h0;
+  while (world.step_count() < c.test.max_steps) {
+    world.step();
+    update_box_lengths(walls);
+    obs.on_step(world, "compression");
+    if (obs.stop_requested()) {
+      out.stop_reason = "interrupted";
+      out.steps = world.step_count();
+      return out;
+    }
+    if ((h0 - box_height(walls)) / h0 >= c.test.axial_strain_max) {
+      out.stop_reason = "strain reached";
+      break;
+    }
+  }
+  if (out.stop_reason.empty()) out.stop_reason = "max_steps";
+  out.completed = true;
+  out.steps = world.step_count();
+  return out;
+}
+
+}  // namespace
+
+RunOutcome run_case(const Case& c, dem::World& world, Observer& obs) {
+  switch (c.test.kind) {
+    case TestKind::kDeposition:
+      return run_deposition(c, world, obs);
+    case TestKind::kCompression:
+      return run_compression(c, world, obs);
+  }
+  return {};
+}
+
+}  // namespace talus::protocols
