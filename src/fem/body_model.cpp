@@ -1,0 +1,181 @@
+#include "fem/body_model.hpp"
+
+#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace talus::fem {
+
+struct BodyModel::Factor {
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+};
+
+BodyModel::BodyModel(std::span<const Vec2> polygon, const BodyModelOptions& options) : options_(options) {
+  if (!(options.elastic.youngs > 0.0) || !(options.elastic.poisson > -1.0 && options.elastic.poisson < 0.5) ||
+      !(options.elastic.thickness > 0.0))
+    throw std::invalid_argument("elastic constants out of range");
+  mesh_ = mesh_convex_polygon(polygon, options.mesh);
+  const int ne = n_elements();
+  centroids_.resize(ne);
+  areas_.resize(ne);
+  strength_.assign(ne, 1.0);
+  for (int e = 0; e < ne; ++e) {
+    const auto& t = mesh_.elements[e];
+    const Vec2 p0 = mesh_.nodes[t[0]], p1 = mesh_.nodes[t[1]], p2 = mesh_.nodes[t[2]];
+    centroids_[e] = (p0 + p1 + p2) / 3.0;
+    areas_[e] = 0.5 * cross(p1 - p0, p2 - p0);
+    total_area_ += areas_[e];
+    if (mesh_.zone[e] >= 0) strength_[e] = options.mesh.zones[mesh_.zone[e]].strength_factor;
+  }
+  const int nb = n_boundary();
+  bnode_of_node_.assign(n_nodes(), -1);
+  arc_.assign(nb + 1, 0.0);
+  for (int k = 0; k < nb; ++k) {
+    bnode_of_node_[mesh_.boundary[k]] = k;
+    const Vec2 a = mesh_.nodes[mesh_.boundary[k]];
+    const Vec2 b = mesh_.nodes[mesh_.boundary[(k + 1) % nb]];
+    arc_[k + 1] = arc_[k] + length(b - a);
+  }
+  build_matrices();
+  if (options.stress_influence) build_influence();
+}
+
+void BodyModel::build_matrices() {
+  const int nn = n_nodes();
+  const int nb = n_boundary();
+  // Rigid-body DOFs: both at boundary node a, and at the boundary node b farthest from a the component
+  // most nearly perpendicular to a-b (so that it stops the rotation about a well).
+  int ia = 0, ib = 1;
+  double far = -1.0;
+  for (int i = 0; i < nb; ++i)
+    for (int j = i + 1; j < nb; ++j) {
+      const double d = length_squared(mesh_.nodes[mesh_.boundary[i]] - mesh_.nodes[mesh_.boundary[j]]);
+      if (d > far) far = d, ia = i, ib = j;
+    }
+  const int na = mesh_.boundary[ia], nbn = mesh_.boundary[ib];
+  const Vec2 ab = mesh_.nodes[nbn] - mesh_.nodes[na];
+  fixed_dofs_ = {2 * na, 2 * na + 1, 2 * nbn + (std::abs(ab.x) >= std::abs(ab.y) ? 1 : 0)};
+  reduced_.assign(2 * nn, 0);
+  for (int d : fixed_dofs_) reduced_[d] = -1;
+  int nr = 0;
+  for (int d = 0; d < 2 * nn; ++d)
+    if (reduced_[d] == 0) reduced_[d] = nr++;
+
+  const Mat3 dmat = constitutive(options_.elastic);
+  const double t = options_.elastic.thickness;
+  std::vector<Eigen::Triplet<double>> full, red;
+  db_.resize(n_elements());
+  for (int e = 0; e < n_elements(); ++e) {
+    const auto& tri = mesh_.elements[e];
+    const CstGeometry g = cst_geometry(mesh_.nodes[tri[0]], mesh_.nodes[tri[1]], mesh_.nodes[tri[2]]);
+    db_[e] = stress_displacement(dmat, strain_displacement(g));
+    const Mat6 k = local_stiffness(g, dmat, t);
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 6; ++c) {
+        const int gr = 2 * tri[r / 2] + r % 2, gc = 2 * tri[c / 2] + c % 2;
+        full.emplace_back(gr, gc, k[r][c]);
+        if (reduced_[gr] >= 0 && reduced_[gc] >= 0) red.emplace_back(reduced_[gr], reduced_[gc], k[r][c]);
+      }
+  }
+  auto kfull = std::make_shared<Eigen::SparseMatrix<double>>(2 * nn, 2 * nn);
+  kfull->setFromTriplets(full.begin(), full.end());
+  stiffness_ = kfull;
+  Eigen::SparseMatrix<double> kred(nr, nr);
+  kred.setFromTriplets(red.begin(), red.end());
+  auto factor = std::make_shared<Factor>();
+  factor->ldlt.compute(kred);
+  if (factor->ldlt.info() != Eigen::Success) throw std::runtime_error("stiffness factorisation failed");
+  factor_ = factor;
+
+  // Body-force patterns: consistent nodal forces of a unit body force per area in x, in y, and of the
+  // rotational field z x (r - c) about the centroid c; for a linear field on a CST the consistent force
+  // at node i is A/12 (2 b_i + b_j + b_k).
+  Vec2 c{};
+  for (int e = 0; e < n_elements(); ++e) c += areas_[e] * centroids_[e];
+  c = c / total_area_;
+  for (auto& p : patterns_) p.assign(2 * nn, 0.0);
+  for (int e = 0; e < n_elements(); ++e) {
+    const auto& tri = mesh_.elements[e];
+    Vec2 sum{};
+    for (int i : tri) sum += perp(mesh_.nodes[i] - c);
+    for (int i : tri) {
+      patterns_[0][2 * i] += areas_[e] / 3.0;
+      patterns_[1][2 * i + 1] += areas_[e] / 3.0;
+      const Vec2 f_rot = (areas_[e] / 12.0) * (perp(mesh_.nodes[i] - c) + sum);
+      patterns_[2][2 * i] += f_rot.x;
+      patterns_[2][2 * i + 1] += f_rot.y;
+    }
+  }
+  for (int p = 0; p < 3; ++p) {
+    for (int i = 0; i < nn; ++i) {
+      const Vec2 f{patterns_[p][2 * i], patterns_[p][2 * i + 1]};
+      pattern_totals_[p][0] += f.x;
+      pattern_totals_[p][1] += f.y;
+      pattern_totals_[p][2] += cross(mesh_.nodes[i], f);
+    }
+  }
+}
+
+void BodyModel::solve_reduced(const Eigen::VectorXd& g, Eigen::VectorXd& u) const {
+  const int ndof = 2 * n_nodes();
+  Eigen::VectorXd gr(ndof - 3);
+  for (int d = 0; d < ndof; ++d)
+    if (reduced_[d] >= 0) gr[reduced_[d]] = g[d];
+  const Eigen::VectorXd ur = factor_->ldlt.solve(gr);
+  u.setZero(ndof);
+  for (int d = 0; d < ndof; ++d)
+    if (reduced_[d] >= 0) u[d] = ur[reduced_[d]];
+}
+
+void BodyModel::build_influence() {
+  const int nb = n_boundary(), ne = n_elements(), ndof = 2 * n_nodes();
+  const int ncol = 2 * nb + 3;
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(ndof - 3, ncol);
+  for (int j = 0; j < 2 * nb; ++j) {
+    const int d = 2 * mesh_.boundary[j / 2] + j % 2;
+    if (reduced_[d] >= 0) rhs(reduced_[d], j) = 1.0;
+  }
+  for (int p = 0; p < 3; ++p)
+    for (int d = 0; d < ndof; ++d)
+      if (reduced_[d] >= 0) rhs(reduced_[d], 2 * nb + p) = patterns_[p][d];
+  const Eigen::MatrixXd x = factor_->ldlt.solve(rhs);
+  s_.assign(static_cast<std::size_t>(3 * ne) * 2 * nb, 0.0);
+  s_body_.assign(static_cast<std::size_t>(3 * ne) * 3, 0.0);
+  dbb_.assign(static_cast<std::size_t>(2 * nb) * 2 * nb, 0.0);
+  dbody_.assign(static_cast<std::size_t>(2 * nb) * 3, 0.0);
+  auto u_at = [&](int col, int dof) { return reduced_[dof] >= 0 ? x(reduced_[dof], col) : 0.0; };
+  for (int col = 0; col < ncol; ++col) {
+    double* s = col < 2 * nb ? &s_[static_cast<std::size_t>(col) * 3 * ne]
+                             : &s_body_[static_cast<std::size_t>(col - 2 * nb) * 3 * ne];
+    for (int e = 0; e < ne; ++e) {
+      const auto& tri = mesh_.elements[e];
+      for (int r = 0; r < 3; ++r) {
+        double v = 0.0;
+        for (int c = 0; c < 6; ++c) v += db_[e][r][c] * u_at(col, 2 * tri[c / 2] + c % 2);
+        s[r * ne + e] = v;
+      }
+    }
+    for (int i = 0; i < 2 * nb; ++i) {
+      const double ui = u_at(col, 2 * mesh_.boundary[i / 2] + i % 2);
+      if (col < 2 * nb)
+        dbb_[static_cast<std::size_t>(col) * 2 * nb + i] = ui;
+      else
+        dbody_[static_cast<std::size_t>(col - 2 * nb) * 2 * nb + i] = ui;
+    }
+  }
+}
+
+std::size_t BodyModel::memory_bytes() const {
+  std::size_t b = sizeof(*this);
+  b += mesh_.nodes.size() * sizeof(Vec2) + mesh_.elements.size() * (sizeof(mesh_.elements[0]) + sizeof(int));
+  b += centroids_.size() * (sizeof(Vec2) + 2 * sizeof(double) + sizeof(Mat36));
+  b += (s_.size() + s_body_.size() + dbb_.size() + dbody_.size()) * sizeof(double);
+  b += 3 * patterns_[0].size() * sizeof(double);
+  b += static_cast<std::size_t>(factor_->ldlt.matrixL().nestedExpression().nonZeros()) * 12;
+  b += static_cast<std::size_t>(stiffness_->nonZeros()) * 12;
+  return b;
+}
+
+}  // namespace talus::fem

@@ -1,0 +1,170 @@
+#pragma once
+// The cached per-body FE model (METHOD.md section 5). Everything that depends only on the body's geometry
+// and elasticity is computed once in the constructor and never changes afterwards: the mesh, the sparse
+// Cholesky factorisation of the stiffness with three rigid-body DOFs fixed, the element stress matrices
+// D B, the boundary parametrisation, the body-force patterns and (optionally) the influence data
+//   S  : element stresses per unit force at each boundary DOF   (3 n_e x 2 n_b)
+//   Dbb: boundary displacements per unit force at each boundary DOF (2 n_b x 2 n_b)
+// so that a new load set costs a few sparse dot products instead of a back-substitution.
+//
+// Thread safety: a BodyModel is immutable after construction; any number of threads may call its const
+// methods at once, each with its own Workspace. Results do not depend on the thread count.
+//
+// Internal sign convention: stresses tension positive (use fem/stress.hpp to convert at the interface).
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <array>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "core/vec2.hpp"
+#include "fem/cst.hpp"
+#include "fem/mesh.hpp"
+
+namespace talus::fem {
+
+struct BodyModelOptions {
+  MeshOptions mesh;
+  Elastic elastic;
+  // Precompute S and Dbb (about 8 (3 n_e + 2 n_b) 2 n_b bytes, ~0.35 MB for 200 elements). Without it every
+  // analysis runs a sparse back-substitution instead (the "direct" path).
+  bool stress_influence = true;
+};
+
+// A unit force spread over boundary nodes: weights sum to 1. As a load it carries force F as w_i F at
+// boundary node i; as a support it holds the weighted mean displacement sum w_i u_i (a distributing
+// coupling, work-conjugate to the load).
+struct PatchEntry {
+  int bnode;      // index into the boundary loop
+  double weight;  // dimensionless
+};
+struct Patch {
+  int begin = 0;  // range in LoadCase::entries
+  int end = 0;
+  Vec2 mean;  // sum w_i x_i, m: the point through which the patch's resultant acts
+};
+
+// One load set: loads and supports on patches, plus whether the body's inertia balances what is left.
+struct LoadCase {
+  struct Load {
+    int patch;
+    Vec2 force;  // N
+  };
+  struct Constraint {
+    int patch;
+    Vec2 direction;  // unit vector: the patch's mean displacement along it is held at zero
+  };
+  std::vector<PatchEntry> entries;
+  std::vector<Patch> patches;
+  std::vector<Load> loads;
+  std::vector<Constraint> constraints;
+  // Equilibrium support: the net force and moment of the loads are balanced by the d'Alembert body force
+  // -rho t (a + alpha x r) of the rigid body (independent of rho). Constraints are then normally empty.
+  bool inertia = false;
+
+  void clear() {
+    entries.clear();
+    patches.clear();
+    loads.clear();
+    constraints.clear();
+    inertia = false;
+  }
+};
+
+enum class SolveStatus {
+  kOk,
+  kUnbalanced,  // no supports, no inertia and the loads are not self-equilibrated
+  kMechanism,   // the supports leave a rigid-body motion free
+};
+
+enum class SolvePath { kAuto, kInfluence, kDirect };
+
+// Per-thread scratch and the results of the last solve. Reuse one per thread: buffers keep their capacity.
+struct Workspace {
+  std::vector<double> gb;             // boundary nodal forces: loads + support reactions, N (2 n_b)
+  std::array<double, 3> body{};       // body-force coefficients (N/m^2): x, y, rotation
+  std::vector<double> reactions;      // per constraint: reaction force along its direction, N
+  std::array<double, 3> rigid{};      // rigid motion (ux, uy m; rotation rad) that makes the supports hold
+  std::vector<double> sxx, syy, sxy;  // element stresses, Pa, tension positive
+  Eigen::VectorXd u;                  // nodal displacements (2 n_nodes), direct path only, m
+  // scratch
+  Eigen::MatrixXd sys;
+  Eigen::VectorXd rhs, sol, tmp;
+  std::vector<Eigen::VectorXd> cols;
+};
+
+class BodyModel {
+ public:
+  // `polygon`: a convex polygon in the body's own frame (m). Throws std::invalid_argument if invalid.
+  BodyModel(std::span<const Vec2> polygon, const BodyModelOptions& options);
+
+  const Mesh& mesh() const { return mesh_; }
+  const Elastic& elastic() const { return options_.elastic; }
+  int n_elements() const { return static_cast<int>(mesh_.elements.size()); }
+  int n_nodes() const { return static_cast<int>(mesh_.nodes.size()); }
+  int n_boundary() const { return static_cast<int>(mesh_.boundary.size()); }
+  std::span<const Vec2> centroids() const { return centroids_; }
+  std::span<const double> areas() const { return areas_; }  // m^2
+  double area() const { return total_area_; }
+  // Strength factor of each element (1 outside weak zones).
+  std::span<const double> strength_factors() const { return strength_; }
+  bool has_influence() const { return !s_.empty(); }
+  std::size_t memory_bytes() const;
+
+  // Boundary parametrised by arc length s in [0, perimeter), counter-clockwise from boundary node 0.
+  double perimeter() const { return arc_.back(); }
+  double arc_position(Vec2 p) const;  // arc length of the boundary point nearest to p
+  Vec2 boundary_point(double s) const;
+  Vec2 boundary_tangent(double s) const;  // unit, counter-clockwise
+  // Adds to `lc` a patch spreading a unit force uniformly over the arc [s0, s1] (s0 <= s1 <= s0 +
+  // perimeter; wraps around). A zero-length arc is a point force at s0 shared by its edge's two nodes.
+  // Returns the patch index.
+  int add_arc_patch(LoadCase& lc, double s0, double s1) const;
+  int add_node_patch(LoadCase& lc, int bnode) const;
+
+  // Solves the load case: support reactions, body-force balance, element stresses (into ws).
+  SolveStatus solve(const LoadCase& lc, Workspace& ws, SolvePath path = SolvePath::kAuto) const;
+  // Only the boundary forces and reactions (no stresses); used by callers that recover stresses lazily.
+  SolveStatus solve_forces(const LoadCase& lc, Workspace& ws, SolvePath path = SolvePath::kAuto) const;
+  // Element stresses from ws.gb and ws.body via S (requires has_influence()).
+  void stresses_from_influence(Workspace& ws) const;
+
+  // Full nodal force vector of the solved case (loads, reactions and body forces), N, 2 n_nodes.
+  Eigen::VectorXd nodal_forces(const Workspace& ws) const;
+  // K u for a displacement vector (internal nodal forces), N.
+  Eigen::VectorXd internal_forces(const Eigen::VectorXd& u) const;
+
+ private:
+  struct Factor;
+  void build_matrices();
+  void build_influence();
+  Eigen::VectorXd full_load(const Workspace& ws) const;
+  void solve_reduced(const Eigen::VectorXd& g, Eigen::VectorXd& u) const;  // K0 u = g, u_fixed = 0
+  SolveStatus balance(const LoadCase& lc, Workspace& ws, bool use_influence) const;
+  void stresses_from_displacement(Workspace& ws) const;
+  int edge_at(double s) const;
+
+  BodyModelOptions options_;
+  Mesh mesh_;
+  std::vector<Vec2> centroids_;
+  std::vector<double> areas_;
+  std::vector<double> strength_;
+  std::vector<Mat36> db_;  // D B per element, Pa/m
+  double total_area_ = 0.0;
+  std::vector<double> arc_;          // arc length at boundary node k (size n_b + 1; last = perimeter)
+  std::vector<int> bnode_of_node_;   // boundary index of each node, -1 if interior
+  std::array<int, 3> fixed_dofs_{};  // the three rigid-body DOFs held at zero in K0
+  std::vector<int> reduced_;         // full DOF -> reduced index, -1 for fixed DOFs
+  std::array<std::vector<double>, 3> patterns_;  // body-force patterns, nodal forces per unit coefficient
+  std::array<std::array<double, 3>, 3> pattern_totals_{};  // [pattern][fx, fy, moment about origin]
+  std::shared_ptr<const Factor> factor_;
+  std::shared_ptr<const Eigen::SparseMatrix<double>> stiffness_;  // full K (singular), for checks
+  // Influence data (column-major): s_ column j = [sxx(n_e), syy(n_e), sxy(n_e)] for boundary DOF j.
+  std::vector<double> s_;       // 3 n_e x 2 n_b
+  std::vector<double> s_body_;  // 3 n_e x 3
+  std::vector<double> dbb_;     // 2 n_b x 2 n_b
+  std::vector<double> dbody_;   // 2 n_b x 3: boundary displacements per body pattern
+};
+
+}  // namespace talus::fem

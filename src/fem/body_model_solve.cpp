@@ -1,0 +1,307 @@
+// BodyModel: boundary parametrisation, patches, support reactions and stress recovery.
+#include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "fem/body_model.hpp"
+
+namespace talus::fem {
+
+int BodyModel::edge_at(double s) const {
+  const double p = perimeter();
+  s = std::fmod(s, p);
+  if (s < 0.0) s += p;
+  const auto it = std::upper_bound(arc_.begin(), arc_.end(), s);
+  const int k = static_cast<int>(it - arc_.begin()) - 1;
+  return std::clamp(k, 0, n_boundary() - 1);
+}
+
+double BodyModel::arc_position(Vec2 p) const {
+  const int nb = n_boundary();
+  double best = INFINITY, s_best = 0.0;
+  for (int k = 0; k < nb; ++k) {
+    const Vec2 a = mesh_.nodes[mesh_.boundary[k]];
+    const Vec2 e = mesh_.nodes[mesh_.boundary[(k + 1) % nb]] - a;
+    const double t = std::clamp(dot(p - a, e) / length_squared(e), 0.0, 1.0);
+    const double d = length_squared(a + t * e - p);
+    if (d < best) best = d, s_best = arc_[k] + t * (arc_[k + 1] - arc_[k]);
+  }
+  return s_best;
+}
+
+Vec2 BodyModel::boundary_point(double s) const {
+  const int k = edge_at(s);
+  const double p = perimeter();
+  double local = std::fmod(s, p);
+  if (local < 0.0) local += p;
+  const double xi = std::clamp((local - arc_[k]) / (arc_[k + 1] - arc_[k]), 0.0, 1.0);
+  const Vec2 a = mesh_.nodes[mesh_.boundary[k]];
+  const Vec2 b = mesh_.nodes[mesh_.boundary[(k + 1) % n_boundary()]];
+  return a + xi * (b - a);
+}
+
+Vec2 BodyModel::boundary_tangent(double s) const {
+  const int k = edge_at(s);
+  const Vec2 a = mesh_.nodes[mesh_.boundary[k]];
+  const Vec2 b = mesh_.nodes[mesh_.boundary[(k + 1) % n_boundary()]];
+  return normalized(b - a);
+}
+
+int BodyModel::add_node_patch(LoadCase& lc, int bnode) const {
+  const int begin = static_cast<int>(lc.entries.size());
+  lc.entries.push_back({bnode, 1.0});
+  lc.patches.push_back({begin, begin + 1, mesh_.nodes[mesh_.boundary[bnode]]});
+  return static_cast<int>(lc.patches.size()) - 1;
+}
+
+int BodyModel::add_arc_patch(LoadCase& lc, double s0, double s1) const {
+  const int nb = n_boundary();
+  const double p = perimeter();
+  const double len = std::min(s1 - s0, p);
+  const int begin = static_cast<int>(lc.entries.size());
+  int k = edge_at(s0);
+  double base = std::floor(s0 / p) * p;  // unwrapped arc position of boundary node 0 for this lap
+  if (s0 - base < arc_[k]) base -= p;    // guards fmod/floor round-off at the lap boundary
+  if (len <= 1e-12 * p) {
+    // Point force: linear interpolation between the edge's two nodes (consistent nodal force).
+    const double h = arc_[k + 1] - arc_[k];
+    const double xi = std::clamp((s0 - base - arc_[k]) / h, 0.0, 1.0);
+    lc.entries.push_back({k, 1.0 - xi});
+    lc.entries.push_back({(k + 1) % nb, xi});
+  } else {
+    // Uniform traction F/len over [s0, s0+len]: on each edge the consistent nodal forces are the
+    // integrals of the two hat functions over the covered part, computed exactly.
+    double pos = s0;
+    const double end = s0 + len;
+    while (pos < end) {
+      const double e0 = base + arc_[k], h = arc_[k + 1] - arc_[k];
+      const double a = std::max(pos, e0), b = std::min(end, e0 + h);
+      if (b > a) {
+        const double xa = (a - e0) / h, xb = (b - e0) / h;
+        const double second = 0.5 * h * (xb * xb - xa * xa);
+        const double first = h * (xb - xa) - second;
+        lc.entries.push_back({k, first / len});
+        lc.entries.push_back({(k + 1) % nb, second / len});
+      }
+      pos = e0 + h;
+      if (++k == nb) k = 0, base += p;
+    }
+  }
+  Vec2 mean{};
+  for (int i = begin; i < static_cast<int>(lc.entries.size()); ++i)
+    mean += lc.entries[i].weight * mesh_.nodes[mesh_.boundary[lc.entries[i].bnode]];
+  lc.patches.push_back({begin, static_cast<int>(lc.entries.size()), mean});
+  return static_cast<int>(lc.patches.size()) - 1;
+}
+
+Eigen::VectorXd BodyModel::full_load(const Workspace& ws) const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(2 * n_nodes());
+  for (int j = 0; j < 2 * n_boundary(); ++j) g[2 * mesh_.boundary[j / 2] + j % 2] += ws.gb[j];
+  for (int p = 0; p < 3; ++p)
+    if (ws.body[p] != 0.0)
+      for (int d = 0; d < 2 * n_nodes(); ++d) g[d] += ws.body[p] * patterns_[p][d];
+  return g;
+}
+
+Eigen::VectorXd BodyModel::nodal_forces(const Workspace& ws) const {
+  return full_load(ws);
+}
+
+Eigen::VectorXd BodyModel::internal_forces(const Eigen::VectorXd& u) const {
+  return (*stiffness_) * u;
+}
+
+SolveStatus BodyModel::balance(const LoadCase& lc, Workspace& ws, bool use_influence) const {
+  const int nb = n_boundary();
+  ws.gb.assign(2 * nb, 0.0);
+  ws.body = {0.0, 0.0, 0.0};
+  ws.rigid = {0.0, 0.0, 0.0};
+  double tot[3] = {0.0, 0.0, 0.0};
+  double scale = 0.0;  // sum of |F|, N: the yardstick for "balanced"
+  for (const auto& ld : lc.loads) {
+    const Patch& pa = lc.patches[ld.patch];
+    for (int i = pa.begin; i < pa.end; ++i) {
+      ws.gb[2 * lc.entries[i].bnode] += lc.entries[i].weight * ld.force.x;
+      ws.gb[2 * lc.entries[i].bnode + 1] += lc.entries[i].weight * ld.force.y;
+    }
+    tot[0] += ld.force.x;
+    tot[1] += ld.force.y;
+    tot[2] += cross(pa.mean, ld.force);
+    scale += length(ld.force);
+  }
+  const double size = std::sqrt(total_area_);
+  if (lc.inertia) {
+    Eigen::Matrix3d m;
+    for (int p = 0; p < 3; ++p)
+      for (int c = 0; c < 3; ++c) m(c, p) = pattern_totals_[p][c];
+    const Eigen::Vector3d c = m.partialPivLu().solve(-Eigen::Vector3d(tot[0], tot[1], tot[2]));
+    ws.body = {c[0], c[1], c[2]};
+    for (int k = 0; k < 3; ++k)
+      for (int p = 0; p < 3; ++p) tot[k] += ws.body[p] * pattern_totals_[p][k];
+  }
+  const int n = static_cast<int>(lc.constraints.size());
+  ws.reactions.assign(n, 0.0);
+  if (n == 0) {
+    const bool balanced =
+        std::hypot(tot[0], tot[1]) <= 1e-9 * scale && std::abs(tot[2]) <= 1e-9 * scale * size;
+    return balanced || scale == 0.0 ? SolveStatus::kOk : SolveStatus::kUnbalanced;
+  }
+  // Saddle-point system for the reactions r (along each constraint direction) and the rigid motion alpha:
+  //   [kappa A   E ] [r          ]   [-kappa v^T D g]      A_kl = v_k^T D v_l, D = K0^-1 on the boundary,
+  //   [E^T       0 ] [kappa alpha] = [-T            ]      E_k = (e_x, e_y, (x_k x e)/L)
+  // scaled by kappa = E t and L = sqrt(area) so every block is O(1) (rank detection needs that).
+  const double kappa = options_.elastic.youngs * options_.elastic.thickness;
+  ws.sys.setZero(n + 3, n + 3);
+  ws.rhs.setZero(n + 3);
+  auto vdot = [&](int k, const auto& field) {  // v_k . field(boundary dof)
+    const auto& con = lc.constraints[k];
+    const Patch& pa = lc.patches[con.patch];
+    double s = 0.0;
+    for (int i = pa.begin; i < pa.end; ++i) {
+      const int b = lc.entries[i].bnode;
+      s += lc.entries[i].weight * (con.direction.x * field(2 * b) + con.direction.y * field(2 * b + 1));
+    }
+    return s;
+  };
+  if (use_influence) {
+    for (int l = 0; l < n; ++l) {
+      const auto& cl = lc.constraints[l];
+      const Patch& pl = lc.patches[cl.patch];
+      for (int k = 0; k < n; ++k) {
+        ws.sys(k, l) = kappa * vdot(k, [&](int i) {
+                         double s = 0.0;
+                         for (int q = pl.begin; q < pl.end; ++q) {
+                           const int b = lc.entries[q].bnode;
+                           const double w = lc.entries[q].weight;
+                           s += w * (cl.direction.x * dbb_[static_cast<std::size_t>(2 * b) * 2 * nb + i] +
+                                     cl.direction.y * dbb_[static_cast<std::size_t>(2 * b + 1) * 2 * nb + i]);
+                         }
+                         return s;
+                       });
+      }
+    }
+    for (int k = 0; k < n; ++k) {
+      ws.rhs[k] = -kappa * vdot(k, [&](int i) {
+        double s = 0.0;
+        for (int j = 0; j < 2 * nb; ++j)
+          if (ws.gb[j] != 0.0) s += dbb_[static_cast<std::size_t>(j) * 2 * nb + i] * ws.gb[j];
+        for (int p = 0; p < 3; ++p) s += dbody_[static_cast<std::size_t>(p) * 2 * nb + i] * ws.body[p];
+        return s;
+      });
+    }
+  } else {
+    ws.cols.resize(n + 1);
+    Workspace tmp_ws;
+    tmp_ws.body = {0.0, 0.0, 0.0};
+    for (int l = 0; l <= n; ++l) {
+      tmp_ws.gb.assign(2 * nb, 0.0);
+      if (l < n) {
+        const auto& cl = lc.constraints[l];
+        const Patch& pl = lc.patches[cl.patch];
+        for (int q = pl.begin; q < pl.end; ++q) {
+          tmp_ws.gb[2 * lc.entries[q].bnode] += lc.entries[q].weight * cl.direction.x;
+          tmp_ws.gb[2 * lc.entries[q].bnode + 1] += lc.entries[q].weight * cl.direction.y;
+        }
+        solve_reduced(full_load(tmp_ws), ws.cols[l]);
+      } else {
+        solve_reduced(full_load(ws), ws.cols[l]);
+      }
+    }
+    for (int l = 0; l <= n; ++l) {
+      const Eigen::VectorXd& ul = ws.cols[l];
+      auto field = [&](int i) { return ul[2 * mesh_.boundary[i / 2] + i % 2]; };
+      for (int k = 0; k < n; ++k) {
+        if (l < n)
+          ws.sys(k, l) = kappa * vdot(k, field);
+        else
+          ws.rhs[k] = -kappa * vdot(k, field);
+      }
+    }
+  }
+  for (int k = 0; k < n; ++k) {
+    const auto& ck = lc.constraints[k];
+    const double row[3] = {ck.direction.x, ck.direction.y,
+                           cross(lc.patches[ck.patch].mean, ck.direction) / size};
+    for (int c = 0; c < 3; ++c) ws.sys(k, n + c) = ws.sys(n + c, k) = row[c];
+  }
+  ws.rhs[n] = -tot[0];
+  ws.rhs[n + 1] = -tot[1];
+  ws.rhs[n + 2] = -tot[2] / size;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(ws.sys);
+  lu.setThreshold(1e-10);
+  if (lu.rank() < n + 3) return SolveStatus::kMechanism;
+  ws.sol = lu.solve(ws.rhs);
+  for (int k = 0; k < n; ++k) {
+    const auto& ck = lc.constraints[k];
+    const Patch& pa = lc.patches[ck.patch];
+    ws.reactions[k] = ws.sol[k];
+    for (int i = pa.begin; i < pa.end; ++i) {
+      ws.gb[2 * lc.entries[i].bnode] += lc.entries[i].weight * ck.direction.x * ws.sol[k];
+      ws.gb[2 * lc.entries[i].bnode + 1] += lc.entries[i].weight * ck.direction.y * ws.sol[k];
+    }
+  }
+  ws.rigid = {ws.sol[n] / kappa, ws.sol[n + 1] / kappa, ws.sol[n + 2] / (kappa * size)};
+  return SolveStatus::kOk;
+}
+
+SolveStatus BodyModel::solve_forces(const LoadCase& lc, Workspace& ws, SolvePath path) const {
+  const bool influence = path == SolvePath::kInfluence || (path == SolvePath::kAuto && has_influence());
+  return balance(lc, ws, influence && has_influence());
+}
+
+void BodyModel::stresses_from_influence(Workspace& ws) const {
+  const int ne = n_elements();
+  const std::size_t len = 3 * static_cast<std::size_t>(ne);
+  ws.sxx.assign(ne, 0.0);
+  ws.syy.assign(ne, 0.0);
+  ws.sxy.assign(ne, 0.0);
+  // One contiguous buffer would be faster still; three arrays keep the Workspace interface plain.
+  ws.tmp.setZero(static_cast<Eigen::Index>(len));
+  double* acc = ws.tmp.data();
+  auto axpy = [&](const double* col, double f) {
+    for (std::size_t i = 0; i < len; ++i) acc[i] += f * col[i];
+  };
+  for (std::size_t j = 0; j < ws.gb.size(); ++j)
+    if (ws.gb[j] != 0.0) axpy(&s_[j * len], ws.gb[j]);
+  for (std::size_t p = 0; p < 3; ++p)
+    if (ws.body[p] != 0.0) axpy(&s_body_[p * len], ws.body[p]);
+  std::copy(acc, acc + ne, ws.sxx.begin());
+  std::copy(acc + ne, acc + 2 * ne, ws.syy.begin());
+  std::copy(acc + 2 * ne, acc + 3 * ne, ws.sxy.begin());
+}
+
+void BodyModel::stresses_from_displacement(Workspace& ws) const {
+  const int ne = n_elements();
+  ws.sxx.assign(ne, 0.0);
+  ws.syy.assign(ne, 0.0);
+  ws.sxy.assign(ne, 0.0);
+  for (int e = 0; e < ne; ++e) {
+    const auto& tri = mesh_.elements[e];
+    double s[3] = {0.0, 0.0, 0.0};
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 6; ++c) s[r] += db_[e][r][c] * ws.u[2 * tri[c / 2] + c % 2];
+    ws.sxx[e] = s[0];
+    ws.syy[e] = s[1];
+    ws.sxy[e] = s[2];
+  }
+}
+
+SolveStatus BodyModel::solve(const LoadCase& lc, Workspace& ws, SolvePath path) const {
+  const bool influence = has_influence() && path != SolvePath::kDirect;
+  const SolveStatus st = balance(lc, ws, influence);
+  if (st != SolveStatus::kOk) return st;
+  if (influence) {
+    stresses_from_influence(ws);
+    return st;
+  }
+  solve_reduced(full_load(ws), ws.u);
+  for (int i = 0; i < n_nodes(); ++i) {  // add the rigid motion so that the supports hold
+    ws.u[2 * i] += ws.rigid[0] - ws.rigid[2] * mesh_.nodes[i].y;
+    ws.u[2 * i + 1] += ws.rigid[1] + ws.rigid[2] * mesh_.nodes[i].x;
+  }
+  stresses_from_displacement(ws);
+  return st;
+}
+
+}  // namespace talus::fem

@@ -1,0 +1,225 @@
+// CGAL's constrained Delaunay mesher (Ruppert/Shewchuk refinement) on the body outline plus the weak-zone
+// outlines. See docs/dependencies.md for why CGAL and docs/fem.md for the size criterion.
+#include "fem/mesh.hpp"
+
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_mesh_face_base_2.h>
+#include <CGAL/Delaunay_mesh_size_criteria_2.h>
+#include <CGAL/Delaunay_mesh_vertex_base_2.h>
+#include <CGAL/Delaunay_mesher_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/lloyd_optimize_mesh_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+
+#include "geometry/intersection.hpp"
+
+namespace talus::fem {
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Delaunay_mesh_vertex_base_2<Kernel>;
+using Fb = CGAL::Delaunay_mesh_face_base_2<Kernel>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+// Exact_predicates_tag: overlapping weak zones may cross each other; CGAL then constructs the crossings.
+using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, Tds, CGAL::Exact_predicates_tag>;
+using Criteria = CGAL::Delaunay_mesh_size_criteria_2<Cdt>;
+using Point = Cdt::Point;
+
+// Shape bound of CGAL's criteria: B = 1 / (4 sin^2(theta_min)); 0.125 means theta_min ~ 20.7 degrees,
+// the largest bound for which Ruppert refinement is guaranteed to terminate.
+constexpr double kShapeBound = 0.125;
+
+struct Outline {
+  std::vector<Vec2> body;                       // body polyline including zone crossing points (ccw)
+  std::vector<std::pair<Vec2, Vec2>> interior;  // zone edges that lie inside the body
+};
+
+// Position of p on the boundary of `body` as (edge, parameter), or edge -1 if p is not on it.
+std::pair<int, double> on_boundary(std::span<const Vec2> body, Vec2 p, double tol) {
+  const int n = static_cast<int>(body.size());
+  for (int i = 0; i < n; ++i) {
+    const Vec2 a = body[i];
+    const Vec2 e = body[(i + 1) % n] - a;
+    const double len2 = length_squared(e);
+    const double t = std::clamp(dot(p - a, e) / len2, 0.0, 1.0);
+    if (length(a + t * e - p) <= tol) return {i, t};
+  }
+  return {-1, 0.0};
+}
+
+Outline build_outline(const Polygon& body, const std::vector<WeakZone>& zones) {
+  const Aabb box = bounding_box(body);
+  const double tol = 1e-9 * std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
+  std::vector<std::vector<std::pair<double, Vec2>>> on_edge(body.size());
+  Outline out;
+  for (const WeakZone& z : zones) {
+    if (check_convex(z.polygon) != PolygonIssue::kNone) throw std::invalid_argument("weak zone not convex");
+    Polygon clipped;
+    Overlap ov;
+    if (!convex_overlap(make_ccw(z.polygon), body, ov, &clipped)) continue;
+    const std::size_t m = clipped.size();
+    std::vector<std::pair<int, double>> where(m);
+    for (std::size_t k = 0; k < m; ++k) {
+      where[k] = on_boundary(body, clipped[k], tol);
+      if (where[k].first >= 0) on_edge[where[k].first].push_back({where[k].second, clipped[k]});
+    }
+    for (std::size_t k = 0; k < m; ++k) {
+      const auto& wa = where[k];
+      const auto& wb = where[(k + 1) % m];
+      // An edge whose midpoint is on the body outline lies along it (the body is convex): already there.
+      // (Both ends on the outline is not enough: a chord across the body has that too.)
+      if (wa.first >= 0 && wb.first >= 0 &&
+          on_boundary(body, 0.5 * (clipped[k] + clipped[(k + 1) % m]), tol).first >= 0)
+        continue;
+      out.interior.push_back({clipped[k], clipped[(k + 1) % m]});
+    }
+  }
+  for (std::size_t i = 0; i < body.size(); ++i) {
+    out.body.push_back(body[i]);
+    auto& pts = on_edge[i];
+    std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [t, p] : pts)
+      if (t > 0.0 && t < 1.0) out.body.push_back(p);
+  }
+  return out;
+}
+
+void triangulate(const Outline& outline, double size, Cdt& cdt) {
+  cdt.clear();
+  const std::size_t n = outline.body.size();
+  std::vector<Cdt::Vertex_handle> vh(n);
+  for (std::size_t i = 0; i < n; ++i) vh[i] = cdt.insert(Point(outline.body[i].x, outline.body[i].y));
+  for (std::size_t i = 0; i < n; ++i)
+    if (vh[i] != vh[(i + 1) % n]) cdt.insert_constraint(vh[i], vh[(i + 1) % n]);
+  for (const auto& [a, b] : outline.interior) {
+    const auto va = cdt.insert(Point(a.x, a.y));
+    const auto vb = cdt.insert(Point(b.x, b.y));
+    if (va != vb) cdt.insert_constraint(va, vb);
+  }
+  CGAL::Delaunay_mesher_2<Cdt, Criteria> mesher(cdt);
+  mesher.set_criteria(Criteria(kShapeBound, size));
+  mesher.refine_mesh();
+  // Lloyd smoothing evens out element sizes (Ruppert refinement leaves a graded mesh); a fixed iteration
+  // count and no time limit keep it deterministic. Constrained vertices stay on the outline.
+  CGAL::lloyd_optimize_mesh_2(cdt, CGAL::parameters::max_iteration_number = 10);
+}
+
+int count_in_domain(const Cdt& cdt) {
+  int c = 0;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f)
+    if (f->is_in_domain()) ++c;
+  return c;
+}
+
+bool in_convex(const Polygon& ccw, Vec2 p) {
+  for (std::size_t i = 0; i < ccw.size(); ++i)
+    if (cross(ccw[(i + 1) % ccw.size()] - ccw[i], p - ccw[i]) < 0.0) return false;
+  return true;
+}
+
+std::vector<int> boundary_loop(const Cdt& cdt, const std::map<Cdt::Vertex_handle, int>& index,
+                               const std::vector<Vec2>& nodes, Vec2 start) {
+  std::map<int, int> next;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->is_in_domain()) continue;
+    for (int i = 0; i < 3; ++i) {
+      const auto nb = f->neighbor(i);
+      if (!cdt.is_infinite(nb) && nb->is_in_domain()) continue;
+      next[index.at(f->vertex(Cdt::ccw(i)))] = index.at(f->vertex(Cdt::cw(i)));
+    }
+  }
+  // Start at the node closest to the body's first vertex so the loop does not depend on CGAL's order.
+  int first = next.begin()->first;
+  double best = INFINITY;
+  for (const auto& entry : next) {
+    const double d = length_squared(nodes[entry.first] - start);
+    if (d < best) best = d, first = entry.first;
+  }
+  std::vector<int> loop{first};
+  for (int v = next.at(first); v != first; v = next.at(v)) {
+    loop.push_back(v);
+    if (loop.size() > next.size()) throw std::runtime_error("mesh boundary is not a single loop");
+  }
+  return loop;
+}
+
+Mesh extract(const Cdt& cdt, const Polygon& body, const std::vector<WeakZone>& zones) {
+  Mesh mesh;
+  std::map<Cdt::Vertex_handle, int> index;
+  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+    if (!f->is_in_domain()) continue;
+    std::array<int, 3> tri{};
+    for (int i = 0; i < 3; ++i) {
+      const auto v = f->vertex(i);
+      auto [it, fresh] = index.try_emplace(v, static_cast<int>(mesh.nodes.size()));
+      if (fresh) mesh.nodes.push_back({v->point().x(), v->point().y()});
+      tri[i] = it->second;
+    }
+    mesh.elements.push_back(tri);
+  }
+  std::vector<Polygon> ccw_zones;
+  for (const WeakZone& z : zones) ccw_zones.push_back(make_ccw(z.polygon));
+  for (const auto& t : mesh.elements) {
+    const Vec2 c = (mesh.nodes[t[0]] + mesh.nodes[t[1]] + mesh.nodes[t[2]]) / 3.0;
+    int zone = -1;
+    for (std::size_t k = 0; k < zones.size(); ++k)
+      if (in_convex(ccw_zones[k], c) && (zone < 0 || zones[k].strength_factor < zones[zone].strength_factor))
+        zone = static_cast<int>(k);
+    mesh.zone.push_back(zone);
+  }
+  mesh.boundary = boundary_loop(cdt, index, mesh.nodes, body[0]);
+  return mesh;
+}
+
+}  // namespace
+
+Mesh mesh_convex_polygon(std::span<const Vec2> body_in, const MeshOptions& options) {
+  if (check_convex(body_in) != PolygonIssue::kNone) throw std::invalid_argument("body polygon not convex");
+  const Polygon body = make_ccw(Polygon(body_in.begin(), body_in.end()));
+  const Outline outline = build_outline(body, options.zones);
+  Cdt cdt;
+  if (options.element_size > 0.0) {
+    triangulate(outline, options.element_size, cdt);
+    return extract(cdt, body, options.zones);
+  }
+  const int target = std::max(options.target_elements, 2);
+  // Edge length of an equilateral triangle of area A / N; CGAL's bound is a maximum edge length, so the
+  // mean element comes out smaller and the first guess is enlarged. A few secant-like corrections on
+  // size ~ 1 / sqrt(count) then bring the count within about 10 % of the target.
+  const double equilateral = std::sqrt(4.0 * area(body) / (std::sqrt(3.0) * target));
+  double size = 1.35 * equilateral;
+  double best_size = size;
+  double best_err = INFINITY;
+  double last_size = 0.0;
+  for (int iter = 0; iter < 6; ++iter) {
+    triangulate(outline, size, cdt);
+    last_size = size;
+    const int count = count_in_domain(cdt);
+    const double err = std::abs(count - target) / static_cast<double>(target);
+    if (err < best_err) best_err = err, best_size = size;
+    if (err < 0.08) break;
+    size *= std::sqrt(static_cast<double>(count) / target);
+  }
+  if (best_size != last_size) triangulate(outline, best_size, cdt);
+  return extract(cdt, body, options.zones);
+}
+
+double min_angle(const Mesh& mesh) {
+  double best = std::numbers::pi;
+  for (const auto& t : mesh.elements) {
+    for (int i = 0; i < 3; ++i) {
+      const Vec2 a = mesh.nodes[t[i]];
+      const Vec2 u = mesh.nodes[t[(i + 1) % 3]] - a;
+      const Vec2 v = mesh.nodes[t[(i + 2) % 3]] - a;
+      best = std::min(best, std::atan2(std::abs(cross(u, v)), dot(u, v)));
+    }
+  }
+  return best;
+}
+
+}  // namespace talus::fem

@@ -1,0 +1,138 @@
+// FE against closed forms: Brazilian disc (Frocht's point-load field) and a simply supported beam.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "fem/body_model.hpp"
+#include "geometry/polygon.hpp"
+
+using namespace talus;
+using namespace talus::fem;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// Stress in a disc of radius R, thickness t under diametral point loads P at (0, +-R); tension positive.
+// Superposition of two Flamant solutions and a uniform tension 2P/(pi D t) (Frocht 1948).
+std::array<double, 3> brazilian_exact(double p, double r, double t, Vec2 x) {
+  const double d = 2.0 * r;
+  const double r1 = x.x * x.x + (r - x.y) * (r - x.y), r2 = x.x * x.x + (r + x.y) * (r + x.y);
+  const double k = 2.0 * p / (kPi * t);
+  const double sxx = -k * ((r - x.y) * x.x * x.x / (r1 * r1) + (r + x.y) * x.x * x.x / (r2 * r2) - 1.0 / d);
+  const double syy = -k * (std::pow(r - x.y, 3) / (r1 * r1) + std::pow(r + x.y, 3) / (r2 * r2) - 1.0 / d);
+  const double sxy = k * ((r - x.y) * (r - x.y) * x.x / (r1 * r1) - (r + x.y) * (r + x.y) * x.x / (r2 * r2));
+  return {sxx, syy, sxy};
+}
+
+struct BrazilianError {
+  double centre_sxx;  // error of the element nearest the centre, relative to 2P/(pi D t)
+  double centre_syy;  // the same for syy, relative to 6P/(pi D t)
+  double rms;         // RMS error vs the exact field at the centroids, r < D/4, relative to 6P/(pi D t)
+};
+
+BrazilianError brazilian(int elements, int segments) {
+  const double d = 0.05, r = d / 2, t = 0.01, p = 10e3;
+  BodyModelOptions o;
+  o.mesh.target_elements = elements;
+  o.elastic = {7e10, 0.17, Plane::kStrain, t};
+  o.stress_influence = false;
+  const BodyModel model(regular_polygon(segments, r, {}, kPi / 2), o);
+  LoadCase lc;
+  // Loads spread over D/100 of arc: the change of the centre stresses from point loads is O(alpha^2) ~ 1e-4.
+  const double w = d / 100;
+  for (double sign : {1.0, -1.0}) {
+    const double s = model.arc_position({0.0, sign * r});
+    lc.loads.push_back({model.add_arc_patch(lc, s - w / 2, s + w / 2), {0.0, -sign * p}});
+  }
+  lc.inertia = true;
+  Workspace ws;
+  EXPECT_EQ(model.solve(lc, ws, SolvePath::kDirect), SolveStatus::kOk);
+  const double s0 = 2 * p / (kPi * d * t);
+  BrazilianError err{0, 0, 0};
+  double sum2 = 0.0, wsum = 0.0;
+  double nearest = INFINITY;
+  for (int e = 0; e < model.n_elements(); ++e) {
+    const Vec2 c = model.centroids()[e];
+    const double rc = length(c);
+    const auto ex = brazilian_exact(p, r, t, c);
+    if (rc < nearest) {
+      nearest = rc;
+      err.centre_sxx = std::abs(ws.sxx[e] - s0) / s0;
+      err.centre_syy = std::abs(ws.syy[e] + 3 * s0) / (3 * s0);
+    }
+    if (rc < d / 4) {
+      const double a = model.areas()[e];
+      sum2 += a * (std::pow(ws.sxx[e] - ex[0], 2) + std::pow(ws.syy[e] - ex[1], 2) +
+                   std::pow(ws.sxy[e] - ex[2], 2));
+      wsum += a;
+    }
+  }
+  err.rms = std::sqrt(sum2 / wsum) / (3 * s0);
+  return err;
+}
+
+}  // namespace
+
+// The CST is stiff: at the particle default of 200 elements the centre element is about 4 % low in the
+// tension 2P/(pi D t) (docs/validation.md has the table); 3 % is reached from about 800 elements on.
+TEST(Brazilian, CentreStressesAtDefaultResolution) {
+  const BrazilianError e = brazilian(200, 40);
+  EXPECT_LT(e.centre_sxx, 0.05);
+  EXPECT_LT(e.centre_syy, 0.03);
+}
+
+TEST(Brazilian, CentreStressesWithinThreePercentAt800Elements) {
+  const BrazilianError e = brazilian(800, 80);
+  EXPECT_LT(e.centre_sxx, 0.03);
+  EXPECT_LT(e.centre_syy, 0.03);
+}
+
+TEST(Brazilian, ErrorFallsWithRefinement) {
+  const BrazilianError a = brazilian(200, 40), b = brazilian(800, 80), c = brazilian(3200, 160);
+  std::printf("brazilian rms error: 200 %.4f  800 %.4f  3200 %.4f\n", a.rms, b.rms, c.rms);
+  std::printf("centre sxx: %.4f %.4f %.4f  syy: %.4f %.4f %.4f\n", a.centre_sxx, b.centre_sxx, c.centre_sxx,
+              a.centre_syy, b.centre_syy, c.centre_syy);
+  EXPECT_LT(b.rms, a.rms);
+  EXPECT_LT(c.rms, b.rms);
+  EXPECT_LT(c.rms, 0.6 * a.rms);
+}
+
+TEST(Beam, BendingStressesMatchBeamTheoryAwayFromLoadAndSupports) {
+  // Simply supported, span L, depth h, central load P: M(x) = P x / 2 for x < L/2 from a support and
+  // sigma_xx = -M y / I with I = t h^3 / 12 (tension at the bottom). L/h = 8 so that x = L/4 is two depths
+  // from both the support and the load (Saint-Venant: the flexure solution holds there).
+  const double span = 0.04, h = 0.005, t = 0.01, p = 1000.0;
+  BodyModelOptions o;
+  o.mesh.element_size = h / 16;  // sixteen elements through the depth
+  o.elastic = {7e10, 0.17, Plane::kStress, t};
+  o.stress_influence = false;
+  const BodyModel model(rectangle(span, h), o);
+  LoadCase lc;
+  const double s_load = model.arc_position({0.0, h / 2});
+  lc.loads.push_back({model.add_arc_patch(lc, s_load - h / 20, s_load + h / 20), {0.0, -p}});
+  const int left = model.add_arc_patch(lc, model.arc_position({-span / 2, -h / 2}),
+                                       model.arc_position({-span / 2, -h / 2}));
+  const int right =
+      model.add_arc_patch(lc, model.arc_position({span / 2, -h / 2}), model.arc_position({span / 2, -h / 2}));
+  lc.constraints.push_back({left, {1.0, 0.0}});
+  lc.constraints.push_back({left, {0.0, 1.0}});
+  lc.constraints.push_back({right, {0.0, 1.0}});
+  Workspace ws;
+  ASSERT_EQ(model.solve(lc, ws, SolvePath::kDirect), SolveStatus::kOk);
+  EXPECT_NEAR(ws.reactions[1] + ws.reactions[2], p, 1e-9 * p);
+  const double inertia = t * h * h * h / 12;
+  int checked = 0;
+  for (int e = 0; e < model.n_elements(); ++e) {
+    const Vec2 c = model.centroids()[e];
+    const double x = span / 2 - std::abs(c.x);  // distance from the nearer support
+    if (std::abs(x - span / 4) > h / 2) continue;
+    const double m = p * x / 2;
+    const double fibre = m * (h / 2) / inertia;
+    const double beam = -m * c.y / inertia;
+    EXPECT_NEAR(ws.sxx[e], beam, 0.05 * fibre) << c.x << " " << c.y;
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
+}

@@ -1,0 +1,193 @@
+// Patch test, elastic displacements and equilibrium of loads and reactions (METHOD.md section 11).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fem/body_model.hpp"
+#include "geometry/polygon.hpp"
+
+using namespace talus;
+using namespace talus::fem;
+
+namespace {
+
+// Uniform tractions sigma . n on every edge of a convex polygon (tension-positive components, Pa).
+void uniform_stress_loads(const BodyModel& model, std::span<const Vec2> poly, double sxx, double syy,
+                          double sxy, double t, LoadCase& lc) {
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2 a = poly[i], b = poly[(i + 1) % poly.size()];
+    const double len = length(b - a);
+    const Vec2 n = normalized(Vec2{b.y - a.y, a.x - b.x});  // outward for counter-clockwise order
+    const Vec2 traction{sxx * n.x + sxy * n.y, sxy * n.x + syy * n.y};
+    const double s0 = model.arc_position(a + 1e-9 * (b - a));
+    const int p = model.add_arc_patch(lc, s0 - 1e-9 * len, s0 - 1e-9 * len + len);
+    lc.loads.push_back({p, traction * (len * t)});
+  }
+}
+
+BodyModelOptions options(int elements) {
+  BodyModelOptions o;
+  o.mesh.target_elements = elements;
+  o.elastic = {7e10, 0.17, Plane::kStrain, 0.01};
+  return o;
+}
+
+}  // namespace
+
+TEST(PatchTest, UniformStressOnIrregularMesh) {
+  const Polygon body{{-0.011, -0.009}, {0.012, -0.01}, {0.016, 0.004}, {0.003, 0.013}, {-0.013, 0.006}};
+  const BodyModel model(body, options(150));
+  const double sxx = -3e6, syy = -8e6, sxy = 1.5e6;
+  for (SolvePath path : {SolvePath::kInfluence, SolvePath::kDirect}) {
+    for (bool inertia : {false, true}) {
+      LoadCase lc;
+      uniform_stress_loads(model, body, sxx, syy, sxy, 0.01, lc);
+      lc.inertia = inertia;
+      Workspace ws;
+      ASSERT_EQ(model.solve(lc, ws, path), SolveStatus::kOk);
+      for (int e = 0; e < model.n_elements(); ++e) {
+        EXPECT_NEAR(ws.sxx[e], sxx, 1e-10 * 8e6);
+        EXPECT_NEAR(ws.syy[e], syy, 1e-10 * 8e6);
+        EXPECT_NEAR(ws.sxy[e], sxy, 1e-10 * 8e6);
+      }
+      // The loads are self-equilibrated: the body force balancing them is zero to round-off.
+      EXPECT_NEAR(ws.body[0] * model.area(), 0.0, 1e-12 * 8e6 * 0.03 * 0.01);
+    }
+  }
+}
+
+TEST(PatchTest, DisplacementsOfCompressedRectangle) {
+  // Plane strain: shortening q H / E' and lateral growth nu' q W / E' with E' = E/(1-nu^2), nu' = nu/(1-nu).
+  const double w = 0.025, h = 0.05, t = 0.01, q = 10e6, e = 7e10, nu = 0.2;
+  const Polygon body = rectangle(w, h);
+  BodyModelOptions o = options(200);
+  o.elastic.poisson = nu;
+  o.elastic.youngs = e;
+  const BodyModel model(body, o);
+  LoadCase lc;
+  uniform_stress_loads(model, body, 0.0, -q, 0.0, t, lc);
+  Workspace ws;
+  ASSERT_EQ(model.solve(lc, ws, SolvePath::kDirect), SolveStatus::kOk);
+  const double ep = e / (1 - nu * nu), nup = nu / (1 - nu);
+  const auto& nodes = model.mesh().nodes;
+  // Corner nodes: the three held DOFs may leave a small rigid rotation in u, which cancels between nodes
+  // on the same vertical (for the shortening) or the same horizontal (for the widening).
+  int top = -1, bottom = -1, left = -1, right = -1;
+  for (int i = 0; i < model.n_nodes(); ++i) {
+    if (nodes[i] == Vec2{-w / 2, h / 2}) top = i;
+    if (nodes[i] == Vec2{-w / 2, -h / 2}) bottom = left = i;
+    if (nodes[i] == Vec2{w / 2, -h / 2}) right = i;
+  }
+  ASSERT_TRUE(top >= 0 && bottom >= 0 && left >= 0 && right >= 0);
+  EXPECT_NEAR(ws.u[2 * top + 1] - ws.u[2 * bottom + 1], -q * h / ep, 1e-10 * q * h / ep);
+  EXPECT_NEAR(ws.u[2 * right] - ws.u[2 * left], nup * q * w / ep, 1e-10 * q * h / ep);
+}
+
+TEST(Equilibrium, LoadsAndReactionsBalanceForEverySupport) {
+  const Polygon body = regular_polygon(6, 0.01, {}, 0.2);
+  const BodyModel model(body, options(200));
+  for (int mode = 0; mode < 3; ++mode) {
+    for (SolvePath path : {SolvePath::kInfluence, SolvePath::kDirect}) {
+      LoadCase lc;
+      const double s = model.perimeter();
+      const int p0 = model.add_arc_patch(lc, 0.05 * s, 0.08 * s);
+      const int p1 = model.add_arc_patch(lc, 0.40 * s, 0.44 * s);
+      const int p2 = model.add_arc_patch(lc, 0.71 * s, 0.73 * s);
+      lc.loads.push_back({p0, {-300.0, 800.0}});
+      if (mode == 0) {  // "given": a pin and a roller
+        lc.constraints.push_back({p1, {1.0, 0.0}});
+        lc.constraints.push_back({p1, {0.0, 1.0}});
+        lc.constraints.push_back({p2, normalized(Vec2{1.0, 1.0})});
+      } else if (mode == 1) {  // "paper": two pinned contacts
+        for (int p : {p1, p2}) {
+          lc.constraints.push_back({p, {1.0, 0.0}});
+          lc.constraints.push_back({p, {0.0, 1.0}});
+        }
+      } else {  // "equilibrium": all forces loads, inertia balances
+        lc.loads.push_back({p1, {100.0, -200.0}});
+        lc.inertia = true;
+      }
+      Workspace ws;
+      ASSERT_EQ(model.solve(lc, ws, path), SolveStatus::kOk);
+      const Eigen::VectorXd g = model.nodal_forces(ws);
+      double fx = 0, fy = 0, m = 0;
+      for (int i = 0; i < model.n_nodes(); ++i) {
+        fx += g[2 * i];
+        fy += g[2 * i + 1];
+        m += cross(model.mesh().nodes[i], {g[2 * i], g[2 * i + 1]});
+      }
+      EXPECT_NEAR(fx, 0.0, 1e-12 * 1000);
+      EXPECT_NEAR(fy, 0.0, 1e-12 * 1000);
+      EXPECT_NEAR(m, 0.0, 1e-12 * 1000 * 0.01);
+      if (path == SolvePath::kDirect) {
+        // K u = g at every DOF, including the three held ones: no hidden reaction anywhere.
+        const Eigen::VectorXd r = model.internal_forces(ws.u) - g;
+        EXPECT_LT(r.cwiseAbs().maxCoeff(), 1e-9 * 1000) << mode;
+        // the supports hold: weighted mean displacement along each direction is zero
+        for (const auto& c : lc.constraints) {
+          const Patch& pa = lc.patches[c.patch];
+          double v = 0.0;
+          for (int i = pa.begin; i < pa.end; ++i) {
+            const int n = model.mesh().boundary[lc.entries[i].bnode];
+            v += lc.entries[i].weight * (c.direction.x * ws.u[2 * n] + c.direction.y * ws.u[2 * n + 1]);
+          }
+          EXPECT_NEAR(v, 0.0, 1e-18);
+        }
+      }
+    }
+  }
+}
+
+TEST(Equilibrium, InfluenceAndDirectPathsAgree) {
+  const Polygon body{{0.0, 0.0}, {0.02, 0.001}, {0.024, 0.014}, {0.008, 0.02}, {-0.004, 0.01}};
+  const BodyModel model(body, options(200));
+  LoadCase lc;
+  const double s = model.perimeter();
+  const int p0 = model.add_arc_patch(lc, 0.9 * s, 1.03 * s);  // wraps past node 0
+  const int p1 = model.add_arc_patch(lc, 0.3 * s, 0.3 * s);   // point force
+  const int p2 = model.add_arc_patch(lc, 0.55 * s, 0.6 * s);
+  lc.loads.push_back({p0, {500.0, 1200.0}});
+  lc.loads.push_back({p1, {-100.0, -700.0}});
+  lc.constraints.push_back({p2, {1.0, 0.0}});
+  lc.constraints.push_back({p2, {0.0, 1.0}});
+  lc.constraints.push_back({p1, normalized(Vec2{0.3, 1.0})});
+  Workspace a, b;
+  ASSERT_EQ(model.solve(lc, a, SolvePath::kInfluence), SolveStatus::kOk);
+  ASSERT_EQ(model.solve(lc, b, SolvePath::kDirect), SolveStatus::kOk);
+  double smax = 0.0;
+  for (int e = 0; e < model.n_elements(); ++e) smax = std::max(smax, std::abs(b.syy[e]));
+  for (int e = 0; e < model.n_elements(); ++e) {
+    EXPECT_NEAR(a.sxx[e], b.sxx[e], 1e-9 * smax);
+    EXPECT_NEAR(a.syy[e], b.syy[e], 1e-9 * smax);
+    EXPECT_NEAR(a.sxy[e], b.sxy[e], 1e-9 * smax);
+  }
+}
+
+TEST(Equilibrium, MechanismAndUnbalancedAreReported) {
+  const BodyModel model(rectangle(0.02, 0.01), options(100));
+  LoadCase lc;
+  const int p0 = model.add_arc_patch(lc, 0.0, 0.01);
+  lc.loads.push_back({p0, {0.0, 10.0}});
+  Workspace ws;
+  EXPECT_EQ(model.solve(lc, ws), SolveStatus::kUnbalanced);
+  lc.constraints.push_back({p0, {1.0, 0.0}});  // one direction only: rotation and y remain free
+  EXPECT_EQ(model.solve(lc, ws), SolveStatus::kMechanism);
+}
+
+TEST(Patches, WeightsSumToOneAndMeanIsArcCentre) {
+  const BodyModel model(rectangle(0.04, 0.02), options(200));
+  LoadCase lc;
+  const double s = model.perimeter();
+  for (double s0 : {0.01, 0.3 * s, 0.95 * s}) {
+    const int p = model.add_arc_patch(lc, s0, s0 + 0.006);
+    double w = 0.0;
+    for (int i = lc.patches[p].begin; i < lc.patches[p].end; ++i) w += lc.entries[i].weight;
+    EXPECT_NEAR(w, 1.0, 1e-14);
+    // on a straight part of the outline the resultant of a uniform traction acts at the arc's middle
+    const Vec2 mid = model.boundary_point(s0 + 0.003);
+    if (model.boundary_tangent(s0) == model.boundary_tangent(s0 + 0.006)) {
+      EXPECT_NEAR(lc.patches[p].mean.x, mid.x, 1e-14);
+      EXPECT_NEAR(lc.patches[p].mean.y, mid.y, 1e-14);
+    }
+  }
+}
