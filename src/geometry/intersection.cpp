@@ -10,63 +10,72 @@ namespace {
 // A vertex of the polygon being clipped, with what we know of it:
 // on_b: it lies on the clipping polygon's boundary (it was created on, or found on, a clip line);
 // edge_on_a: the edge from this vertex to the next one is part of polygon a's boundary.
+// Plain data without member initialisers, so that the stack buffers below cost nothing to create.
 struct ClipVertex {
-  Vec2 p;
+  double x;
+  double y;
   bool on_b;
   bool edge_on_a;
+  Vec2 p() const { return {x, y}; }
 };
 
-using ClipBuffer = std::vector<ClipVertex>;
+// Stack capacity per buffer. A clip adds at most one vertex per sign change of the side function, so
+// an output never exceeds twice its input; 64 covers every particle-sized pair with room to spare.
+constexpr std::size_t kStackVertices = 64;
 
-// Clips `in` by the half-plane side(x) >= 0 with side(x) = cross(e, x - o) (left of o + s e).
-void clip_by_line(const ClipBuffer& in, Vec2 o, Vec2 e, ClipBuffer& out) {
-  out.clear();
-  const std::size_t n = in.size();
-  if (n == 0) return;
-  double d_prev = cross(e, in[n - 1].p - o);
+// Clips in[0, n) by the half-plane side(x) >= 0, given d[i] = side(in[i]) with side(x) = cross(e, x - o)
+// (left of o + s e), into out, which must hold 2 n vertices. Returns the output size.
+std::size_t clip_by_line(const ClipVertex* in, const double* d, std::size_t n, ClipVertex* out) {
+  if (n == 0) return 0;
+  std::size_t k = 0;
+  const ClipVertex* prev = &in[n - 1];
+  double d_prev = d[n - 1];
   for (std::size_t i = 0; i < n; ++i) {
-    const ClipVertex& prev = in[(i + n - 1) % n];
     const ClipVertex& cur = in[i];
-    const double d_cur = cross(e, cur.p - o);
+    const double d_cur = d[i];
     const bool prev_in = d_prev >= 0.0;
     const bool cur_in = d_cur >= 0.0;
     if (prev_in != cur_in) {
       // The edge prev -> cur crosses the line: the crossing point lies on b's boundary, and the piece
       // of the edge that is kept keeps the edge's a-membership.
       const double t = d_prev / (d_prev - d_cur);
-      const Vec2 x = prev.p + t * (cur.p - prev.p);
+      const Vec2 x = prev->p() + t * (cur.p() - prev->p());
       // Entering (prev out, cur in): the edge x -> cur is part of prev -> cur.
       // Leaving (prev in, cur out): the next output edge runs along the clip line, not along a.
-      out.push_back({x, true, cur_in ? prev.edge_on_a : false});
+      out[k++] = {x.x, x.y, true, cur_in ? prev->edge_on_a : false};
     }
     if (cur_in) {
-      ClipVertex kept = cur;
-      if (d_cur == 0.0) kept.on_b = true;
       // If cur is kept but the next vertex is cut, the edge leaving cur is partly kept: unchanged flag.
-      out.push_back(kept);
+      out[k] = cur;
+      if (d_cur == 0.0) out[k].on_b = true;
+      ++k;
     }
     d_prev = d_cur;
+    prev = &cur;
   }
+  return k;
 }
 
 // Collapses consecutive vertices closer than tol (they come from vertices lying on clip lines),
 // merging their flags, so that the crossing-point search sees each geometric point once.
-void remove_near_duplicates(ClipBuffer& poly, double tol) {
-  if (poly.size() < 2) return;
-  ClipBuffer::size_type w = 0;
-  for (ClipBuffer::size_type r = 1; r < poly.size(); ++r) {
-    if (length_squared(poly[r].p - poly[w].p) <= tol * tol) {
+std::size_t remove_near_duplicates(ClipVertex* poly, std::size_t n, double tol) {
+  if (n < 2) return n;
+  const double tol2 = tol * tol;
+  std::size_t w = 0;
+  for (std::size_t r = 1; r < n; ++r) {
+    if (length_squared(poly[r].p() - poly[w].p()) <= tol2) {
       poly[w].on_b = poly[w].on_b || poly[r].on_b;
       poly[w].edge_on_a = poly[r].edge_on_a;
     } else {
       poly[++w] = poly[r];
     }
   }
-  poly.resize(w + 1);
-  while (poly.size() > 1 && length_squared(poly.back().p - poly.front().p) <= tol * tol) {
-    poly.front().on_b = poly.front().on_b || poly.back().on_b;
-    poly.pop_back();
+  n = w + 1;
+  while (n > 1 && length_squared(poly[n - 1].p() - poly[0].p()) <= tol2) {
+    poly[0].on_b = poly[0].on_b || poly[n - 1].on_b;
+    --n;
   }
+  return n;
 }
 
 double coordinate_scale(std::span<const Vec2> a) {
@@ -75,19 +84,14 @@ double coordinate_scale(std::span<const Vec2> a) {
   return s;
 }
 
-// Area, centroid and crossing points of the clipped polygon. A vertex lies on a's boundary when one of
-// the two edges at it is part of a's boundary; a crossing point is on both boundaries.
-bool finish(ClipBuffer& poly, double scale, Overlap& out, Polygon* polygon) {
-  out = Overlap{};
-  const double tol = 1e-13 * scale;
-  remove_near_duplicates(poly, tol);
-  if (poly.size() < 3) return false;
-  const Vec2 o = poly[0].p;
+// Area and centroid of poly[0, n) by a fan from its first vertex; false if not positive.
+bool area_and_centroid(const ClipVertex* poly, std::size_t n, Overlap& out) {
+  const Vec2 o = poly[0].p();
   double twice = 0.0;
   Vec2 acc{};
-  for (std::size_t i = 1; i + 1 < poly.size(); ++i) {
-    const Vec2 a = poly[i].p - o;
-    const Vec2 b = poly[i + 1].p - o;
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const Vec2 a = poly[i].p() - o;
+    const Vec2 b = poly[i + 1].p() - o;
     const double w = cross(a, b);
     twice += w;
     acc += w * (a + b);
@@ -95,68 +99,168 @@ bool finish(ClipBuffer& poly, double scale, Overlap& out, Polygon* polygon) {
   if (!(twice > 0.0)) return false;
   out.area = 0.5 * twice;
   out.centroid = o + acc / (3.0 * twice);
-  const std::size_t n = poly.size();
-  double best = -1.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool on_a_i = poly[i].edge_on_a || poly[(i + n - 1) % n].edge_on_a;
-    if (!(on_a_i && poly[i].on_b)) continue;
-    ++out.n_crossings;
-    for (std::size_t j = 0; j < i; ++j) {
-      const bool on_a_j = poly[j].edge_on_a || poly[(j + n - 1) % n].edge_on_a;
-      if (!(on_a_j && poly[j].on_b)) continue;
-      const double d2 = length_squared(poly[i].p - poly[j].p);
-      if (d2 > best) {
-        best = d2;
-        out.p1 = poly[j].p;
-        out.p2 = poly[i].p;
-      }
-    }
-  }
-  if (polygon) {
-    polygon->clear();
-    for (const ClipVertex& v : poly) polygon->push_back(v.p);
-  }
   return true;
 }
 
-void load(std::span<const Vec2> a, ClipBuffer& buf) {
-  buf.clear();
-  for (Vec2 v : a) buf.push_back({v, false, true});
+// A vertex lies on a's boundary when one of the two edges at it is part of a's boundary; a crossing
+// point is on both boundaries. Gathers the crossing points, in order, at the front of poly (which is
+// not needed afterwards) and reports the two farthest apart.
+void find_crossings(ClipVertex* poly, std::size_t n, Overlap& out) {
+  std::size_t count = 0;
+  bool prev_edge_on_a = poly[n - 1].edge_on_a;
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool on_a = poly[i].edge_on_a || prev_edge_on_a;
+    prev_edge_on_a = poly[i].edge_on_a;
+    if (on_a && poly[i].on_b) poly[count++] = poly[i];
+  }
+  out.n_crossings = static_cast<int>(count);
+  double best = -1.0;
+  for (std::size_t i = 1; i < count; ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      const double d2 = length_squared(poly[i].p() - poly[j].p());
+      if (d2 > best) {
+        best = d2;
+        out.p1 = poly[j].p();
+        out.p2 = poly[i].p();
+      }
+    }
+  }
+}
+
+bool finish(ClipVertex* poly, std::size_t n, double scale, Overlap& out, Polygon* polygon) {
+  out = Overlap{};
+  n = remove_near_duplicates(poly, n, 1e-13 * scale);
+  if (n < 3 || !area_and_centroid(poly, n, out)) {
+    out = Overlap{};
+    return false;
+  }
+  if (polygon) {
+    polygon->clear();
+    for (std::size_t i = 0; i < n; ++i) polygon->push_back(poly[i].p());
+  }
+  find_crossings(poly, n, out);
+  return true;
+}
+
+enum class Side { kAllIn, kAllOut, kMixed };
+
+// Where poly[0, n) lies relative to the clip line. In a shallow DEM contact most of b's edges have all
+// of a strictly inside; such a clip would copy its input unchanged, so the caller skips it (and stops
+// at once when all of a is strictly outside). Written so that a NaN side counts as mixed, which leaves
+// NaN inputs to the full clip exactly as before.
+// The sides are stored in d for the clip itself.
+Side classify(const ClipVertex* poly, std::size_t n, Vec2 o, Vec2 e, double* d) {
+  bool all_in = true;
+  bool all_out = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    d[i] = cross(e, poly[i].p() - o);
+    all_in = all_in && d[i] > 0.0;
+    all_out = all_out && d[i] < 0.0;
+  }
+  if (all_in) return Side::kAllIn;
+  return all_out ? Side::kAllOut : Side::kMixed;
+}
+
+// Ping-pong buffers on the stack, so the hot path neither allocates nor touches thread-local storage.
+// `get` declines when a clip could outgrow them.
+struct StackBuffers {
+  ClipVertex v[2][kStackVertices];
+  double d[kStackVertices];
+  ClipVertex* get(int which, std::size_t n) { return n <= kStackVertices ? v[which] : nullptr; }
+  double* sides(std::size_t n) { return n <= kStackVertices ? d : nullptr; }
+};
+
+// Per-thread heap buffers for polygons too large for the stack, grown on demand and then reused.
+struct HeapBuffers {
+  ClipVertex* get(int which, std::size_t n) {
+    thread_local std::vector<ClipVertex> v[2];
+    if (v[which].size() < n) v[which].resize(n);
+    return v[which].data();
+  }
+  double* sides(std::size_t n) {
+    thread_local std::vector<double> d;
+    if (d.size() < n) d.resize(n);
+    return d.data();
+  }
+};
+
+// Loads a into buffer 0 with every vertex on a's boundary and none (yet) on b's.
+template <class Buffers>
+ClipVertex* load(std::span<const Vec2> a, Buffers& buf) {
+  ClipVertex* out = buf.get(0, a.size());
+  if (out) {
+    for (std::size_t i = 0; i < a.size(); ++i) out[i] = {a[i].x, a[i].y, false, true};
+  }
+  return out;
+}
+
+// Clips a by every edge of b. Returns the buffer holding the result (size in n), or nullptr when the
+// buffers cannot hold an intermediate polygon.
+template <class Buffers>
+ClipVertex* clip_convex(std::span<const Vec2> a, std::span<const Vec2> b, Buffers& buf, std::size_t& n) {
+  ClipVertex* cur = load(a, buf);
+  if (!cur) return nullptr;
+  n = a.size();
+  int which = 0;
+  const std::size_t m = b.size();
+  for (std::size_t k = 0; k < m && n > 0; ++k) {
+    const Vec2 o = b[k];
+    const Vec2 e = b[k + 1 == m ? 0 : k + 1] - o;
+    double* d = buf.sides(n);
+    if (!d) return nullptr;
+    const Side side = classify(cur, n, o, e, d);
+    if (side == Side::kAllIn) continue;
+    if (side == Side::kAllOut) {
+      n = 0;
+      break;
+    }
+    ClipVertex* next = buf.get(1 - which, 2 * n);
+    if (!next) return nullptr;
+    n = clip_by_line(cur, d, n, next);
+    cur = next;
+    which = 1 - which;
+  }
+  return cur;
+}
+
+// Keeps dot(normal, x - point) <= 0, i.e. cross(e, x - point) >= 0 with e = perp(normal).
+template <class Buffers>
+ClipVertex* clip_halfplane(std::span<const Vec2> a, Vec2 point, Vec2 normal, Buffers& buf, std::size_t& n) {
+  ClipVertex* in = load(a, buf);
+  ClipVertex* out = in ? buf.get(1, 2 * a.size()) : nullptr;
+  double* d = out ? buf.sides(a.size()) : nullptr;
+  if (!d) return nullptr;
+  classify(in, a.size(), point, perp(normal), d);
+  n = clip_by_line(in, d, a.size(), out);
+  return out;
 }
 
 }  // namespace
 
 bool convex_overlap(std::span<const Vec2> a, std::span<const Vec2> b, Overlap& out, Polygon* polygon) {
-  // Scratch buffers are per thread so that the kernel stays pure and allocation-free after warm-up.
-  thread_local ClipBuffer buf0;
-  thread_local ClipBuffer buf1;
-  load(a, buf0);
-  ClipBuffer* cur = &buf0;
-  ClipBuffer* next = &buf1;
-  const std::size_t m = b.size();
-  for (std::size_t k = 0; k < m && !cur->empty(); ++k) {
-    const Vec2 o = b[k];
-    clip_by_line(*cur, o, b[(k + 1) % m] - o, *next);
-    std::swap(cur, next);
-  }
-  if (cur->size() < 3) {
+  std::size_t n = 0;
+  StackBuffers stack;
+  ClipVertex* poly = clip_convex(a, b, stack, n);
+  HeapBuffers heap;
+  if (!poly) poly = clip_convex(a, b, heap, n);
+  if (n < 3) {
     out = Overlap{};
     return false;
   }
-  return finish(*cur, std::max(coordinate_scale(a), coordinate_scale(b)), out, polygon);
+  return finish(poly, n, std::max(coordinate_scale(a), coordinate_scale(b)), out, polygon);
 }
 
 bool halfplane_overlap(std::span<const Vec2> a, Vec2 point, Vec2 normal, Overlap& out, Polygon* polygon) {
-  thread_local ClipBuffer buf0;
-  thread_local ClipBuffer buf1;
-  load(a, buf0);
-  // Keep dot(normal, x - point) <= 0, i.e. cross(e, x - point) >= 0 with e = perp(normal).
-  clip_by_line(buf0, point, perp(normal), buf1);
-  if (buf1.size() < 3) {
+  std::size_t n = 0;
+  StackBuffers stack;
+  ClipVertex* poly = clip_halfplane(a, point, normal, stack, n);
+  HeapBuffers heap;
+  if (!poly) poly = clip_halfplane(a, point, normal, heap, n);
+  if (n < 3) {
     out = Overlap{};
     return false;
   }
-  return finish(buf1, std::max(coordinate_scale(a), std::max(std::abs(point.x), std::abs(point.y))), out,
+  return finish(poly, n, std::max(coordinate_scale(a), std::max(std::abs(point.x), std::abs(point.y))), out,
                 polygon);
 }
 

@@ -445,6 +445,20 @@ TEST(OverlapHard, HugeAndTinyCoordinates) {
   }
 }
 
+TEST(OverlapHard, LargePolygonsBeyondTheStackBuffers) {
+  // Fine discretisations (e.g. of a disc) exceed the kernel's fixed stack buffers and take its heap path.
+  Rng rng(29);
+  for (int k = 0; k < 50; ++k) {
+    SCOPED_TRACE(k);
+    const Polygon a = regular_polygon(rng.uniform_int(40, 300), 1.0, {}, rng.uniform(0.0, 1.0));
+    const Polygon b = random_convex(rng, rng.uniform_int(30, 200), 0.8, 0.6, {rng.uniform(-1.5, 1.5), 0.3});
+    check_both_orders(a, b);
+    Overlap ov;
+    ASSERT_TRUE(halfplane_overlap(a, {0.0, 0.2}, {0.0, 1.0}, ov));
+    EXPECT_EQ(ov.n_crossings, 2);
+  }
+}
+
 TEST(OverlapHard, HalfPlaneAgainstBoost) {
   Rng rng(23);
   for (int k = 0; k < 2000; ++k) {
