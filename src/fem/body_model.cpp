@@ -38,6 +38,17 @@ BodyModel::BodyModel(std::span<const Vec2> polygon, const BodyModelOptions& opti
     const Vec2 b = mesh_.nodes[mesh_.boundary[(k + 1) % nb]];
     arc_[k + 1] = arc_[k] + length(b - a);
   }
+  // Corners: the outline between two consecutive corners is one straight run of boundary edges, so the
+  // arc length of a point is that of the corner plus its distance along the run.
+  const Polygon ccw = make_ccw(Polygon(polygon.begin(), polygon.end()));
+  for (const Vec2 v : ccw)
+    for (int k = 0; k < nb; ++k)
+      if (mesh_.nodes[mesh_.boundary[k]] == v) {
+        corners_.push_back(v);
+        corner_arc_.push_back(arc_[k]);
+        break;
+      }
+  if (corners_.size() != ccw.size()) throw std::runtime_error("mesh lost a corner of the body");
   build_matrices();
   if (options.stress_influence) build_influence();
 }

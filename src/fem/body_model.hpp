@@ -130,6 +130,8 @@ class BodyModel {
   // Element stresses from ws.gb and ws.body via S (requires has_influence()).
   void stresses_from_influence(Workspace& ws) const;
 
+  // Resultant of the body forces of the solved case (the inertia balance), N.
+  Vec2 body_force(const Workspace& ws) const;
   // Full nodal force vector of the solved case (loads, reactions and body forces), N, 2 n_nodes.
   Eigen::VectorXd nodal_forces(const Workspace& ws) const;
   // K u for a displacement vector (internal nodal forces), N.
@@ -153,6 +155,8 @@ class BodyModel {
   std::vector<Mat36> db_;  // D B per element, Pa/m
   double total_area_ = 0.0;
   std::vector<double> arc_;          // arc length at boundary node k (size n_b + 1; last = perimeter)
+  std::vector<Vec2> corners_;        // the body's vertices (ccw), for O(n_vertices) projections
+  std::vector<double> corner_arc_;   // arc length of each corner
   std::vector<int> bnode_of_node_;   // boundary index of each node, -1 if interior
   std::array<int, 3> fixed_dofs_{};  // the three rigid-body DOFs held at zero in K0
   std::vector<int> reduced_;         // full DOF -> reduced index, -1 for fixed DOFs

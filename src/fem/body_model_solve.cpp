@@ -18,16 +18,27 @@ int BodyModel::edge_at(double s) const {
 }
 
 double BodyModel::arc_position(Vec2 p) const {
-  const int nb = n_boundary();
+  const std::size_t nc = corners_.size();
   double best = INFINITY, s_best = 0.0;
-  for (int k = 0; k < nb; ++k) {
-    const Vec2 a = mesh_.nodes[mesh_.boundary[k]];
-    const Vec2 e = mesh_.nodes[mesh_.boundary[(k + 1) % nb]] - a;
+  for (std::size_t k = 0; k < nc; ++k) {
+    const Vec2 a = corners_[k];
+    const Vec2 e = corners_[(k + 1) % nc] - a;
     const double t = std::clamp(dot(p - a, e) / length_squared(e), 0.0, 1.0);
     const double d = length_squared(a + t * e - p);
-    if (d < best) best = d, s_best = arc_[k] + t * (arc_[k + 1] - arc_[k]);
+    if (d < best) {
+      best = d;
+      const double s_end = k + 1 < nc ? corner_arc_[k + 1] : corner_arc_[0] + perimeter();
+      const double run = s_end - corner_arc_[k];
+      s_best = std::fmod(corner_arc_[k] + t * run, perimeter());
+    }
   }
   return s_best;
+}
+
+Vec2 BodyModel::body_force(const Workspace& ws) const {
+  Vec2 f{};
+  for (int p = 0; p < 3; ++p) f += ws.body[p] * Vec2{pattern_totals_[p][0], pattern_totals_[p][1]};
+  return f;
 }
 
 Vec2 BodyModel::boundary_point(double s) const {

@@ -5,10 +5,8 @@
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Delaunay_mesh_face_base_2.h>
 #include <CGAL/Delaunay_mesh_size_criteria_2.h>
-#include <CGAL/Delaunay_mesh_vertex_base_2.h>
 #include <CGAL/Delaunay_mesher_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/lloyd_optimize_mesh_2.h>
 
 #include <algorithm>
 #include <cmath>
@@ -22,7 +20,7 @@ namespace talus::fem {
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Vb = CGAL::Delaunay_mesh_vertex_base_2<Kernel>;
+using Vb = CGAL::Triangulation_vertex_base_2<Kernel>;
 using Fb = CGAL::Delaunay_mesh_face_base_2<Kernel>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 // Exact_predicates_tag: overlapping weak zones may cross each other; CGAL then constructs the crossings.
@@ -104,9 +102,6 @@ void triangulate(const Outline& outline, double size, Cdt& cdt) {
   CGAL::Delaunay_mesher_2<Cdt, Criteria> mesher(cdt);
   mesher.set_criteria(Criteria(kShapeBound, size));
   mesher.refine_mesh();
-  // Lloyd smoothing evens out element sizes (Ruppert refinement leaves a graded mesh); a fixed iteration
-  // count and no time limit keep it deterministic. Constrained vertices stay on the outline.
-  CGAL::lloyd_optimize_mesh_2(cdt, CGAL::parameters::max_iteration_number = 10);
 }
 
 int count_in_domain(const Cdt& cdt) {
@@ -176,6 +171,54 @@ Mesh extract(const Cdt& cdt, const Polygon& body, const std::vector<WeakZone>& z
   return mesh;
 }
 
+double smallest_angle(const std::vector<Vec2>& nodes, const std::array<int, 3>& t) {
+  double best = INFINITY;
+  for (int i = 0; i < 3; ++i) {
+    const Vec2 a = nodes[t[i]];
+    const Vec2 u = nodes[t[(i + 1) % 3]] - a;
+    const Vec2 v = nodes[t[(i + 2) % 3]] - a;
+    const double c = cross(u, v);
+    if (c <= 0.0) return -1.0;  // inverted or degenerate
+    best = std::min(best, std::atan2(c, dot(u, v)));
+  }
+  return best;
+}
+
+// "Smart" Laplacian smoothing: each free node moves to the mean of its neighbours when that does not
+// shrink the smallest angle of its elements. Ruppert refinement leaves sizes graded towards the outline;
+// this evens them out, which lowers the CST's stress error (CGAL's own Lloyd optimiser iterates over an
+// address-ordered set, so its result changes from run to run; this loop is deterministic). Nodes on the
+// outline or on a weak-zone outline (elements of different zones around them) stay put.
+void smooth(Mesh& mesh, int sweeps) {
+  const int nn = static_cast<int>(mesh.nodes.size());
+  std::vector<std::vector<int>> elems(nn);
+  for (int e = 0; e < static_cast<int>(mesh.elements.size()); ++e)
+    for (int i : mesh.elements[e]) elems[i].push_back(e);
+  std::vector<char> fixed(nn, 0);
+  for (int b : mesh.boundary) fixed[b] = 1;
+  for (int i = 0; i < nn; ++i)
+    for (int e : elems[i])
+      if (mesh.zone[e] != mesh.zone[elems[i][0]]) fixed[i] = 1;
+  for (int sweep = 0; sweep < sweeps; ++sweep) {
+    for (int i = 0; i < nn; ++i) {
+      if (fixed[i] || elems[i].empty()) continue;
+      Vec2 sum{};
+      int count = 0;
+      double before = INFINITY;
+      for (int e : elems[i]) {
+        before = std::min(before, smallest_angle(mesh.nodes, mesh.elements[e]));
+        for (int j : mesh.elements[e])
+          if (j != i) sum += mesh.nodes[j], ++count;
+      }
+      const Vec2 old = mesh.nodes[i];
+      mesh.nodes[i] = sum / count;  // each neighbour counted twice: still the plain mean
+      double after = INFINITY;
+      for (int e : elems[i]) after = std::min(after, smallest_angle(mesh.nodes, mesh.elements[e]));
+      if (after < before) mesh.nodes[i] = old;
+    }
+  }
+}
+
 }  // namespace
 
 Mesh mesh_convex_polygon(std::span<const Vec2> body_in, const MeshOptions& options) {
@@ -185,7 +228,9 @@ Mesh mesh_convex_polygon(std::span<const Vec2> body_in, const MeshOptions& optio
   Cdt cdt;
   if (options.element_size > 0.0) {
     triangulate(outline, options.element_size, cdt);
-    return extract(cdt, body, options.zones);
+    Mesh mesh = extract(cdt, body, options.zones);
+    smooth(mesh, 5);
+    return mesh;
   }
   const int target = std::max(options.target_elements, 2);
   // Edge length of an equilateral triangle of area A / N; CGAL's bound is a maximum edge length, so the
@@ -206,7 +251,9 @@ Mesh mesh_convex_polygon(std::span<const Vec2> body_in, const MeshOptions& optio
     size *= std::sqrt(static_cast<double>(count) / target);
   }
   if (best_size != last_size) triangulate(outline, best_size, cdt);
-  return extract(cdt, body, options.zones);
+  Mesh mesh = extract(cdt, body, options.zones);
+  smooth(mesh, 5);
+  return mesh;
 }
 
 double min_angle(const Mesh& mesh) {

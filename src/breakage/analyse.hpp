@@ -1,0 +1,100 @@
+#pragma once
+// Breakage analysis of one body (METHOD.md sections 5-8): contact loads -> FE stresses -> Hoek-Brown
+// safety factors -> plastic elements, Rat, Ind, breakage line -> decision. This is the DEM's entry point:
+//
+//   talus::fem::BodyModel model(polygon_in_body_frame, options);   // once per particle (cache it)
+//   talus::breakage::Scratch scratch;                               // one per thread
+//   BreakageDecision d = talus::breakage::analyse(model, contacts, params, scratch);
+//
+// `model` is only read, so any number of threads may analyse bodies (even the same body) at once, each
+// with its own Scratch; the result does not depend on the thread count.
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "breakage/hoek_brown.hpp"
+#include "breakage/line_fit.hpp"
+#include "core/vec2.hpp"
+#include "fem/body_model.hpp"
+
+namespace talus::breakage {
+
+// One contact on the body, in the body's own frame (the frame its polygon was given in).
+struct ContactLoad {
+  Vec2 point;   // where the force acts (the overlap centroid), m
+  Vec2 force;   // force on this body, N
+  Vec2 zone_a;  // the two points where the boundaries cross, bounding the contact zone, m
+  Vec2 zone_b;  //   (equal for a point contact: the force is then applied at the boundary point nearest
+                //   `point`)
+};
+
+enum class Support {
+  kPaper,        // reference: the two weakest contacts pinned (two contacts: pin + roller), others loads
+  kEquilibrium,  // every contact a load, the net force and moment balanced by the body's inertia
+};
+enum class Criterion { kRat, kInd, kBoth };
+
+struct BreakageParams {
+  HoekBrown rock;
+  Support support = Support::kPaper;
+  Criterion criterion = Criterion::kRat;
+  double rat_f = 0.4;          // critical Rat
+  double ind_f = 1.0;          // critical Ind (METHOD.md gives no default; 1.0 is this code's choice)
+  bool count_by_area = false;  // Rat and Ind by element area instead of element count
+  FrictionStress friction_stress = FrictionStress::kElement;
+};
+
+// Per-element results of the last analysis (compression positive), kept in the Scratch.
+struct ElementState {
+  std::vector<double> sigma1, sigma3;  // Pa
+  std::vector<FailureMode> mode;
+  std::vector<double> sf;  // safety factor (+inf when unstressed)
+};
+
+struct Scratch {
+  fem::LoadCase load_case;
+  fem::Workspace ws;
+  ElementState elements;
+  std::vector<Vec2> points;     // plastic centroids
+  std::vector<double> weights;  // 1 / SF
+  std::vector<int> order;
+};
+
+struct FirstPlastic {
+  int element = -1;  // the element with the smallest SF (reported even when SF >= 1)
+  FailureMode mode = FailureMode::kNone;
+  double sf = 0.0;
+  Vec2 centroid;                // m
+  double theta1 = 0.0;          // direction of its sigma1, rad
+  double friction_angle = 0.0;  // rad (shear mode)
+};
+
+enum class LineSource { kNone, kFit, kSingleElement };
+
+struct BreakageDecision {
+  bool analysed = false;  // false: no loads, or fewer than two contacts with `paper` support
+  bool breaks = false;
+  bool support_fallback = false;  // paper supports were singular: analysed with equilibrium instead
+  int n_elements = 0;
+  int n_plastic = 0;  // elements with SF < 1
+  int n_crossed = 0;  // elements the breakage line passes through
+  double rat = 0.0;   // plastic / all (by count or area)
+  double ind = 0.0;   // plastic / crossed by the line (by count or area); 0 without a line
+  LineSource line_source = LineSource::kNone;
+  std::optional<Line> line;
+  FirstPlastic first;
+  Vec2 load_sum;  // sum of every load, reaction and body force on the FE body, N (~0)
+};
+
+// Full analysis of a body under contact loads.
+BreakageDecision analyse(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                         const BreakageParams& params, Scratch& scratch);
+
+// The breakage part alone, on stresses already in scratch.ws (from BodyModel::solve): element safety,
+// Rat, the line, Ind and the decision. Used by `talus fea` with its own supports.
+BreakageDecision decide(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch);
+
+// Elements crossed by the line (some node strictly on each side).
+bool crosses(const fem::BodyModel& model, int element, const Line& line);
+
+}  // namespace talus::breakage

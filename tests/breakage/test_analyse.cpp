@@ -1,0 +1,215 @@
+// Whole-body breakage: the beam breaks at mid-span or in its weak zone; analyse() with contact loads in
+// both support modes; balance, degenerate inputs and thread independence.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "breakage/analyse.hpp"
+#include "geometry/polygon.hpp"
+
+using namespace talus;
+using namespace talus::breakage;
+
+namespace {
+
+constexpr double kSpan = 0.04, kDepth = 0.01, kT = 0.01;
+
+fem::BodyModelOptions beam_options(std::vector<fem::WeakZone> zones) {
+  fem::BodyModelOptions o;
+  o.mesh.target_elements = 800;
+  o.mesh.zones = std::move(zones);
+  o.elastic = {7e10, 0.17, fem::Plane::kStrain, kT};
+  return o;
+}
+
+// Three-point bending: central load P on top over 2 mm, pin at bottom left, roller at bottom right.
+// Bottom face runs from left to right in the counter-clockwise arc length.
+BreakageDecision bend(const fem::BodyModel& model, double p, Scratch& s) {
+  fem::LoadCase& lc = s.load_case;
+  lc.clear();
+  const double sl = model.arc_position({0.0, kDepth / 2});
+  lc.loads.push_back({model.add_arc_patch(lc, sl - 0.001, sl + 0.001), {0.0, -p}});
+  const double s_left = model.arc_position({-kSpan / 2, -kDepth / 2});
+  const double s_right = model.arc_position({kSpan / 2, -kDepth / 2});
+  // Supports spread over 2 mm of the bottom face at each end (a point reaction would crush its corner).
+  const int left = model.add_arc_patch(lc, s_left, s_left + 0.002);
+  const int right = model.add_arc_patch(lc, s_right - 0.002, s_right);
+  lc.constraints = {{left, {1.0, 0.0}}, {left, {0.0, 1.0}}, {right, {0.0, 1.0}}};
+  EXPECT_EQ(model.solve(lc, s.ws), fem::SolveStatus::kOk);
+  BreakageParams params;  // reference rock: sigma_t = -12 MPa
+  return decide(model, params, s);
+}
+
+double x_at_mid_depth(const Line& l) {
+  return l.kind == FitKind::kX ? l.b : -l.b / l.m;
+}
+
+}  // namespace
+
+TEST(Beam, BreaksAlongNearVerticalLineAtMidSpan) {
+  const fem::BodyModel model(rectangle(kSpan, kDepth), beam_options({}));
+  Scratch s;
+  // sigma_max = 3 P L / (2 t h^2) = 36 MPa at P = 600 N: three times the tensile strength. (At lower loads
+  // the plastic band along the bottom is so flat that the X-fit's slope S_xy / S_yy is poorly determined.)
+  const BreakageDecision d = bend(model, 600.0, s);
+  ASSERT_TRUE(d.analysed);
+  ASSERT_GT(d.n_plastic, 5);
+  EXPECT_EQ(d.first.mode, FailureMode::kTensile);
+  EXPECT_NEAR(d.first.centroid.y, -kDepth / 2, kDepth / 5);  // the bottom fibre fails first
+  ASSERT_TRUE(d.line);
+  EXPECT_EQ(d.line_source, LineSource::kFit);
+  EXPECT_LT(std::abs(d.line->direction.x), std::sin(7.0 * std::numbers::pi / 180));
+  EXPECT_NEAR(x_at_mid_depth(*d.line), 0.0, kSpan / 20);
+  EXPECT_GT(d.ind, 0.0);
+  EXPECT_NEAR(d.load_sum.y, 0.0, 1e-9 * 400);
+}
+
+TEST(Beam, LineMovesIntoOffCentreWeakZone) {
+  // Zone 6..10 mm right of mid-span at 20 % strength; P such that the intact mid-span does not fail
+  // (sigma_max = 10 MPa < 12 MPa) while the zone, at 60-80 % of that moment, fails (2.4 MPa strength).
+  const fem::BodyModel model(rectangle(kSpan, kDepth),
+                             beam_options({{rectangle(0.004, 0.02, {0.008, 0.0}), 0.2}}));
+  Scratch s;
+  const BreakageDecision d = bend(model, 10e6 / 60000.0, s);
+  ASSERT_GT(d.n_plastic, 3);
+  for (int e = 0; e < model.n_elements(); ++e)
+    if (s.elements.sf[e] < 1.0) {
+      EXPECT_LT(model.strength_factors()[e], 1.0);  // only weak elements fail
+    }
+  ASSERT_TRUE(d.line);
+  const double x = x_at_mid_depth(*d.line);
+  EXPECT_GT(x, 0.006);
+  EXPECT_LT(x, 0.010);
+  EXPECT_LT(std::abs(d.line->direction.x), std::sin(15.0 * std::numbers::pi / 180));
+}
+
+TEST(Beam, NoPlasticElementMeansNoBreak) {
+  const fem::BodyModel model(rectangle(kSpan, kDepth), beam_options({}));
+  Scratch s;
+  const BreakageDecision d = bend(model, 50.0, s);  // 3 MPa << 12 MPa
+  EXPECT_TRUE(d.analysed);
+  EXPECT_EQ(d.n_plastic, 0);
+  EXPECT_FALSE(d.breaks);
+  EXPECT_FALSE(d.line);
+  EXPECT_GT(d.first.sf, 1.0);
+}
+
+namespace {
+
+// A convex particle with three contacts in equilibrium-ish balance, in its own frame.
+struct Particle {
+  Polygon poly{{-0.006, -0.005}, {0.005, -0.006}, {0.008, 0.002}, {0.001, 0.007}, {-0.007, 0.003}};
+  std::vector<ContactLoad> contacts;
+  explicit Particle(double f) {
+    // Each contact zone is a short chord of one edge around a point on it.
+    auto contact = [&](int edge, double t, Vec2 force) {
+      const Vec2 a = poly[edge], b = poly[(edge + 1) % poly.size()];
+      const Vec2 p = a + t * (b - a);
+      const Vec2 half = 0.04 * (b - a);
+      const Vec2 inward = 0.0001 * normalized(perp(b - a));
+      contacts.push_back({p + inward, force, p - half, p + half});
+    };
+    contact(0, 0.5, f * Vec2{0.05, 1.0});    // bottom
+    contact(2, 0.5, f * Vec2{-0.5, -0.6});   // top right
+    contact(3, 0.5, f * Vec2{0.45, -0.42});  // top left
+  }
+};
+
+}  // namespace
+
+TEST(Analyse, BothSupportModesBalanceAndAgreeAcrossPaths) {
+  const Particle part(20e3);
+  fem::BodyModelOptions o;
+  o.elastic.thickness = 0.01;
+  fem::BodyModelOptions od = o;
+  od.stress_influence = false;
+  const fem::BodyModel fast(part.poly, o), direct(part.poly, od);
+  for (Support sup : {Support::kPaper, Support::kEquilibrium}) {
+    BreakageParams params;
+    params.support = sup;
+    Scratch a, b;
+    const BreakageDecision da = analyse(fast, part.contacts, params, a);
+    const BreakageDecision db = analyse(direct, part.contacts, params, b);
+    ASSERT_TRUE(da.analysed && db.analysed);
+    EXPECT_FALSE(da.support_fallback);
+    EXPECT_NEAR(da.load_sum.x, 0.0, 1e-9 * 20e3);
+    EXPECT_NEAR(da.load_sum.y, 0.0, 1e-9 * 20e3);
+    EXPECT_EQ(da.n_plastic, db.n_plastic);
+    // (the index may differ between paths when two elements tie to round-off; the SF may not)
+    EXPECT_NEAR(b.elements.sf[da.first.element], da.first.sf, 1e-9 * da.first.sf);
+    EXPECT_NEAR(da.first.sf, db.first.sf, 1e-9 * da.first.sf);
+    EXPECT_GT(da.n_plastic, 0);
+  }
+}
+
+TEST(Analyse, PaperPinsTheTwoWeakestContacts) {
+  Particle part(20e3);
+  part.contacts[0].force = 1.8 * part.contacts[0].force;  // now the strongest; contacts 1 and 2 are pinned
+  const fem::BodyModel model(part.poly, {});
+  Scratch s;
+  BreakageParams params;
+  const BreakageDecision d = analyse(model, part.contacts, params, s);
+  ASSERT_TRUE(d.analysed);
+  ASSERT_EQ(s.load_case.loads.size(), 1u);
+  EXPECT_EQ(s.load_case.loads[0].force, part.contacts[0].force);
+  EXPECT_EQ(s.load_case.constraints.size(), 4u);
+  // the two pins carry the whole of the load
+  EXPECT_NEAR(d.load_sum.x, 0.0, 1e-9 * 36e3);
+  EXPECT_NEAR(d.load_sum.y, 0.0, 1e-9 * 36e3);
+}
+
+TEST(Analyse, DegenerateContactSets) {
+  const Particle part(20e3);
+  const fem::BodyModel model(part.poly, {});
+  Scratch s;
+  BreakageParams paper;
+  EXPECT_FALSE(analyse(model, {}, paper, s).analysed);
+  EXPECT_FALSE(analyse(model, std::span(part.contacts).first(1), paper, s).analysed);  // paper needs 2
+  // Two contacts: pin + roller; the roller's tangential force is replaced by the reaction.
+  std::vector<ContactLoad> two{part.contacts[0], part.contacts[0]};
+  two[1].point = -two[0].point;
+  two[1].zone_a = Vec2{0.003, 0.007 - 0.0001} + Vec2{-0.0003, 0.0};
+  two[1].zone_b = Vec2{0.003, 0.007 - 0.0001} + Vec2{0.0003, 0.0};
+  two[1].point = Vec2{0.003, 0.0069};
+  two[1].force = -1.01 * two[0].force;
+  const BreakageDecision d2 = analyse(model, two, paper, s);
+  EXPECT_TRUE(d2.analysed);
+  EXPECT_EQ(s.load_case.constraints.size(), 3u);
+  EXPECT_NEAR(d2.load_sum.y, 0.0, 1e-9 * 20e3);
+  // One contact in equilibrium support: the body's inertia balances it.
+  BreakageParams eq;
+  eq.support = Support::kEquilibrium;
+  const BreakageDecision d1 = analyse(model, std::span(part.contacts).first(1), eq, s);
+  EXPECT_TRUE(d1.analysed);
+  EXPECT_NEAR(d1.load_sum.y, 0.0, 1e-9 * 20e3);
+  // Zero forces: nothing to analyse.
+  std::vector<ContactLoad> zero = part.contacts;
+  for (auto& c : zero) c.force = {};
+  EXPECT_FALSE(analyse(model, zero, eq, s).analysed);
+}
+
+TEST(Analyse, ResultsIndependentOfThreadCount) {
+  const Particle base(20e3);
+  const fem::BodyModel model(base.poly, {});
+  const int n = 64;
+  auto run = [&](int threads) {
+    std::vector<double> out(n);
+#pragma omp parallel num_threads(threads)
+    {
+      Scratch s;
+#pragma omp for schedule(dynamic)
+      for (int i = 0; i < n; ++i) {
+        Particle p(5e3 + 500.0 * i);
+        BreakageParams params;
+        params.support = i % 2 ? Support::kPaper : Support::kEquilibrium;
+        const BreakageDecision d = analyse(model, p.contacts, params, s);
+        out[i] = d.rat + d.first.sf + (d.line ? d.line->b : 0.0);
+      }
+    }
+    return out;
+  };
+  const auto one = run(1), four = run(4);
+  for (int i = 0; i < n; ++i) EXPECT_EQ(one[i], four[i]) << i;
+}
