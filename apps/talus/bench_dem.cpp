@@ -15,15 +15,18 @@ nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int ste
   c.sample.seed = 42;
   c.test.kind = protocols::TestKind::kCompression;
   c.dem.local_damping = 0.7;
+  // Mass scaling to a 2 us step makes the (untimed) compaction short; the cost of a step does not
+  // depend on the masses.
+  c.dem.target_dt = 2e-6;
   dem::World world = protocols::build_world(c);
   auto& walls = world.walls();
   // Preparation: all four walls servo to 1 MPa until the assembly is dense (not timed).
   for (auto& w : walls) {
     w.control = dem::WallControl::kServo;
     w.target_stress = 1e6;
-    w.max_speed = 0.5;
+    w.max_speed = 1.0;
   }
-  const int prep_steps = 4000;
+  const int prep_steps = 10000;
   for (int s = 0; s < prep_steps; ++s) {
     world.step();
     protocols::update_box_lengths(walls);

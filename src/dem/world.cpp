@@ -86,7 +86,7 @@ void World::detect_particle_contacts() {
   build_grid(p_, grid_);
   std::swap(previous_, contacts_);
   const int nthreads = omp_get_max_threads();
-  static thread_local std::vector<std::vector<Contact>> parts;
+  auto& parts = contact_parts_;
   parts.resize(static_cast<std::size_t>(nthreads));
   const auto n = static_cast<std::ptrdiff_t>(p_.size_n());
   const ContactParams& cp = params_.contact;
@@ -134,7 +134,7 @@ void World::detect_wall_contacts() {
   wall_contacts_.clear();
   if (walls_.empty()) return;
   const int nthreads = omp_get_max_threads();
-  static thread_local std::vector<std::vector<WallContact>> parts;
+  auto& parts = wall_parts_;
   parts.resize(static_cast<std::size_t>(nthreads));
   const auto n = static_cast<std::ptrdiff_t>(p_.size_n());
   const ContactParams& cp = params_.contact;
@@ -254,6 +254,16 @@ StepStats World::stats() const {
     s.kinetic_energy +=
         0.5 * p_.mass[i] * length_squared(p_.velocity[i]) + 0.5 * p_.inertia[i] * p_.omega[i] * p_.omega[i];
   }
+  double net = 0.0;
+  for (std::size_t i = 0; i < p_.size_n(); ++i) {
+    if (p_.motion[i] == Motion::kFree) net += length(p_.force[i] + p_.mass[i] * params_.gravity);
+  }
+  double contact_sum = 0.0;
+  for (const Contact& c : contacts_) contact_sum += length(c.force);
+  for (const WallContact& c : wall_contacts_) contact_sum += length(c.force);
+  const double n_all = static_cast<double>(contacts_.size() + wall_contacts_.size());
+  if (n_free && contact_sum > 0.0)
+    s.unbalanced_force_ratio = (net / static_cast<double>(n_free)) / (contact_sum / n_all);
   for (const Contact& c : contacts_) {
     s.max_overlap_ratio = std::max(s.max_overlap_ratio, c.geom.depth / std::min(p_.size[c.i], p_.size[c.j]));
   }

@@ -47,6 +47,9 @@ struct StepStats {
   double kinetic_energy = 0;     // J (free particles, translational + rotational)
   double max_overlap_ratio = 0;  // largest contact depth / smaller particle size
   double coordination = 0;       // (2 particle contacts + wall contacts) / free particles
+  // Mean net force on a free particle over the mean contact force (gravity included in the net force):
+  // the usual quasi-static measure, small (< 1e-2) when the assembly is in equilibrium.
+  double unbalanced_force_ratio = 0;
   std::size_t n_contacts = 0;
   std::size_t n_wall_contacts = 0;
 };
@@ -98,6 +101,9 @@ class World {
   std::vector<Contact> previous_;
   std::vector<WallContact> wall_contacts_;
   std::vector<WallContact> previous_wall_;
+  // Per-thread contact buffers of the parallel detection, gathered in thread order.
+  std::vector<std::vector<Contact>> contact_parts_;
+  std::vector<std::vector<WallContact>> wall_parts_;
   double dt_ = 0;
   double time_ = 0;
   std::int64_t step_ = 0;

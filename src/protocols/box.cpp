@@ -1,5 +1,8 @@
 #include "protocols/box.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace talus::protocols {
 
 std::vector<dem::Wall> make_box_walls(double x0, double x1, double y0, double y1) {
@@ -28,6 +31,36 @@ void update_box_lengths(std::vector<dem::Wall>& walls) {
   const double h = box_height(walls);
   walls[kLeft].length = walls[kRight].length = h;
   walls[kBottom].length = walls[kTop].length = w;
+}
+
+std::int64_t compact_box(dem::World& w, const Compaction& c) {
+  auto& walls = w.walls();
+  const double t = w.params().thickness;
+  for (auto& wall : walls) {
+    wall.control = dem::WallControl::kVelocity;
+    wall.velocity = c.wall_speed;
+    wall.target_stress = c.target_stress;
+    wall.max_speed = c.servo_max_speed;
+  }
+  bool servo = false;
+  std::int64_t s = 0;
+  for (; s < c.max_steps; ++s) {
+    w.step();
+    update_box_lengths(walls);
+    double lo = INFINITY;
+    double worst = 0.0;
+    for (const auto& wall : walls) {
+      const double sigma = dem::wall_stress(wall, t);
+      lo = std::min(lo, sigma);
+      worst = std::max(worst, std::abs(sigma / c.target_stress - 1.0));
+    }
+    if (!servo && lo >= c.servo_from * c.target_stress) {
+      servo = true;
+      for (auto& wall : walls) wall.control = dem::WallControl::kServo;
+    }
+    if (servo && worst <= c.tolerance && w.stats().unbalanced_force_ratio <= c.max_unbalanced) break;
+  }
+  return s;
 }
 
 dem::Particles particles_from_sample(const dem::Sample& s, double density, double thickness) {

@@ -17,6 +17,22 @@ void update_box_lengths(std::vector<dem::Wall>& walls);
 double box_width(const std::vector<dem::Wall>& walls);
 double box_height(const std::vector<dem::Wall>& walls);
 
+// Isotropic compaction of a box sample to a wall stress (Pa): all walls first move in at `wall_speed`
+// (m/s) until the lowest wall stress reaches `servo_from` x target (collisions of a loose sample with a
+// servo wall would give stress spikes that stall a servo), then every wall is servo-controlled.
+// Steps until every wall stress is within `tolerance` of the target and the assembly is in equilibrium
+// (unbalanced force ratio below `max_unbalanced`), or max_steps; returns the steps.
+struct Compaction {
+  double target_stress = 1e6;
+  double wall_speed = 0.5;
+  double servo_from = 0.5;
+  double tolerance = 0.01;
+  double max_unbalanced = 0.01;
+  double servo_max_speed = 0.2;
+  std::int64_t max_steps = 200000;
+};
+std::int64_t compact_box(dem::World& w, const Compaction& c);
+
 // The generated sample as free particles with ids 0..n-1.
 dem::Particles particles_from_sample(const dem::Sample& s, double density, double thickness);
 

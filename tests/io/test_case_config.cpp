@@ -1,0 +1,81 @@
+// Case config loading: defaults, units, overrides, the resolved echo, and clear errors.
+#include <gtest/gtest.h>
+
+#include "io/case_config.hpp"
+
+using namespace talus;
+using namespace talus::io;
+
+namespace {
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    load_case_text(text, "case.toml", overrides);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(CaseConfig, DefaultsAndUnits) {
+  const LoadedCase c = load_case_text(
+      "[sample]\nd_min = \"2 mm\"\nd_max = \"5 mm\"\n[material]\nkn = \"20 MN/m\"\n", "case.toml", {});
+  EXPECT_DOUBLE_EQ(c.value.sample.d_min, 0.002);
+  EXPECT_DOUBLE_EQ(c.value.sample.d_max, 0.005);
+  EXPECT_DOUBLE_EQ(c.value.dem.contact.kn, 2e7);
+  EXPECT_EQ(c.value.sample.n_particles, 500);
+  EXPECT_DOUBLE_EQ(c.value.dem.contact.friction, 0.5);
+  // Deposition (the default test) falls under gravity.
+  EXPECT_DOUBLE_EQ(c.value.dem.gravity.y, -9.81);
+}
+
+TEST(CaseConfig, OverridesWinAndAreEchoedInSi) {
+  const LoadedCase c = load_case_text(
+      "[sample]\nn_particles = 100\n", "case.toml",
+      {"sample.n_particles=42", "sample.seed=9", "material.kn=\"1 MN/m\"", "test.kind=compression"});
+  EXPECT_EQ(c.value.sample.n_particles, 42);
+  EXPECT_EQ(c.value.sample.seed, 9U);
+  EXPECT_DOUBLE_EQ(c.value.dem.contact.kn, 1e6);
+  EXPECT_EQ(c.value.test.kind, protocols::TestKind::kCompression);
+  // The resolved config is valid TOML that reads back to the same case.
+  const LoadedCase again = load_case_text(c.resolved_toml, "config.resolved.toml", {});
+  EXPECT_EQ(again.value.sample.n_particles, 42);
+  EXPECT_DOUBLE_EQ(again.value.dem.contact.kn, 1e6);
+  EXPECT_EQ(again.resolved_toml, c.resolved_toml);
+  EXPECT_NE(c.resolved_toml.find("kn = 1000000"), std::string::npos);
+}
+
+TEST(CaseConfig, UnknownKeyIsNamedWithASuggestion) {
+  const std::string e = error_of("[sample]\nseed = 1\nn_partcles = 10\n");
+  EXPECT_NE(e.find("case.toml:3: sample.n_partcles: unknown key"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'sample.n_particles'"), std::string::npos) << e;
+}
+
+TEST(CaseConfig, BadValuesGiveFileLineKeyAndExpectation) {
+  EXPECT_NE(error_of("[material]\nfriction = -0.1\n")
+                .find("case.toml:2: material.friction: value -0.1 is out of range"),
+            std::string::npos);
+  EXPECT_NE(error_of("[sample]\nd_min = \"2 kg\"\n").find("sample.d_min: unit 'kg' does not fit"),
+            std::string::npos);
+  EXPECT_NE(error_of("[sample]\nd_min = 0.005\nd_max = 0.002\n").find("d_min is larger than d_max"),
+            std::string::npos);
+  EXPECT_NE(error_of("[sample]\nvertices_min = 2\n").find("sample.vertices_min: value 2 is out of range"),
+            std::string::npos);
+  EXPECT_NE(error_of("[sample]\nn_particles = \"many\"\n").find("found a string (expected an integer)"),
+            std::string::npos);
+  EXPECT_NE(error_of("[material]\nkn = nan\n").find("NaN or infinite"), std::string::npos);
+  EXPECT_NE(error_of("[test]\nkind = \"biaxal\"\n").find("unknown value 'biaxal'"), std::string::npos);
+  EXPECT_NE(error_of("[sample\n").find("case.toml:1: TOML syntax error"), std::string::npos);
+  EXPECT_NE(error_of("").find("file is empty"), std::string::npos);
+  EXPECT_NE(error_of(std::string("a = 1\n\0\x01", 8)).find("binary"), std::string::npos);
+  EXPECT_NE(error_of("name = \"x\"\n", {"novalue"}).find("KEY=VALUE"), std::string::npos);
+}
+
+TEST(CaseConfig, MissingFileIsAnInputError) {
+  try {
+    load_case("/nonexistent/case.toml", {});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/case.toml: file not found"), std::string::npos);
+  }
+}

@@ -1,0 +1,46 @@
+// Output safety: atomic writes and the refusal to overwrite results.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.hpp"
+#include "io/files.hpp"
+
+using namespace talus;
+namespace fs = std::filesystem;
+
+TEST(Files, RefusesAFolderWithResultsUnlessForced) {
+  const fs::path dir = fs::temp_directory_path() / "talus_test_files";
+  fs::remove_all(dir);
+  io::prepare_output_dir(dir, false);  // new folder: fine
+  io::write_file_atomic(dir / "summary.json", "{}\n");
+  EXPECT_THROW(io::prepare_output_dir(dir, false), InputError);
+  EXPECT_TRUE(fs::exists(dir / "summary.json"));  // nothing lost
+  io::prepare_output_dir(dir, true);
+  EXPECT_TRUE(fs::is_empty(dir));
+  fs::remove_all(dir);
+}
+
+TEST(Files, AtomicWriteLeavesNoTemporary) {
+  const fs::path dir = fs::temp_directory_path() / "talus_test_atomic";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  io::write_file_atomic(dir / "a.txt", "one");
+  io::write_file_atomic(dir / "a.txt", "two");
+  std::ifstream in(dir / "a.txt");
+  std::string s;
+  in >> s;
+  EXPECT_EQ(s, "two");
+  int n = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++n;
+  EXPECT_EQ(n, 1);
+  fs::remove_all(dir);
+}
+
+TEST(Files, DoublesRoundTrip) {
+  for (double v : {0.1, 1.0 / 3.0, 2e7, -1.2345678901234567e-300, 1000.0}) {
+    EXPECT_EQ(std::stod(io::format_double(v)), v);
+  }
+  EXPECT_EQ(io::format_double(1000.0), "1000");
+}
