@@ -7,15 +7,16 @@
 namespace talus {
 namespace {
 
-// A vertex of the polygon being clipped, with what we know of it:
-// on_b: it lies on the clipping polygon's boundary (it was created on, or found on, a clip line);
-// edge_on_a: the edge from this vertex to the next one is part of polygon a's boundary.
+// A vertex of the polygon being clipped, with what we know of the edge from it to the next vertex:
+// edge_on_a: the edge is part of polygon a's boundary;
+// edge_on_b: the edge runs along a clip line, i.e. along b's boundary. Both at once means a and b share
+// that stretch of boundary (collinear edges, as in face-to-face contact of aligned particles).
 // Plain data without member initialisers, so that the stack buffers below cost nothing to create.
 struct ClipVertex {
   double x;
   double y;
-  bool on_b;
   bool edge_on_a;
+  bool edge_on_b;
   Vec2 p() const { return {x, y}; }
 };
 
@@ -42,12 +43,14 @@ std::size_t clip_by_line(const ClipVertex* in, const double* d, std::size_t n, C
       const Vec2 x = prev->p() + t * (cur.p() - prev->p());
       // Entering (prev out, cur in): the edge x -> cur is part of prev -> cur.
       // Leaving (prev in, cur out): the next output edge runs along the clip line, not along a.
-      out[k++] = {x.x, x.y, true, cur_in ? prev->edge_on_a : false};
+      out[k++] =
+          cur_in ? ClipVertex{x.x, x.y, prev->edge_on_a, prev->edge_on_b} : ClipVertex{x.x, x.y, false, true};
     }
     if (cur_in) {
-      // If cur is kept but the next vertex is cut, the edge leaving cur is partly kept: unchanged flag.
+      // If cur is kept but the next vertex is cut, the edge leaving cur is partly kept: unchanged flags.
+      // If both its ends are on the line, the edge lies along it.
       out[k] = cur;
-      if (d_cur == 0.0) out[k].on_b = true;
+      if (d_cur == 0.0 && d[i + 1 == n ? 0 : i + 1] == 0.0) out[k].edge_on_b = true;
       ++k;
     }
     d_prev = d_cur;
@@ -64,17 +67,14 @@ std::size_t remove_near_duplicates(ClipVertex* poly, std::size_t n, double tol) 
   std::size_t w = 0;
   for (std::size_t r = 1; r < n; ++r) {
     if (length_squared(poly[r].p() - poly[w].p()) <= tol2) {
-      poly[w].on_b = poly[w].on_b || poly[r].on_b;
-      poly[w].edge_on_a = poly[r].edge_on_a;
+      poly[w].edge_on_a = poly[r].edge_on_a;  // the merged vertex leaves along r's edge
+      poly[w].edge_on_b = poly[r].edge_on_b;
     } else {
       poly[++w] = poly[r];
     }
   }
   n = w + 1;
-  while (n > 1 && length_squared(poly[n - 1].p() - poly[0].p()) <= tol2) {
-    poly[0].on_b = poly[0].on_b || poly[n - 1].on_b;
-    --n;
-  }
+  while (n > 1 && length_squared(poly[n - 1].p() - poly[0].p()) <= tol2) --n;
   return n;
 }
 
@@ -102,26 +102,92 @@ bool area_and_centroid(const ClipVertex* poly, std::size_t n, Overlap& out) {
   return true;
 }
 
-// A vertex lies on a's boundary when one of the two edges at it is part of a's boundary; a crossing
-// point is on both boundaries. Gathers the crossing points, in order, at the front of poly (which is
-// not needed afterwards) and reports the two farthest apart.
-void find_crossings(ClipVertex* poly, std::size_t n, Overlap& out) {
-  std::size_t count = 0;
-  bool prev_edge_on_a = poly[n - 1].edge_on_a;
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool on_a = poly[i].edge_on_a || prev_edge_on_a;
-    prev_edge_on_a = poly[i].edge_on_a;
-    if (on_a && poly[i].on_b) poly[count++] = poly[i];
+enum class EdgeKind { kA, kB, kShared };
+
+EdgeKind kind(const ClipVertex& v) {
+  if (!v.edge_on_b) return EdgeKind::kA;
+  return v.edge_on_a ? EdgeKind::kShared : EdgeKind::kB;
+}
+
+// The point halfway along the shared run of `len` edges starting at vertex `first`: a shared stretch is
+// the limit of a crossing that could sit at either of its ends, so its middle is the unbiased choice.
+Vec2 run_midpoint(const ClipVertex* poly, std::size_t n, std::size_t first, std::size_t len) {
+  double half = 0.0;
+  for (std::size_t e = 0; e < len; ++e) {
+    half += 0.5 * length(poly[(first + e + 1) % n].p() - poly[(first + e) % n].p());
   }
-  out.n_crossings = static_cast<int>(count);
+  for (std::size_t e = 0; e < len; ++e) {
+    const Vec2 u = poly[(first + e) % n].p();
+    const Vec2 v = poly[(first + e + 1) % n].p();
+    const double l = length(v - u);
+    if (half <= l && l > 0.0) return u + (half / l) * (v - u);
+    half -= l;
+  }
+  return poly[(first + len) % n].p();
+}
+
+// Calls visit(point) for every crossing of the two boundaries, in vertex order: wherever the overlap's
+// boundary switches from a's boundary to b's or back. A shared stretch between an a-edge and a b-edge
+// is one crossing (at its middle); a shared stretch with a's (or b's) boundary on both sides is a
+// tangency, not a crossing. Without shared edges this is exactly the set of vertices between an a-edge
+// and a b-edge.
+template <class Visit>
+void for_each_crossing(const ClipVertex* poly, std::size_t n, Visit&& visit) {
+  // The state on arrival at vertex 0: the last non-shared edge before it and the shared run since.
+  std::size_t back = n;
+  while (back > 0 && kind(poly[back - 1]) == EdgeKind::kShared) --back;
+  if (back == 0) return;  // all shared: the boundaries coincide
+  EdgeKind last = kind(poly[back - 1]);
+  std::size_t run_first = back % n;
+  std::size_t run_len = n - back;
+  for (std::size_t i = 0; i < n; ++i) {
+    const EdgeKind k = kind(poly[i]);
+    if (k == EdgeKind::kShared) {
+      if (run_len++ == 0) run_first = i;
+      continue;
+    }
+    if (k != last) visit(run_len == 0 ? poly[i].p() : run_midpoint(poly, n, run_first, run_len));
+    last = k;
+    run_len = 0;
+  }
+}
+
+// Crossing points in order, on the stack up to a size no particle pair reaches, then on the heap.
+class CrossingList {
+ public:
+  void push(Vec2 p) {
+    if (count_ < kInline) {
+      x_[count_] = p.x;
+      y_[count_] = p.y;
+    } else {
+      spill_.push_back(p);
+    }
+    ++count_;
+  }
+  std::size_t size() const { return count_; }
+  Vec2 operator[](std::size_t i) const { return i < kInline ? Vec2{x_[i], y_[i]} : spill_[i - kInline]; }
+
+ private:
+  static constexpr std::size_t kInline = 16;
+  double x_[kInline];
+  double y_[kInline];
+  std::size_t count_ = 0;
+  std::vector<Vec2> spill_;
+};
+
+// Counts the crossings and reports the two farthest apart as p1, p2 (p1 the earlier one).
+void find_crossings(const ClipVertex* poly, std::size_t n, Overlap& out) {
+  CrossingList c;
+  for_each_crossing(poly, n, [&c](Vec2 p) { c.push(p); });
+  out.n_crossings = static_cast<int>(c.size());
   double best = -1.0;
-  for (std::size_t i = 1; i < count; ++i) {
+  for (std::size_t i = 1; i < c.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
-      const double d2 = length_squared(poly[i].p() - poly[j].p());
+      const double d2 = length_squared(c[i] - c[j]);
       if (d2 > best) {
         best = d2;
-        out.p1 = poly[j].p();
-        out.p2 = poly[i].p();
+        out.p1 = c[j];
+        out.p2 = c[i];
       }
     }
   }
@@ -184,12 +250,12 @@ struct HeapBuffers {
   }
 };
 
-// Loads a into buffer 0 with every vertex on a's boundary and none (yet) on b's.
+// Loads a into buffer 0 with every edge on a's boundary and none (yet) on b's.
 template <class Buffers>
 ClipVertex* load(std::span<const Vec2> a, Buffers& buf) {
   ClipVertex* out = buf.get(0, a.size());
   if (out) {
-    for (std::size_t i = 0; i < a.size(); ++i) out[i] = {a[i].x, a[i].y, false, true};
+    for (std::size_t i = 0; i < a.size(); ++i) out[i] = {a[i].x, a[i].y, true, false};
   }
   return out;
 }

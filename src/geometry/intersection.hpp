@@ -10,12 +10,18 @@
 namespace talus {
 
 struct Overlap {
-  double area = 0.0;   // m^2, > 0 when the result is valid
-  Vec2 centroid;       // centroid of the overlap polygon (m)
-  int n_crossings = 0; // vertices of the overlap polygon that lie on both boundaries
-  Vec2 p1;             // the two crossing points farthest apart; valid when n_crossings >= 2.
-  Vec2 p2;             // (fewer than 2 means one polygon lies inside the other)
+  double area = 0.0;    // m^2, > 0 when the result is valid
+  Vec2 centroid;        // centroid of the overlap polygon (m)
+  int n_crossings = 0;  // points where the two boundaries cross (see below)
+  Vec2 p1;              // the two crossing points farthest apart; valid when n_crossings >= 2.
+  Vec2 p2;              // (fewer than 2 means one polygon lies inside the other)
 };
+// A crossing is where the overlap's boundary switches between a's boundary and b's. Generically that
+// is a vertex of the overlap polygon lying on both boundaries. Where the boundaries share a stretch
+// (collinear edges, e.g. aligned faces in contact), the stretch between an a-part and a b-part counts
+// as one crossing at its middle, so that the chord p1-p2 of aligned faces is perpendicular to them
+// instead of a diagonal picked by round-off; a shared stretch with the same polygon's boundary on both
+// sides is a tangency and no crossing.
 
 // Intersection of two counter-clockwise convex polygons by Sutherland-Hodgman clipping of `a` against
 // the edges of `b`, tracking which output vertices lie on which boundary. Returns false when the

@@ -366,15 +366,20 @@ TEST(OverlapHard, CollinearAndParallelEdges) {
   // Side by side, sharing part of an edge: zero area.
   EXPECT_FALSE(overlaps(a, rectangle(1.0, 1.0, {1.5, 0.8})));
   EXPECT_FALSE(overlaps(rectangle(1.0, 1.0, {1.5, 0.8}), a));
-  // Overlapping with collinear top and bottom edges: area and centroid exact, crossings on both boundaries.
+  // Overlapping with collinear top and bottom edges: area and centroid exact; each shared stretch is one
+  // crossing at its middle, so the chord is perpendicular to the aligned faces.
   Overlap ov = check_both_orders(a, rectangle(1.0, 1.0, {1.0, 0.5}));
   EXPECT_NEAR(ov.area, 0.5, 1e-15);
   EXPECT_NEAR(ov.centroid.x, 0.75, 1e-15);
-  EXPECT_GE(ov.n_crossings, 2);
-  // A collinear right edge only.
+  expect_crossings_are(ov, {0.75, 0.0}, {0.75, 1.0}, 1e-15);
+  // A collinear right edge only: b crosses a's top at (0.5, 1) and shares a's right edge from 0.25 to 1.
   ov = check_both_orders(a, rectangle(0.5, 1.25, {0.75, 0.875}));
   EXPECT_NEAR(ov.area, 0.375, 1e-15);
-  EXPECT_GE(ov.n_crossings, 2);
+  expect_crossings_are(ov, {0.5, 1.0}, {1.0, 0.625}, 1e-15);
+  // Inside b and sharing three of its edges: a tangency, not a crossing.
+  ov = check_both_orders(a, rectangle(2.0, 1.0, {1.0, 0.5}));
+  EXPECT_NEAR(ov.area, 1.0, 1e-15);
+  EXPECT_EQ(ov.n_crossings, 0);
   // Parallel edges overlapping by a depth d: a thin rectangle, crossing at (1, 0.3) and (1 - d, 1).
   for (double d : {1e-2, 1e-6, 1e-10}) {
     SCOPED_TRACE(d);
@@ -391,6 +396,28 @@ TEST(OverlapHard, CollinearAndParallelEdges) {
   }
 }
 
+TEST(OverlapHard, AlignedFacesGiveAPerpendicularChord) {
+  // Face-to-face squares pressed together by d: the chord joins the middles of the shared top and
+  // bottom stretches, so the contact normal is exactly the face normal whatever the round-off.
+  for (double d : {1e-2, 1e-5}) {
+    for (double y : {0.0, 0.3}) {
+      SCOPED_TRACE(testing::Message() << d << " " << y);
+      const Polygon a = rectangle(1.0, 1.0);
+      const Polygon b = rectangle(1.0, 1.0, {1.0 - d, y});
+      const Overlap ov = check_both_orders(a, b);
+      EXPECT_NEAR(ov.area, d * (1.0 - y), 1e-15);
+      const double x = 0.5 - 0.5 * d;
+      if (y == 0.0) {
+        expect_crossings_are(ov, {x, -0.5}, {x, 0.5}, 1e-15);
+      } else {
+        // Offset along the faces nothing is shared: b's left face crosses a's top and b's bottom crosses
+        // a's right face, a generic pair.
+        expect_crossings_are(ov, {0.5 - d, 0.5}, {0.5, y - 0.5}, 1e-15);
+      }
+    }
+  }
+}
+
 TEST(OverlapHard, IdenticalPolygons) {
   Rng rng(5);
   for (int k = 0; k < 200; ++k) {
@@ -400,6 +427,7 @@ TEST(OverlapHard, IdenticalPolygons) {
     const Polygon p = random_particle(rng, size, rng.uniform(0.1, 1.0), c);
     const Overlap ov = check_pair(p, p);
     EXPECT_NEAR(ov.area, area(p), 1e-13 * area(p));
+    EXPECT_EQ(ov.n_crossings, 0);  // the boundaries coincide everywhere: nothing crosses
     EXPECT_NEAR(ov.centroid.x, centroid(p).x, 1e-12 * std::max(1.0, std::abs(c.x)));
     EXPECT_NEAR(ov.centroid.y, centroid(p).y, 1e-12 * std::max(1.0, std::abs(c.y)));
   }
