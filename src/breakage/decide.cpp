@@ -9,6 +9,37 @@
 namespace talus::breakage {
 namespace {
 
+// Principal stresses and safety factors of n elements for a = 0.5: the same arithmetic as safety()
+// (tested to agree exactly), branch-free so that it vectorises; cloned for AVX2. Shear is marked by
+// storing -SF - 1 (resolved by the caller). This runs for every element of every particle at every check.
+__attribute__((target_clones("avx2", "default"))) void safety_sqrt(
+    int n, const double* __restrict sxx, const double* __restrict syy, const double* __restrict sxy,
+    const double* __restrict fac, const double* __restrict inv_fac, double sigma_c, double m_b, double s,
+    double* __restrict s1, double* __restrict s3, double* __restrict sf) {
+  const double st0 = -s * sigma_c / m_b;  // tensile strength of the intact rock, Pa
+  const double k0 = m_b / sigma_c;
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int e = 0; e < n; ++e) {
+    const double mean = -0.5 * (sxx[e] + syy[e]);
+    const double half = -0.5 * (sxx[e] - syy[e]);
+    const double r = std::sqrt(half * half + sxy[e] * sxy[e]);
+    const double a1 = mean + r, a3 = mean - r;
+    s1[e] = a1;
+    s3[e] = a3;
+    const double sc = sigma_c * fac[e];
+    const double st = st0 * fac[e];
+    // Both quotients are computed unconditionally and then selected, so the loop has no branches.
+    const double q_t = st / a3;
+    const double sf_t = a3 < 0.0 ? q_t : inf;
+    const double bracket = k0 * a3 * inv_fac[e] + s;
+    const double root = std::sqrt(bracket > 0.0 ? bracket : 0.0);
+    const double s1f = bracket <= 0.0 ? a3 : a3 + sc * root;
+    const double q_s = (s1f > 0.0 ? s1f : 0.0) / a1;
+    const double sf_s = (a1 > 0.0 && a3 > st) ? q_s : inf;
+    sf[e] = sf_s < sf_t ? -sf_s - 1.0 : sf_t;
+  }
+}
+
 // Safety of every element, compression positive. Returns the index of the smallest SF (-1 if none).
 int evaluate_elements(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch) {
   const int ne = model.n_elements();
@@ -19,23 +50,35 @@ int evaluate_elements(const fem::BodyModel& model, const BreakageParams& params,
   es.sf.resize(ne);
   const auto& ws = scratch.ws;
   const auto strength = model.strength_factors();
+  const HoekBrown& rock = params.rock;
+  if (rock.a == 0.5) {
+    safety_sqrt(ne, ws.sxx.data(), ws.syy.data(), ws.sxy.data(), strength.data(),
+                model.inverse_strength_factors().data(), rock.sigma_c, rock.m_b, rock.s, es.sigma1.data(),
+                es.sigma3.data(), es.sf.data());
+    const double inf = std::numeric_limits<double>::infinity();
+    for (int e = 0; e < ne; ++e) {
+      const bool shear = es.sf[e] < 0.0;
+      const double v = shear ? -es.sf[e] - 1.0 : es.sf[e];
+      const bool none = v == inf;
+      es.mode[e] = none ? FailureMode::kNone : shear ? FailureMode::kShear : FailureMode::kTensile;
+      es.sf[e] = none ? v : std::max(v, kSafetyFloor);
+    }
+  } else {
+    HoekBrown hb = rock;
+    for (int e = 0; e < ne; ++e) {
+      hb.sigma_c = rock.sigma_c * strength[e];
+      const fem::Principal p = fem::principal_compression_positive(ws.sxx[e], ws.syy[e], ws.sxy[e]);
+      es.sigma1[e] = p.sigma1;
+      es.sigma3[e] = p.sigma3;
+      const ElementSafety s = safety(hb, p.sigma1, p.sigma3);
+      es.mode[e] = s.mode;
+      es.sf[e] = s.sf;
+    }
+  }
   int first = -1;
   double best = std::numeric_limits<double>::infinity();
-  HoekBrown hb = params.rock;
-  for (int e = 0; e < ne; ++e) {
-    hb.sigma_c = params.rock.sigma_c * strength[e];
-    // Principal stresses inline (compression positive = minus the internal tension-positive values);
-    // sqrt of the sum of squares rather than std::hypot, which is several times slower.
-    const double mean = -0.5 * (ws.sxx[e] + ws.syy[e]);
-    const double half = -0.5 * (ws.sxx[e] - ws.syy[e]);
-    const double r = std::sqrt(half * half + ws.sxy[e] * ws.sxy[e]);
-    es.sigma1[e] = mean + r;
-    es.sigma3[e] = mean - r;
-    const ElementSafety s = safety(hb, es.sigma1[e], es.sigma3[e]);
-    es.mode[e] = s.mode;
-    es.sf[e] = s.sf;
-    if (s.sf < best) best = s.sf, first = e;
-  }
+  for (int e = 0; e < ne; ++e)
+    if (es.sf[e] < best) best = es.sf[e], first = e;
   return first;
 }
 
@@ -98,9 +141,19 @@ BreakageDecision decide(const fem::BodyModel& model, const BreakageParams& param
     d.line_source = LineSource::kSingleElement;
   }
   d.line = line;
+  // Signed distances once per node, then each element's sign test (crosses() per element would redo
+  // every shared node).
+  const auto& nodes = model.mesh().nodes;
+  auto& dist = scratch.weights;  // the weights are no longer needed
+  dist.resize(nodes.size());
+  for (std::size_t i = 0; i < nodes.size(); ++i) dist[i] = cross(line->direction, nodes[i] - line->point);
   double crossed_area = 0.0;
-  for (int e = 0; e < d.n_elements; ++e)
-    if (crosses(model, e, *line)) ++d.n_crossed, crossed_area += areas[e];
+  for (int e = 0; e < d.n_elements; ++e) {
+    const auto& t = model.mesh().elements[e];
+    const double a = dist[t[0]], b = dist[t[1]], c = dist[t[2]];
+    const double lo = std::min(a, std::min(b, c)), hi = std::max(a, std::max(b, c));
+    if (lo < 0.0 && hi > 0.0) ++d.n_crossed, crossed_area += areas[e];
+  }
   if (d.n_crossed > 0)
     d.ind =
         params.count_by_area ? plastic_area / crossed_area : static_cast<double>(d.n_plastic) / d.n_crossed;

@@ -19,31 +19,6 @@ const char* to_string(FailureMode mode) {
   return "none";
 }
 
-double tensile_strength(const HoekBrown& hb) {
-  return -hb.s * hb.sigma_c / hb.m_b;
-}
-
-double strength_sigma1(const HoekBrown& hb, double sigma3) {
-  const double bracket = hb.m_b * sigma3 / hb.sigma_c + hb.s;
-  if (bracket <= 0.0) return sigma3;
-  // a = 0.5 is the intact-rock case of every reference run: sqrt is exact and much cheaper than pow.
-  const double root = hb.a == 0.5 ? std::sqrt(bracket) : std::pow(bracket, hb.a);
-  return sigma3 + hb.sigma_c * root;
-}
-
-ElementSafety safety(const HoekBrown& hb, double sigma1, double sigma3) {
-  const double st = tensile_strength(hb);
-  ElementSafety out{FailureMode::kNone, std::numeric_limits<double>::infinity()};
-  if (sigma3 < 0.0) out = {FailureMode::kTensile, st / sigma3};
-  if (sigma1 > 0.0 && sigma3 > st) {
-    // Just above sigma_t the strength sigma1f can be negative: the element has failed, SF = 0 -> floor.
-    const double sf = std::max(strength_sigma1(hb, sigma3), 0.0) / sigma1;
-    if (sf < out.sf) out = {FailureMode::kShear, sf};
-  }
-  if (out.mode != FailureMode::kNone) out.sf = std::max(out.sf, kSafetyFloor);
-  return out;
-}
-
 double friction_angle(const HoekBrown& hb, double sigma3n) {
   const double a = hb.a;
   const double base = hb.s + hb.m_b * sigma3n;

@@ -29,6 +29,8 @@ BodyModel::BodyModel(std::span<const Vec2> polygon, const BodyModelOptions& opti
     total_area_ += areas_[e];
     if (mesh_.zone[e] >= 0) strength_[e] = options.mesh.zones[mesh_.zone[e]].strength_factor;
   }
+  inv_strength_.resize(ne);
+  for (int e = 0; e < ne; ++e) inv_strength_[e] = 1.0 / strength_[e];
   const int nb = n_boundary();
   bnode_of_node_.assign(n_nodes(), -1);
   arc_.assign(nb + 1, 0.0);
@@ -176,6 +178,10 @@ void BodyModel::build_influence() {
         dbody_[static_cast<std::size_t>(col - 2 * nb) * 2 * nb + i] = ui;
     }
   }
+  if (options_.influence_float) {
+    s_float_.assign(s_.begin(), s_.end());
+    std::vector<double>().swap(s_);
+  }
 }
 
 std::size_t BodyModel::memory_bytes() const {
@@ -183,6 +189,7 @@ std::size_t BodyModel::memory_bytes() const {
   b += mesh_.nodes.size() * sizeof(Vec2) + mesh_.elements.size() * (sizeof(mesh_.elements[0]) + sizeof(int));
   b += centroids_.size() * (sizeof(Vec2) + 2 * sizeof(double) + sizeof(Mat36));
   b += (s_.size() + s_body_.size() + dbb_.size() + dbody_.size()) * sizeof(double);
+  b += s_float_.size() * sizeof(float);
   b += 3 * patterns_[0].size() * sizeof(double);
   b += static_cast<std::size_t>(factor_->ldlt.matrixL().nestedExpression().nonZeros()) * 12;
   b += static_cast<std::size_t>(stiffness_->nonZeros()) * 12;

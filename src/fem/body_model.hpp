@@ -12,6 +12,7 @@
 //
 // Internal sign convention: stresses tension positive (use fem/stress.hpp to convert at the interface).
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <Eigen/SparseCore>
 #include <array>
 #include <memory>
@@ -30,6 +31,9 @@ struct BodyModelOptions {
   // Precompute S and Dbb (about 8 (3 n_e + 2 n_b) 2 n_b bytes, ~0.35 MB for 200 elements). Without it every
   // analysis runs a sparse back-substitution instead (the "direct" path).
   bool stress_influence = true;
+  // Store S in single precision: half the memory traffic of the check's hot loop (which is memory-bound)
+  // for a relative stress error of ~1e-7, far below any modelling error. Accumulation stays in double.
+  bool influence_float = true;
 };
 
 // A unit force spread over boundary nodes: weights sum to 1. As a load it carries force F as w_i F at
@@ -92,6 +96,8 @@ struct Workspace {
   Eigen::MatrixXd sys;
   Eigen::VectorXd rhs, sol, tmp;
   std::vector<Eigen::VectorXd> cols;
+  std::vector<int> loaded;
+  Eigen::FullPivLU<Eigen::MatrixXd> lu;
 };
 
 class BodyModel {
@@ -109,7 +115,8 @@ class BodyModel {
   double area() const { return total_area_; }
   // Strength factor of each element (1 outside weak zones).
   std::span<const double> strength_factors() const { return strength_; }
-  bool has_influence() const { return !s_.empty(); }
+  std::span<const double> inverse_strength_factors() const { return inv_strength_; }
+  bool has_influence() const { return !s_.empty() || !s_float_.empty(); }
   std::size_t memory_bytes() const;
 
   // Boundary parametrised by arc length s in [0, perimeter), counter-clockwise from boundary node 0.
@@ -152,6 +159,7 @@ class BodyModel {
   std::vector<Vec2> centroids_;
   std::vector<double> areas_;
   std::vector<double> strength_;
+  std::vector<double> inv_strength_;
   std::vector<Mat36> db_;  // D B per element, Pa/m
   double total_area_ = 0.0;
   std::vector<double> arc_;          // arc length at boundary node k (size n_b + 1; last = perimeter)
@@ -165,7 +173,8 @@ class BodyModel {
   std::shared_ptr<const Factor> factor_;
   std::shared_ptr<const Eigen::SparseMatrix<double>> stiffness_;  // full K (singular), for checks
   // Influence data (column-major): s_ column j = [sxx(n_e), syy(n_e), sxy(n_e)] for boundary DOF j.
-  std::vector<double> s_;       // 3 n_e x 2 n_b
+  std::vector<double> s_;       // 3 n_e x 2 n_b (double precision), or empty
+  std::vector<float> s_float_;  // the same in single precision, or empty
   std::vector<double> s_body_;  // 3 n_e x 3
   std::vector<double> dbb_;     // 2 n_b x 2 n_b
   std::vector<double> dbody_;   // 2 n_b x 3: boundary displacements per body pattern

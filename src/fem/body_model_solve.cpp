@@ -192,11 +192,13 @@ SolveStatus BodyModel::balance(const LoadCase& lc, Workspace& ws, bool use_influ
                        });
       }
     }
+    ws.loaded.clear();
+    for (int j = 0; j < 2 * nb; ++j)
+      if (ws.gb[j] != 0.0) ws.loaded.push_back(j);
     for (int k = 0; k < n; ++k) {
       ws.rhs[k] = -kappa * vdot(k, [&](int i) {
         double s = 0.0;
-        for (int j = 0; j < 2 * nb; ++j)
-          if (ws.gb[j] != 0.0) s += dbb_[static_cast<std::size_t>(j) * 2 * nb + i] * ws.gb[j];
+        for (int j : ws.loaded) s += dbb_[static_cast<std::size_t>(j) * 2 * nb + i] * ws.gb[j];
         for (int p = 0; p < 3; ++p) s += dbody_[static_cast<std::size_t>(p) * 2 * nb + i] * ws.body[p];
         return s;
       });
@@ -239,10 +241,10 @@ SolveStatus BodyModel::balance(const LoadCase& lc, Workspace& ws, bool use_influ
   ws.rhs[n] = -tot[0];
   ws.rhs[n + 1] = -tot[1];
   ws.rhs[n + 2] = -tot[2] / size;
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(ws.sys);
-  lu.setThreshold(1e-10);
-  if (lu.rank() < n + 3) return SolveStatus::kMechanism;
-  ws.sol = lu.solve(ws.rhs);
+  ws.lu.compute(ws.sys);  // reuses the workspace's storage when the size repeats
+  ws.lu.setThreshold(1e-10);
+  if (ws.lu.rank() < n + 3) return SolveStatus::kMechanism;
+  ws.sol = ws.lu.solve(ws.rhs);
   for (int k = 0; k < n; ++k) {
     const auto& ck = lc.constraints[k];
     const Patch& pa = lc.patches[ck.patch];
@@ -261,25 +263,46 @@ SolveStatus BodyModel::solve_forces(const LoadCase& lc, Workspace& ws, SolvePath
   return balance(lc, ws, influence && has_influence());
 }
 
+namespace {
+
+// sigma += f * column, for the three stress components at once. Cloned for AVX2 (4 doubles and FMA per
+// instruction) with a plain SSE2 fallback, chosen at load time: the hot loop of every DEM check.
+__attribute__((target_clones("avx2", "default"))) void axpy3(int ne, const double* __restrict col, double f,
+                                                             double* __restrict sx, double* __restrict sy,
+                                                             double* __restrict sxy) {
+  for (int e = 0; e < ne; ++e) sx[e] += f * col[e];
+  for (int e = 0; e < ne; ++e) sy[e] += f * col[ne + e];
+  for (int e = 0; e < ne; ++e) sxy[e] += f * col[2 * ne + e];
+}
+
+__attribute__((target_clones("avx2", "default"))) void axpy3f(int ne, const float* __restrict col, double f,
+                                                              double* __restrict sx, double* __restrict sy,
+                                                              double* __restrict sxy) {
+  for (int e = 0; e < ne; ++e) sx[e] += f * static_cast<double>(col[e]);
+  for (int e = 0; e < ne; ++e) sy[e] += f * static_cast<double>(col[ne + e]);
+  for (int e = 0; e < ne; ++e) sxy[e] += f * static_cast<double>(col[2 * ne + e]);
+}
+
+}  // namespace
+
 void BodyModel::stresses_from_influence(Workspace& ws) const {
   const int ne = n_elements();
   const std::size_t len = 3 * static_cast<std::size_t>(ne);
   ws.sxx.assign(ne, 0.0);
   ws.syy.assign(ne, 0.0);
   ws.sxy.assign(ne, 0.0);
-  // One contiguous buffer would be faster still; three arrays keep the Workspace interface plain.
-  ws.tmp.setZero(static_cast<Eigen::Index>(len));
-  double* acc = ws.tmp.data();
-  auto axpy = [&](const double* col, double f) {
-    for (std::size_t i = 0; i < len; ++i) acc[i] += f * col[i];
-  };
-  for (std::size_t j = 0; j < ws.gb.size(); ++j)
-    if (ws.gb[j] != 0.0) axpy(&s_[j * len], ws.gb[j]);
+  // sigma = S g: one AXPY per loaded boundary DOF (a contact touches 2-4 nodes, so ~10 % of the columns).
+  const bool single = !s_float_.empty();
+  for (std::size_t j = 0; j < ws.gb.size(); ++j) {
+    if (ws.gb[j] == 0.0) continue;
+    if (single)
+      axpy3f(ne, &s_float_[j * len], ws.gb[j], ws.sxx.data(), ws.syy.data(), ws.sxy.data());
+    else
+      axpy3(ne, &s_[j * len], ws.gb[j], ws.sxx.data(), ws.syy.data(), ws.sxy.data());
+  }
   for (std::size_t p = 0; p < 3; ++p)
-    if (ws.body[p] != 0.0) axpy(&s_body_[p * len], ws.body[p]);
-  std::copy(acc, acc + ne, ws.sxx.begin());
-  std::copy(acc + ne, acc + 2 * ne, ws.syy.begin());
-  std::copy(acc + 2 * ne, acc + 3 * ne, ws.sxy.begin());
+    if (ws.body[p] != 0.0)
+      axpy3(ne, &s_body_[p * len], ws.body[p], ws.sxx.data(), ws.syy.data(), ws.sxy.data());
 }
 
 void BodyModel::stresses_from_displacement(Workspace& ws) const {

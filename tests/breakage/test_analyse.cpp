@@ -7,6 +7,8 @@
 #include <numbers>
 
 #include "breakage/analyse.hpp"
+#include "core/rng.hpp"
+#include "fem/stress.hpp"
 #include "geometry/polygon.hpp"
 
 using namespace talus;
@@ -138,8 +140,8 @@ TEST(Analyse, BothSupportModesBalanceAndAgreeAcrossPaths) {
     EXPECT_NEAR(da.load_sum.y, 0.0, 1e-9 * 20e3);
     EXPECT_EQ(da.n_plastic, db.n_plastic);
     // (the index may differ between paths when two elements tie to round-off; the SF may not)
-    EXPECT_NEAR(b.elements.sf[da.first.element], da.first.sf, 1e-9 * da.first.sf);
-    EXPECT_NEAR(da.first.sf, db.first.sf, 1e-9 * da.first.sf);
+    EXPECT_NEAR(b.elements.sf[da.first.element], da.first.sf, 1e-6 * da.first.sf);  // single-precision S
+    EXPECT_NEAR(da.first.sf, db.first.sf, 1e-6 * da.first.sf);
     EXPECT_GT(da.n_plastic, 0);
   }
 }
@@ -212,4 +214,40 @@ TEST(Analyse, ResultsIndependentOfThreadCount) {
   };
   const auto one = run(1), four = run(4);
   for (int i = 0; i < n; ++i) EXPECT_EQ(one[i], four[i]) << i;
+}
+
+TEST(Decide, VectorisedSafetyEqualsReference) {
+  // decide() evaluates the elements with a branch-free loop; it must give exactly safety()'s results,
+  // including weak elements, the thin band above sigma_t, pure tension and unstressed elements.
+  fem::BodyModelOptions o;
+  o.mesh.zones.push_back({rectangle(0.004, 0.02, {0.002, 0.0}), 0.3});
+  const fem::BodyModel model(rectangle(0.01, 0.01), o);
+  Scratch s;
+  Rng rng(11);
+  const int ne = model.n_elements();
+  s.ws.sxx.resize(ne);
+  s.ws.syy.resize(ne);
+  s.ws.sxy.resize(ne);
+  s.ws.gb.assign(2 * model.n_boundary(), 0.0);
+  for (int e = 0; e < ne; ++e) {
+    const int kind = e % 5;
+    const double scale = kind == 0 ? 0.0 : kind == 1 ? 1e6 : kind == 2 ? 2e7 : kind == 3 ? 3e8 : 1.2e7;
+    s.ws.sxx[e] = scale * rng.uniform(-1, 1);
+    s.ws.syy[e] = kind == 4 ? 11.99e6 : scale * rng.uniform(-1, 1);
+    s.ws.sxy[e] = kind == 4 ? 0.0 : scale * rng.uniform(-1, 1);
+  }
+  BreakageParams params;
+  const BreakageDecision d = decide(model, params, s);
+  int plastic = 0;
+  for (int e = 0; e < ne; ++e) {
+    HoekBrown hb = params.rock;
+    hb.sigma_c *= model.strength_factors()[e];
+    const fem::Principal p = fem::principal_compression_positive(s.ws.sxx[e], s.ws.syy[e], s.ws.sxy[e]);
+    const ElementSafety ref = safety(hb, p.sigma1, p.sigma3);
+    EXPECT_EQ(s.elements.mode[e], ref.mode) << e;
+    EXPECT_NEAR(s.elements.sf[e], ref.sf, 1e-12 * ref.sf) << e;
+    if (ref.sf < 1.0) ++plastic;
+  }
+  EXPECT_EQ(d.n_plastic, plastic);
+  EXPECT_GT(plastic, 0);
 }

@@ -29,6 +29,7 @@ BodyModelOptions options(int elements) {
   BodyModelOptions o;
   o.mesh.target_elements = elements;
   o.elastic = {7e10, 0.17, Plane::kStrain, 0.01};
+  o.influence_float = false;  // exactness tests; the single-precision S is checked against the direct path
   return o;
 }
 
@@ -140,26 +141,31 @@ TEST(Equilibrium, LoadsAndReactionsBalanceForEverySupport) {
 
 TEST(Equilibrium, InfluenceAndDirectPathsAgree) {
   const Polygon body{{0.0, 0.0}, {0.02, 0.001}, {0.024, 0.014}, {0.008, 0.02}, {-0.004, 0.01}};
-  const BodyModel model(body, options(200));
-  LoadCase lc;
-  const double s = model.perimeter();
-  const int p0 = model.add_arc_patch(lc, 0.9 * s, 1.03 * s);  // wraps past node 0
-  const int p1 = model.add_arc_patch(lc, 0.3 * s, 0.3 * s);   // point force
-  const int p2 = model.add_arc_patch(lc, 0.55 * s, 0.6 * s);
-  lc.loads.push_back({p0, {500.0, 1200.0}});
-  lc.loads.push_back({p1, {-100.0, -700.0}});
-  lc.constraints.push_back({p2, {1.0, 0.0}});
-  lc.constraints.push_back({p2, {0.0, 1.0}});
-  lc.constraints.push_back({p1, normalized(Vec2{0.3, 1.0})});
-  Workspace a, b;
-  ASSERT_EQ(model.solve(lc, a, SolvePath::kInfluence), SolveStatus::kOk);
-  ASSERT_EQ(model.solve(lc, b, SolvePath::kDirect), SolveStatus::kOk);
-  double smax = 0.0;
-  for (int e = 0; e < model.n_elements(); ++e) smax = std::max(smax, std::abs(b.syy[e]));
-  for (int e = 0; e < model.n_elements(); ++e) {
-    EXPECT_NEAR(a.sxx[e], b.sxx[e], 1e-9 * smax);
-    EXPECT_NEAR(a.syy[e], b.syy[e], 1e-9 * smax);
-    EXPECT_NEAR(a.sxy[e], b.sxy[e], 1e-9 * smax);
+  for (bool single : {false, true}) {
+    BodyModelOptions o = options(200);
+    o.influence_float = single;
+    const BodyModel model(body, o);
+    const double tol = single ? 1e-6 : 1e-9;  // single-precision S: ~1e-7 relative
+    LoadCase lc;
+    const double s = model.perimeter();
+    const int p0 = model.add_arc_patch(lc, 0.9 * s, 1.03 * s);  // wraps past node 0
+    const int p1 = model.add_arc_patch(lc, 0.3 * s, 0.3 * s);   // point force
+    const int p2 = model.add_arc_patch(lc, 0.55 * s, 0.6 * s);
+    lc.loads.push_back({p0, {500.0, 1200.0}});
+    lc.loads.push_back({p1, {-100.0, -700.0}});
+    lc.constraints.push_back({p2, {1.0, 0.0}});
+    lc.constraints.push_back({p2, {0.0, 1.0}});
+    lc.constraints.push_back({p1, normalized(Vec2{0.3, 1.0})});
+    Workspace a, b;
+    ASSERT_EQ(model.solve(lc, a, SolvePath::kInfluence), SolveStatus::kOk);
+    ASSERT_EQ(model.solve(lc, b, SolvePath::kDirect), SolveStatus::kOk);
+    double smax = 0.0;
+    for (int e = 0; e < model.n_elements(); ++e) smax = std::max(smax, std::abs(b.syy[e]));
+    for (int e = 0; e < model.n_elements(); ++e) {
+      EXPECT_NEAR(a.sxx[e], b.sxx[e], tol * smax);
+      EXPECT_NEAR(a.syy[e], b.syy[e], tol * smax);
+      EXPECT_NEAR(a.sxy[e], b.sxy[e], tol * smax);
+    }
   }
 }
 
