@@ -38,7 +38,7 @@ std::size_t clip_by_line(const ClipVertex* in, const double* d, std::size_t n, C
     const bool cur_in = d_cur >= 0.0;
     if (prev_in != cur_in) {
       // The edge prev -> cur crosses the line: the crossing point lies on b's boundary, and the piece
-      // of the edge that is kept keeps the edge's a-membership.
+      // of the edge that is kept keeps the edge's flags.
       const double t = d_prev / (d_prev - d_cur);
       const Vec2 x = prev->p() + t * (cur.p() - prev->p());
       // Entering (prev out, cur in): the edge x -> cur is part of prev -> cur.
