@@ -5,7 +5,7 @@
 
 namespace talus::dem {
 
-void build_grid(const Particles& p, Grid& g) {
+void build_grid(const Particles& p, Grid& g, double margin) {
   const std::size_t n = p.size_n();
   g.cell_of.resize(n);
   if (n == 0) {
@@ -24,7 +24,7 @@ void build_grid(const Particles& p, Grid& g) {
     hi.y = std::max(hi.y, p.position[i].y);
     rmax = std::max(rmax, p.radius[i]);
   }
-  g.cell = std::max(2.0 * rmax, 1e-300);
+  g.cell = std::max(2.0 * rmax + margin, 1e-300);
   // A particle that flew far away must not blow the grid up: cap the cell count at about 4 N.
   const double span = std::max(hi.x - lo.x, hi.y - lo.y);
   const double cap = 2.0 * std::sqrt(static_cast<double>(n)) + 1.0;
@@ -46,7 +46,8 @@ void build_grid(const Particles& p, Grid& g) {
   for (std::size_t i = 0; i < n; ++i) g.items[fill[g.cell_of[i]]++] = static_cast<std::uint32_t>(i);
 }
 
-void neighbours_above(const Particles& p, const Grid& g, std::uint32_t i, std::vector<std::uint32_t>& out) {
+void neighbours_above(const Particles& p, const Grid& g, std::uint32_t i, std::vector<std::uint32_t>& out,
+                      double margin) {
   out.clear();
   const int c = static_cast<int>(g.cell_of[i]);
   const int cx = c % g.nx;
@@ -59,12 +60,42 @@ void neighbours_above(const Particles& p, const Grid& g, std::uint32_t i, std::v
       for (std::uint32_t k = g.cell_start[cell]; k < g.cell_start[cell + 1]; ++k) {
         const std::uint32_t j = g.items[k];
         if (j <= i) continue;
-        const double rr = ri + p.radius[j];
+        const double rr = ri + p.radius[j] + margin;
         if (length_squared(p.position[j] - xi) < rr * rr) out.push_back(j);
       }
     }
   }
   std::sort(out.begin(), out.end());
+}
+
+}  // namespace talus::dem
+
+namespace talus::dem {
+
+bool needs_rebuild(const Particles& p, const NeighbourList& nl) {
+  if (nl.ids != p.id) return true;
+  const double limit2 = 0.25 * nl.skin * nl.skin;
+  for (std::size_t i = 0; i < p.size_n(); ++i) {
+    if (length_squared(p.position[i] - nl.built_at[i]) > limit2) return true;
+  }
+  return false;
+}
+
+void build_neighbour_list(const Particles& p, Grid& g, NeighbourList& nl, double skin) {
+  build_grid(p, g, skin);
+  const std::size_t n = p.size_n();
+  nl.skin = skin;
+  nl.start.assign(n + 1, 0);
+  nl.j.clear();
+  std::vector<std::uint32_t> near;
+  for (std::size_t i = 0; i < n; ++i) {
+    neighbours_above(p, g, static_cast<std::uint32_t>(i), near, skin);
+    nl.j.insert(nl.j.end(), near.begin(), near.end());
+    nl.start[i + 1] = static_cast<std::uint32_t>(nl.j.size());
+  }
+  nl.built_at = p.position;
+  nl.ids = p.id;
+  ++nl.builds;
 }
 
 }  // namespace talus::dem

@@ -19,9 +19,27 @@ struct Grid {
   std::vector<std::uint32_t> cell_of;     // cell of each particle
 };
 
-void build_grid(const Particles& p, Grid& g);
+// `margin` (m) enlarges the cell so that pairs up to `margin` apart are found as well.
+void build_grid(const Particles& p, Grid& g, double margin = 0.0);
 
-// Indices j > i whose bounding circles overlap particle i's, ascending.
-void neighbours_above(const Particles& p, const Grid& g, std::uint32_t i, std::vector<std::uint32_t>& out);
+// Indices j > i whose bounding circles, enlarged by `margin` in total, overlap particle i's; ascending.
+void neighbours_above(const Particles& p, const Grid& g, std::uint32_t i, std::vector<std::uint32_t>& out,
+                      double margin = 0.0);
+
+// Verlet list: the pairs whose bounding circles are within `skin` of touching, kept until some
+// particle has moved by more than skin / 2 since the list was built (then no pair that was farther
+// apart than the skin can have come into contact). Bounding circles are centred on the centroid, so
+// rotation does not invalidate the list.
+struct NeighbourList {
+  std::vector<std::uint32_t> start;  // size n + 1: neighbours of i are j[start[i] .. start[i + 1])
+  std::vector<std::uint32_t> j;      // ascending for each i, all > i
+  std::vector<Vec2> built_at;        // centroids when the list was built
+  std::vector<std::int64_t> ids;     // ids when the list was built (a topology change forces a rebuild)
+  double skin = 0;
+  std::int64_t builds = 0;
+};
+
+bool needs_rebuild(const Particles& p, const NeighbourList& nl);
+void build_neighbour_list(const Particles& p, Grid& g, NeighbourList& nl, double skin);
 
 }  // namespace talus::dem

@@ -64,21 +64,32 @@ Sample generate_sample(const GenerationParams& g) {
     out.shapes.push_back(random_particle_shape(rng, nv, aspect, size));
     radius.push_back(bounding_radius(out.shapes.back(), {}));
   }
-  const double r_max = *std::max_element(radius.begin(), radius.end());
-  const double pitch = 2.0 * r_max * g.spacing;
-  // Columns and rows so that nx * ny >= n with the requested outline aspect (height / width).
-  const int nx = std::max(1, static_cast<int>(std::ceil(std::sqrt(g.n_particles / g.box_aspect))));
-  const int ny = (g.n_particles + nx - 1) / nx;
-  out.width = nx * pitch;
-  out.height = ny * pitch;
-  for (int k = 0; k < g.n_particles; ++k) {
-    const auto kk = static_cast<std::size_t>(k);
-    const Vec2 cell_centre{(k % nx + 0.5) * pitch, (k / nx + 0.5) * pitch};
-    // Jitter inside the cell's inscribed disc: |offset| <= pitch / 2 - r.
-    const double room = std::max(0.5 * pitch - radius[kk], 0.0) / std::numbers::sqrt2;
-    const Vec2 offset{rng.uniform(-room, room), rng.uniform(-room, room)};
-    for (Vec2& v : out.shapes[kk]) v += cell_centre + offset;
+  // Shelf placement: each particle gets a square slot of side 2 r spacing (r its bounding radius),
+  // slots are laid left to right in rows, a row as high as its largest slot. Slots are disjoint and each
+  // particle stays inside its slot's inscribed disc, so no two particles overlap. The row width is chosen
+  // so the outline has the requested height / width ratio.
+  double slot_area = 0.0;
+  for (double r : radius) slot_area += 4.0 * r * r * g.spacing * g.spacing;
+  const double row_width = std::sqrt(slot_area / g.box_aspect);
+  double x = 0.0;
+  double y = 0.0;
+  double row_h = 0.0;
+  for (std::size_t k = 0; k < out.shapes.size(); ++k) {
+    const double slot = 2.0 * radius[k] * g.spacing;
+    if (x > 0.0 && x + slot > row_width) {
+      y += row_h;
+      x = 0.0;
+      row_h = 0.0;
+    }
+    // Jitter inside the slot's inscribed disc: |offset| <= slot / 2 - r.
+    const double room = std::max(0.5 * slot - radius[k], 0.0) / std::numbers::sqrt2;
+    const Vec2 centre{x + 0.5 * slot + rng.uniform(-room, room), y + 0.5 * slot + rng.uniform(-room, room)};
+    for (Vec2& v : out.shapes[k]) v += centre;
+    x += slot;
+    row_h = std::max(row_h, slot);
+    out.width = std::max(out.width, x);
   }
+  out.height = y + row_h;
   return out;
 }
 

@@ -36,8 +36,9 @@ struct GenerationParams {
 // Counter-clockwise, centroid at the origin.
 Polygon random_particle_shape(Rng& rng, int n_vertices, double aspect, double size);
 
-// A loose, non-overlapping sample: particles on a jittered grid filling a rectangle whose lower-left
-// corner is the origin. Each particle lies inside the disc inscribed in its grid cell, so none overlap.
+// A loose, non-overlapping sample: particles in jittered rows filling a rectangle whose lower-left
+// corner is the origin. Each particle lies inside the disc inscribed in its own square slot, so none
+// overlap.
 struct Sample {
   std::vector<Polygon> shapes;  // world coordinates
   double width = 0;             // placement outline, m

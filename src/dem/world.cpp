@@ -83,7 +83,13 @@ void World::step() {
 }
 
 void World::detect_particle_contacts() {
-  build_grid(p_, grid_);
+  // Verlet skin: a tenth of the smallest bounding radius, so the list stays short and is rebuilt only
+  // after a particle has moved by 5 % of the smallest particle's radius.
+  if (needs_rebuild(p_, neighbours_)) {
+    double r_min = INFINITY;
+    for (double r : p_.radius) r_min = std::min(r_min, r);
+    build_neighbour_list(p_, grid_, neighbours_, std::isfinite(r_min) ? 0.1 * r_min : 0.0);
+  }
   std::swap(previous_, contacts_);
   const int nthreads = omp_get_max_threads();
   auto& parts = contact_parts_;
@@ -95,14 +101,15 @@ void World::detect_particle_contacts() {
   {
     auto& mine = parts[static_cast<std::size_t>(omp_get_thread_num())];
     mine.clear();
-    std::vector<std::uint32_t> near;
     Overlap ov;
 #pragma omp for schedule(static)
     for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
       const auto i = static_cast<std::uint32_t>(ii);
-      neighbours_above(p_, grid_, i, near);
-      for (std::uint32_t j : near) {
+      for (std::uint32_t k = neighbours_.start[i]; k < neighbours_.start[i + 1]; ++k) {
+        const std::uint32_t j = neighbours_.j[k];
         if (p_.motion[i] == Motion::kKinematic && p_.motion[j] == Motion::kKinematic) continue;
+        const double rr = p_.radius[i] + p_.radius[j];
+        if (length_squared(p_.position[j] - p_.position[i]) >= rr * rr) continue;
         if (!convex_overlap(p_.world(i), p_.world(j), ov)) continue;
         Contact c;
         c.i = i;

@@ -63,6 +63,9 @@ class World {
   void step();
 
   const DemParams& params() const { return params_; }
+  // Contact friction can change between stages (a common way to prepare dense samples is to compact
+  // them with reduced friction).
+  void set_friction(double mu) { params_.contact.friction = mu; }
   Particles& particles() { return p_; }
   const Particles& particles() const { return p_; }
   std::vector<Wall>& walls() { return walls_; }
@@ -76,6 +79,8 @@ class World {
   std::int64_t step_count() const { return step_; }
   std::int64_t next_id() const { return next_id_; }
   std::int64_t take_id() { return next_id_++; }
+  // How often the Verlet neighbour list has been rebuilt (for benchmarks and tests).
+  std::int64_t neighbour_list_builds() const { return neighbours_.builds; }
 
   // Recomputes dt (and, with mass scaling, the scaled masses) after particles were added or removed.
   void update_time_step();
@@ -97,6 +102,7 @@ class World {
   AffineField field_;
   NormalLawFn normal_law_;
   Grid grid_;
+  NeighbourList neighbours_;
   std::vector<Contact> contacts_;
   std::vector<Contact> previous_;
   std::vector<WallContact> wall_contacts_;

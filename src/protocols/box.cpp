@@ -43,15 +43,20 @@ std::int64_t compact_box(dem::World& w, const Compaction& c) {
     wall.max_speed = c.servo_max_speed;
   }
   bool servo = false;
+  // The switch to servo control looks at wall stresses smoothed over about 500 steps: single collisions
+  // of a loose sample with a fast wall give stress spikes that say nothing about the packing.
+  std::vector<double> smooth(walls.size(), 0.0);
+  const double keep = 1.0 - 1.0 / 500.0;
   std::int64_t s = 0;
   for (; s < c.max_steps; ++s) {
     w.step();
     update_box_lengths(walls);
     double lo = INFINITY;
     double worst = 0.0;
-    for (const auto& wall : walls) {
-      const double sigma = dem::wall_stress(wall, t);
-      lo = std::min(lo, sigma);
+    for (std::size_t k = 0; k < walls.size(); ++k) {
+      const double sigma = dem::wall_stress(walls[k], t);
+      smooth[k] = keep * smooth[k] + (1.0 - keep) * sigma;
+      lo = std::min(lo, smooth[k]);
       worst = std::max(worst, std::abs(sigma / c.target_stress - 1.0));
     }
     if (!servo && lo >= c.servo_from * c.target_stress) {

@@ -18,10 +18,10 @@ double box_width(const std::vector<dem::Wall>& walls);
 double box_height(const std::vector<dem::Wall>& walls);
 
 // Isotropic compaction of a box sample to a wall stress (Pa): all walls first move in at `wall_speed`
-// (m/s) until the lowest wall stress reaches `servo_from` x target (collisions of a loose sample with a
-// servo wall would give stress spikes that stall a servo), then every wall is servo-controlled.
-// Steps until every wall stress is within `tolerance` of the target and the assembly is in equilibrium
-// (unbalanced force ratio below `max_unbalanced`), or max_steps; returns the steps.
+// (m/s) until the lowest wall stress (smoothed over ~500 steps) reaches `servo_from` x target (collisions of
+// a loose sample with a servo wall would give stress spikes that stall a servo), then every wall is
+// servo-controlled. Steps until every wall stress is within `tolerance` of the target and the assembly is in
+// equilibrium (unbalanced force ratio below `max_unbalanced`), or max_steps; returns the steps.
 struct Compaction {
   double target_stress = 1e6;
   double wall_speed = 0.5;
