@@ -59,7 +59,7 @@ std::vector<breakage::ContactLoad> make_contacts(const fem::BodyModel& m, Rng& r
 struct Measured {
   double wall_s = 0.0;
   double cpu_s = 0.0;  // process CPU time: robust to other load on a shared machine
-  long checks = 0;
+  double checks = 0;
   long breaks = 0;
 };
 
@@ -86,7 +86,7 @@ Measured measure(const std::vector<std::unique_ptr<fem::BodyModel>>& models,
   }
   const double wall = seconds_since(t0);
   const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-  return {wall, cpu, static_cast<long>(steps) * np, breaks};
+  return {wall, cpu, static_cast<double>(steps) * np, breaks};
 }
 
 }  // namespace

@@ -5,3 +5,5 @@
 void register_run_command(CLI::App& app);
 void register_bench_command(CLI::App& app);
 void register_plot_command(CLI::App& app);
+void register_fea_command(CLI::App& app);
+void register_calibrate_command(CLI::App& app);

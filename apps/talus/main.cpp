@@ -10,6 +10,8 @@ int main(int argc, char** argv) {
   CLI::App app{"Talus: 2D DEM of crushable angular rock particles with per-particle FE breakage"};
   app.set_version_flag("--version", std::string("talus ") + TALUS_VERSION);
   app.require_subcommand(1);
+  register_fea_command(app);
+  register_calibrate_command(app);
   register_run_command(app);
   register_bench_command(app);
   register_plot_command(app);

@@ -1,0 +1,160 @@
+#include "io/fea_spec.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "io/toml_reader.hpp"
+
+namespace talus::io {
+
+const char* to_string(FeaSupport s) {
+  switch (s) {
+    case FeaSupport::kEquilibrium:
+      return "equilibrium";
+    case FeaSupport::kPaper:
+      return "paper";
+    case FeaSupport::kGiven:
+      break;
+  }
+  return "given";
+}
+
+namespace {
+
+Polygon read_body(TomlView& body, double& thickness) {
+  thickness = body.number("thickness", Dim::kLength, 0.01, Range::positive());
+  Polygon p;
+  if (body.has("polygon")) {
+    p = body.points("polygon", Dim::kLength);
+    const PolygonIssue issue = check_convex(p);
+    if (issue != PolygonIssue::kNone)
+      body.fail("polygon", describe(issue), "at least 3 distinct vertices of a convex polygon");
+    return make_ccw(p);
+  }
+  const std::string shape = body.choice("shape", {"disc", "rectangle"});
+  const Vec2 c = body.point("center", Dim::kLength, Vec2{});
+  if (shape == "disc") {
+    const double d = body.number("diameter", Dim::kLength, std::nullopt, Range::positive());
+    const long n = body.integer("segments", 48, 8, 4096);
+    // A vertex at the top and the bottom, so diametral loads sit on corners of the outline.
+    return regular_polygon(static_cast<int>(n), 0.5 * d, c, 0.5 * std::numbers::pi);
+  }
+  const double w = body.number("width", Dim::kLength, std::nullopt, Range::positive());
+  const double h = body.number("height", Dim::kLength, std::nullopt, Range::positive());
+  return rectangle(w, h, c);
+}
+
+void read_fem(TomlView fem, FeaSpec& spec) {
+  auto& m = spec.model;
+  if (fem.has("element_size"))
+    m.mesh.element_size = fem.number("element_size", Dim::kLength, std::nullopt, Range::positive());
+  else
+    m.mesh.target_elements = static_cast<int>(fem.integer("elements", 200, 2, 2000000));
+  m.elastic.plane = fem.choice("plane", {"strain", "stress"}, "strain") == "stress" ? fem::Plane::kStress
+                                                                                    : fem::Plane::kStrain;
+  const std::string sup = fem.choice("support", {"given", "equilibrium", "paper"}, "given");
+  spec.support = sup == "paper"         ? FeaSupport::kPaper
+                 : sup == "equilibrium" ? FeaSupport::kEquilibrium
+                                        : FeaSupport::kGiven;
+  fem.finish();
+}
+
+double distance_to_outline(const Polygon& p, Vec2 x) {
+  double best = INFINITY;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2 a = p[i], e = p[(i + 1) % p.size()] - a;
+    const double t = std::clamp(dot(x - a, e) / length_squared(e), 0.0, 1.0);
+    best = std::min(best, length(a + t * e - x));
+  }
+  return best;
+}
+
+void check_on_outline(TomlView& v, const Polygon& body, Vec2 at) {
+  const double size = std::sqrt(area(body));
+  if (distance_to_outline(body, at) > 0.02 * size)
+    v.fail("at", "point is not on the body's outline", "a point within 2 % of the body size of its boundary");
+}
+
+}  // namespace
+
+void read_rock(TomlView rock, FeaSpec& spec) {
+  auto& hb = spec.breakage.rock;
+  hb.sigma_c = rock.number("sigma_c", Dim::kPressure, 300e6, Range::positive());
+  hb.m_b = rock.number("m_b", Dim::kNone, 25.0, Range::positive());
+  hb.s = rock.number("s", Dim::kNone, 1.0, Range::positive());
+  hb.a = rock.number("a", Dim::kNone, 0.5, {0.0, 1.0, false, true});
+  spec.model.elastic.youngs = rock.number("E", Dim::kPressure, 7e10, Range::positive());
+  spec.model.elastic.poisson = rock.number("nu", Dim::kNone, 0.17, {-1.0, 0.5, false, false});
+  rock.finish();
+}
+
+void read_breakage(TomlView b, FeaSpec& spec) {
+  auto& p = spec.breakage;
+  const std::string c = b.choice("criterion", {"rat", "ind", "both"}, "rat");
+  p.criterion = c == "ind"    ? breakage::Criterion::kInd
+                : c == "both" ? breakage::Criterion::kBoth
+                              : breakage::Criterion::kRat;
+  p.rat_f = b.number("rat_f", Dim::kFraction, 0.4, Range::closed(0.0, 1.0));
+  p.ind_f = b.number("ind_f", Dim::kNone, 1.0, Range::non_negative());
+  p.count_by_area = b.boolean("count_by_area", false);
+  p.friction_stress = b.choice("friction_sigma3", {"element", "zero"}, "element") == "zero"
+                          ? breakage::FrictionStress::kZero
+                          : breakage::FrictionStress::kElement;
+  b.finish();
+}
+
+FeaSpec read_fea_spec(const std::string& path) {
+  TomlDocument doc = TomlDocument::load(path);
+  TomlView root = doc.root();
+  FeaSpec spec;
+  spec.file = path;
+  double thickness = 0.01;
+  TomlView body = root.table("body");
+  spec.body = read_body(body, thickness);
+  body.finish();
+  spec.model.elastic.thickness = thickness;
+  spec.model.stress_influence = false;  // one analysis: the direct solve, and any mesh size
+  read_rock(root.table("rock"), spec);
+  read_fem(root.table("fem"), spec);
+  read_breakage(root.table("breakage"), spec);
+  for (TomlView z : root.tables("weak_zone")) {
+    fem::WeakZone zone;
+    zone.polygon = z.points("polygon", Dim::kLength);
+    if (check_convex(zone.polygon) != PolygonIssue::kNone)
+      z.fail("polygon", describe(check_convex(zone.polygon)), "a convex polygon");
+    zone.strength_factor = z.number("strength_factor", Dim::kFraction, std::nullopt, {0.0, 1e6, false, true});
+    z.finish();
+    spec.model.mesh.zones.push_back(std::move(zone));
+  }
+  for (TomlView l : root.tables("load")) {
+    FeaLoad load;
+    load.at = l.point("at", Dim::kLength);
+    check_on_outline(l, spec.body, load.at);
+    load.force = l.point("force", Dim::kForce);
+    load.width = l.number("width", Dim::kLength, 0.0, Range::non_negative());
+    l.finish();
+    spec.loads.push_back(load);
+  }
+  for (TomlView s : root.tables("support")) {
+    FeaFix fix;
+    fix.at = s.point("at", Dim::kLength);
+    check_on_outline(s, spec.body, fix.at);
+    const std::string f = s.choice("fix", {"xy", "x", "y"}, "xy");
+    fix.fix_x = f != "y";
+    fix.fix_y = f != "x";
+    fix.width = s.number("width", Dim::kLength, 0.0, Range::non_negative());
+    fix.rigid = s.boolean("rigid", false);
+    s.finish();
+    spec.fixes.push_back(fix);
+  }
+  if (spec.loads.empty()) root.fail("load", "no [[load]] given", "at least one [[load]] table");
+  if (spec.support == FeaSupport::kGiven && spec.fixes.empty())
+    root.fail("support", "fem.support = \"given\" but no [[support]] given",
+              "[[support]] tables, or fem.support = \"equilibrium\" | \"paper\"");
+  if (spec.support == FeaSupport::kPaper && spec.loads.size() < 2)
+    root.fail("load", "fem.support = \"paper\" needs at least two loads (contacts)", "two or more [[load]]");
+  root.finish();
+  return spec;
+}
+
+}  // namespace talus::io
