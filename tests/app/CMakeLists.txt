@@ -3,3 +3,9 @@ talus_add_test(test_cli_run SOURCES test_cli_run.cpp LIBS talus_core LABEL integ
 target_compile_definitions(test_cli_run PRIVATE TALUS_BIN="$<TARGET_FILE:talus>"
                                                 TALUS_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
 add_dependencies(test_cli_run talus)
+
+# `talus fea` and `talus calibrate` end to end.
+talus_add_test(test_fea_cli SOURCES test_fea_cli.cpp LIBS talus_core nlohmann_json::nlohmann_json LABEL integration)
+target_compile_definitions(test_fea_cli PRIVATE TALUS_BIN="$<TARGET_FILE:talus>"
+                                                TALUS_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+add_dependencies(test_fea_cli talus)
