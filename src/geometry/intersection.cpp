@@ -304,6 +304,11 @@ ClipVertex* clip_halfplane(std::span<const Vec2> a, Vec2 point, Vec2 normal, Buf
 }  // namespace
 
 bool convex_overlap(std::span<const Vec2> a, std::span<const Vec2> b, Overlap& out, Polygon* polygon) {
+  // Fewer than 3 vertices bound no area; without this guard an empty b (no clip lines) would return a.
+  if (a.size() < 3 || b.size() < 3) {
+    out = Overlap{};
+    return false;
+  }
   std::size_t n = 0;
   StackBuffers stack;
   ClipVertex* poly = clip_convex(a, b, stack, n);

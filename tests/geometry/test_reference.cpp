@@ -487,6 +487,21 @@ TEST(OverlapHard, LargePolygonsBeyondTheStackBuffers) {
   }
 }
 
+TEST(OverlapHard, InvalidInputsGiveNoOverlap) {
+  const Polygon sq = rectangle(1.0, 1.0);
+  const Polygon none;
+  const Polygon segment{{-1.0, 0.0}, {1.0, 0.0}};
+  const Polygon point{{0.0, 0.0}};
+  for (const Polygon* bad : {&none, &segment, &point}) {
+    EXPECT_FALSE(overlaps(sq, *bad));
+    EXPECT_FALSE(overlaps(*bad, sq));
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  Overlap ov;
+  convex_overlap(sq, Polygon{{0.0, 0.0}, {nan, 0.0}, {0.0, 1.0}}, ov);  // must not crash; result unspecified
+  EXPECT_FALSE(halfplane_overlap(none, {0.0, 0.0}, {0.0, 1.0}, ov));
+}
+
 TEST(OverlapHard, HalfPlaneAgainstBoost) {
   Rng rng(23);
   for (int k = 0; k < 2000; ++k) {
