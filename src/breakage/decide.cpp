@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "breakage/analyse.hpp"
+#include "fem/simd.hpp"
 #include "fem/stress.hpp"
 
 namespace talus::breakage {
@@ -12,10 +13,10 @@ namespace {
 // Principal stresses and safety factors of n elements for a = 0.5: the same arithmetic as safety()
 // (tested to agree exactly), branch-free so that it vectorises; cloned for AVX2. Shear is marked by
 // storing -SF - 1 (resolved by the caller). This runs for every element of every particle at every check.
-__attribute__((target_clones("avx2", "default"))) void safety_sqrt(
-    int n, const double* __restrict sxx, const double* __restrict syy, const double* __restrict sxy,
-    const double* __restrict fac, const double* __restrict inv_fac, double sigma_c, double m_b, double s,
-    double* __restrict s1, double* __restrict s3, double* __restrict sf) {
+TALUS_SIMD_CLONES void safety_sqrt(int n, const double* __restrict sxx, const double* __restrict syy,
+                                   const double* __restrict sxy, const double* __restrict fac,
+                                   const double* __restrict inv_fac, double sigma_c, double m_b, double s,
+                                   double* __restrict s1, double* __restrict s3, double* __restrict sf) {
   const double st0 = -s * sigma_c / m_b;  // tensile strength of the intact rock, Pa
   const double k0 = m_b / sigma_c;
   const double inf = std::numeric_limits<double>::infinity();

@@ -97,6 +97,7 @@ struct Workspace {
   Eigen::VectorXd rhs, sol, tmp;
   std::vector<Eigen::VectorXd> cols;
   std::vector<int> loaded;
+  std::vector<double> wk;
   Eigen::FullPivLU<Eigen::MatrixXd> lu;
 };
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "fem/body_model.hpp"
+#include "fem/simd.hpp"
 
 namespace talus::fem {
 
@@ -176,32 +177,31 @@ SolveStatus BodyModel::balance(const LoadCase& lc, Workspace& ws, bool use_influ
     return s;
   };
   if (use_influence) {
-    for (int l = 0; l < n; ++l) {
-      const auto& cl = lc.constraints[l];
-      const Patch& pl = lc.patches[cl.patch];
-      for (int k = 0; k < n; ++k) {
-        ws.sys(k, l) = kappa * vdot(k, [&](int i) {
-                         double s = 0.0;
-                         for (int q = pl.begin; q < pl.end; ++q) {
-                           const int b = lc.entries[q].bnode;
-                           const double w = lc.entries[q].weight;
-                           s += w * (cl.direction.x * dbb_[static_cast<std::size_t>(2 * b) * 2 * nb + i] +
-                                     cl.direction.y * dbb_[static_cast<std::size_t>(2 * b + 1) * 2 * nb + i]);
-                         }
-                         return s;
-                       });
+    // D is symmetric, so v_k^T D x = (D v_k)^T x: form w_k = D v_k from a few contiguous columns of Dbb,
+    // then every entry of A and of the right-hand side is a short dot product.
+    const std::size_t m = 2 * static_cast<std::size_t>(nb);
+    ws.wk.assign(n * m, 0.0);
+    for (int k = 0; k < n; ++k) {
+      const auto& ck = lc.constraints[k];
+      const Patch& pk = lc.patches[ck.patch];
+      double* w = &ws.wk[k * m];
+      for (int q = pk.begin; q < pk.end; ++q) {
+        const int b = lc.entries[q].bnode;
+        const double wx = lc.entries[q].weight * ck.direction.x, wy = lc.entries[q].weight * ck.direction.y;
+        const double* cx = &dbb_[static_cast<std::size_t>(2 * b) * m];
+        const double* cy = &dbb_[static_cast<std::size_t>(2 * b + 1) * m];
+        for (std::size_t i = 0; i < m; ++i) w[i] += wx * cx[i] + wy * cy[i];
       }
     }
-    ws.loaded.clear();
-    for (int j = 0; j < 2 * nb; ++j)
-      if (ws.gb[j] != 0.0) ws.loaded.push_back(j);
     for (int k = 0; k < n; ++k) {
-      ws.rhs[k] = -kappa * vdot(k, [&](int i) {
-        double s = 0.0;
-        for (int j : ws.loaded) s += dbb_[static_cast<std::size_t>(j) * 2 * nb + i] * ws.gb[j];
-        for (int p = 0; p < 3; ++p) s += dbody_[static_cast<std::size_t>(p) * 2 * nb + i] * ws.body[p];
-        return s;
-      });
+      const double* w = &ws.wk[k * m];
+      for (int l = 0; l < n; ++l) ws.sys(l, k) = kappa * vdot(l, [&](int i) { return w[i]; });
+      double r = 0.0;
+      for (std::size_t j = 0; j < m; ++j) r += w[j] * ws.gb[j];
+      for (int p = 0; p < 3; ++p)  // body patterns: v_k^T D_body c
+        if (ws.body[p] != 0.0)
+          r += vdot(k, [&](int i) { return dbody_[static_cast<std::size_t>(p) * m + i]; }) * ws.body[p];
+      ws.rhs[k] = -kappa * r;
     }
   } else {
     ws.cols.resize(n + 1);
@@ -267,17 +267,15 @@ namespace {
 
 // sigma += f * column, for the three stress components at once. Cloned for AVX2 (4 doubles and FMA per
 // instruction) with a plain SSE2 fallback, chosen at load time: the hot loop of every DEM check.
-__attribute__((target_clones("avx2", "default"))) void axpy3(int ne, const double* __restrict col, double f,
-                                                             double* __restrict sx, double* __restrict sy,
-                                                             double* __restrict sxy) {
+TALUS_SIMD_CLONES void axpy3(int ne, const double* __restrict col, double f, double* __restrict sx,
+                             double* __restrict sy, double* __restrict sxy) {
   for (int e = 0; e < ne; ++e) sx[e] += f * col[e];
   for (int e = 0; e < ne; ++e) sy[e] += f * col[ne + e];
   for (int e = 0; e < ne; ++e) sxy[e] += f * col[2 * ne + e];
 }
 
-__attribute__((target_clones("avx2", "default"))) void axpy3f(int ne, const float* __restrict col, double f,
-                                                              double* __restrict sx, double* __restrict sy,
-                                                              double* __restrict sxy) {
+TALUS_SIMD_CLONES void axpy3f(int ne, const float* __restrict col, double f, double* __restrict sx,
+                              double* __restrict sy, double* __restrict sxy) {
   for (int e = 0; e < ne; ++e) sx[e] += f * static_cast<double>(col[e]);
   for (int e = 0; e < ne; ++e) sy[e] += f * static_cast<double>(col[ne + e]);
   for (int e = 0; e < ne; ++e) sxy[e] += f * static_cast<double>(col[2 * ne + e]);

@@ -245,7 +245,11 @@ TEST(Decide, VectorisedSafetyEqualsReference) {
     const fem::Principal p = fem::principal_compression_positive(s.ws.sxx[e], s.ws.syy[e], s.ws.sxy[e]);
     const ElementSafety ref = safety(hb, p.sigma1, p.sigma3);
     EXPECT_EQ(s.elements.mode[e], ref.mode) << e;
-    EXPECT_NEAR(s.elements.sf[e], ref.sf, 1e-12 * ref.sf) << e;
+    if (std::isinf(ref.sf)) {
+      EXPECT_TRUE(std::isinf(s.elements.sf[e])) << e;
+    } else {
+      EXPECT_NEAR(s.elements.sf[e], ref.sf, 1e-12 * ref.sf) << e;
+    }
     if (ref.sf < 1.0) ++plastic;
   }
   EXPECT_EQ(d.n_plastic, plastic);
