@@ -1,14 +1,21 @@
 # Test executables, one per module. Label "unit" tests are quick and also run under ASan+UBSan;
-# label "integration" tests run the CLI end to end (release tree only).
+# label "integration" tests run assemblies and the CLI end to end (release tree only).
+# WHOLE registers the executable as one ctest test instead of one per gtest case (for suites whose
+# cases share an expensive set-up, such as CLI runs, and must not run concurrently).
 include(GoogleTest)
 function(talus_add_test name)
-  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "WHOLE" "LABEL" "SOURCES;LIBS" ${ARGN})
   if(NOT T_LABEL)
     set(T_LABEL unit)
   endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock talus_options)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+  if(T_WHOLE)
+    add_test(NAME ${name} COMMAND ${name})
+    set_tests_properties(${name} PROPERTIES LABELS ${T_LABEL})
+  else()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 foreach(module core geometry dem fem breakage protocols analysis io app)

@@ -126,14 +126,17 @@ TEST(Assembly, ServoBringsWallStressesToTarget) {
 }
 
 TEST(Assembly, SqueezedBoxGivesMonotoneReproducibleWallForce) {
-  // One-dimensional compression: after an isotropic compaction to 1 MPa the side and bottom walls are
-  // locked and the top wall moves in at a constant strain rate of 0.5 /s (1e-6 strain per step). The
-  // first 1 % of strain rearranges the packing from the isotropic to the one-dimensional stress state
-  // (its force can dip); from there the force must rise at every sample (each 0.2 % of strain).
+  // One-dimensional compression of a dense sample: compacted to 1 MPa without friction (a dense,
+  // stable packing), friction restored, then the side and bottom walls are locked and the top wall moves
+  // in at a constant strain rate of 0.5 /s (1e-6 strain per step). After 1 % of strain (the packing
+  // adapts from the isotropic to the one-dimensional stress state) the force must rise at every sample
+  // (each 0.2 % of strain).
   omp_set_num_threads(1);
   auto squeeze = [](std::vector<double>& forces) {
     World w = protocols::build_world(compression_case(120, 8));
+    w.set_friction(0.0);
     compact(w, 1e6);
+    w.set_friction(0.5);
     for (auto& wall : w.walls()) {
       wall.control = WallControl::kVelocity;
       wall.velocity = 0.0;
