@@ -310,6 +310,11 @@ std::vector<Vec2> TomlView::points(std::string_view key, Dim dim) {
     }
     out.push_back({xy[0], xy[1]});
   }
+  if (record_) {
+    toml::array rec;
+    for (Vec2 v : out) rec.push_back(toml::array{v.x, v.y});
+    table_at(doc_->resolved(), prefix_).insert_or_assign(std::string(key), rec);
+  }
   return out;
 }
 

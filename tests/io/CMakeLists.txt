@@ -1,1 +1,2 @@
-talus_add_test(test_io SOURCES test_units.cpp test_case_config.cpp test_files.cpp LIBS talus_io)
+talus_add_test(test_io SOURCES test_units.cpp test_case_config.cpp test_files.cpp test_config_doc.cpp LIBS talus_io)
+target_compile_definitions(test_io PRIVATE TALUS_DOCS="${PROJECT_SOURCE_DIR}/docs")
