@@ -178,6 +178,25 @@ void BodyModel::build_influence() {
         dbody_[static_cast<std::size_t>(col - 2 * nb) * 2 * nb + i] = ui;
     }
   }
+  if (options_.influence_displacement) {
+    std::vector<double>().swap(s_);
+    std::vector<double>().swap(s_body_);
+    const std::size_t nd = static_cast<std::size_t>(ndof);
+    u_.assign(nd * 2 * nb, 0.0);
+    u_body_.assign(nd * 3, 0.0);
+    for (int col = 0; col < ncol; ++col)
+      for (int d = 0; d < ndof; ++d) {
+        if (col < 2 * nb)
+          u_[static_cast<std::size_t>(col) * nd + d] = u_at(col, d);
+        else
+          u_body_[static_cast<std::size_t>(col - 2 * nb) * nd + d] = u_at(col, d);
+      }
+    if (options_.influence_float) {
+      u_float_.assign(u_.begin(), u_.end());
+      std::vector<double>().swap(u_);
+    }
+    return;
+  }
   if (options_.influence_float) {
     s_float_.assign(s_.begin(), s_.end());
     std::vector<double>().swap(s_);
@@ -189,7 +208,7 @@ std::size_t BodyModel::memory_bytes() const {
   b += mesh_.nodes.size() * sizeof(Vec2) + mesh_.elements.size() * (sizeof(mesh_.elements[0]) + sizeof(int));
   b += centroids_.size() * (sizeof(Vec2) + 2 * sizeof(double) + sizeof(Mat36));
   b += (s_.size() + s_body_.size() + dbb_.size() + dbody_.size()) * sizeof(double);
-  b += s_float_.size() * sizeof(float);
+  b += (s_float_.size() + u_float_.size()) * sizeof(float) + (u_.size() + u_body_.size()) * sizeof(double);
   b += 3 * patterns_[0].size() * sizeof(double);
   b += static_cast<std::size_t>(factor_->ldlt.matrixL().nestedExpression().nonZeros()) * 12;
   b += static_cast<std::size_t>(stiffness_->nonZeros()) * 12;

@@ -31,9 +31,14 @@ struct BodyModelOptions {
   // Precompute S and Dbb (about 8 (3 n_e + 2 n_b) 2 n_b bytes, ~0.35 MB for 200 elements). Without it every
   // analysis runs a sparse back-substitution instead (the "direct" path).
   bool stress_influence = true;
-  // Store S in single precision: half the memory traffic of the check's hot loop (which is memory-bound)
-  // for a relative stress error of ~1e-7, far below any modelling error. Accumulation stays in double.
-  bool influence_float = true;
+  // Cache nodal displacements per unit boundary force (U: 2 n_nodes x 2 n_b) and recover the element
+  // stresses as (D B)_e u_e, instead of caching the element stresses (S: 3 n_e x 2 n_b, ~2.6x larger).
+  // The check's hot loop is memory-bound, so the smaller matrix is as fast and needs less memory.
+  bool influence_displacement = true;
+  // Store the influence matrix in single precision: ~25 % less memory and traffic, for a relative stress
+  // error of ~1e-7 (S) or ~1e-6 (U, whose stresses are differences of displacements). Accumulation is
+  // always in double.
+  bool influence_float = false;
 };
 
 // A unit force spread over boundary nodes: weights sum to 1. As a load it carries force F as w_i F at
@@ -98,6 +103,7 @@ struct Workspace {
   std::vector<Eigen::VectorXd> cols;
   std::vector<int> loaded;
   std::vector<double> wk;
+  std::vector<double> uacc;
   Eigen::FullPivLU<Eigen::MatrixXd> lu;
 };
 
@@ -117,7 +123,7 @@ class BodyModel {
   // Strength factor of each element (1 outside weak zones).
   std::span<const double> strength_factors() const { return strength_; }
   std::span<const double> inverse_strength_factors() const { return inv_strength_; }
-  bool has_influence() const { return !s_.empty() || !s_float_.empty(); }
+  bool has_influence() const { return !s_.empty() || !s_float_.empty() || !u_.empty() || !u_float_.empty(); }
   std::size_t memory_bytes() const;
 
   // Boundary parametrised by arc length s in [0, perimeter), counter-clockwise from boundary node 0.
@@ -177,6 +183,10 @@ class BodyModel {
   std::vector<double> s_;       // 3 n_e x 2 n_b (double precision), or empty
   std::vector<float> s_float_;  // the same in single precision, or empty
   std::vector<double> s_body_;  // 3 n_e x 3
+  // or (influence_displacement) nodal displacements: column j = u(2 n_nodes) for boundary DOF j
+  std::vector<double> u_;
+  std::vector<float> u_float_;
+  std::vector<double> u_body_;  // 2 n_nodes x 3
   std::vector<double> dbb_;     // 2 n_b x 2 n_b
   std::vector<double> dbody_;   // 2 n_b x 3: boundary displacements per body pattern
 };

@@ -283,8 +283,49 @@ TALUS_SIMD_CLONES void axpy3f(int ne, const float* __restrict col, double f, dou
 
 }  // namespace
 
+namespace {
+TALUS_SIMD_CLONES void axpyf(int n, const float* __restrict col, double f, double* __restrict acc) {
+  for (int i = 0; i < n; ++i) acc[i] += f * static_cast<double>(col[i]);
+}
+TALUS_SIMD_CLONES void axpyd(int n, const double* __restrict col, double f, double* __restrict acc) {
+  for (int i = 0; i < n; ++i) acc[i] += f * col[i];
+}
+}  // namespace
+
 void BodyModel::stresses_from_influence(Workspace& ws) const {
   const int ne = n_elements();
+  if (!u_.empty() || !u_float_.empty()) {
+    // u = sum_j g_j U_j over the loaded boundary DOFs (+ body patterns), then sigma_e = (D B)_e u_e.
+    const int nd = 2 * n_nodes();
+    ws.uacc.assign(nd, 0.0);
+    double* u = ws.uacc.data();
+    for (std::size_t j = 0; j < ws.gb.size(); ++j) {
+      if (ws.gb[j] == 0.0) continue;
+      if (!u_float_.empty())
+        axpyf(nd, &u_float_[j * nd], ws.gb[j], u);
+      else
+        axpyd(nd, &u_[j * nd], ws.gb[j], u);
+    }
+    for (std::size_t p = 0; p < 3; ++p)
+      if (ws.body[p] != 0.0) axpyd(nd, &u_body_[p * nd], ws.body[p], u);
+    ws.sxx.resize(ne);
+    ws.syy.resize(ne);
+    ws.sxy.resize(ne);
+    for (int e = 0; e < ne; ++e) {
+      const auto& t = mesh_.elements[e];
+      const double ue[6] = {u[2 * t[0]],     u[2 * t[0] + 1], u[2 * t[1]],
+                            u[2 * t[1] + 1], u[2 * t[2]],     u[2 * t[2] + 1]};
+      const Mat36& db = db_[e];
+      double s[3];
+      for (int r = 0; r < 3; ++r)
+        s[r] = db[r][0] * ue[0] + db[r][1] * ue[1] + db[r][2] * ue[2] + db[r][3] * ue[3] + db[r][4] * ue[4] +
+               db[r][5] * ue[5];
+      ws.sxx[e] = s[0];
+      ws.syy[e] = s[1];
+      ws.sxy[e] = s[2];
+    }
+    return;
+  }
   const std::size_t len = 3 * static_cast<std::size_t>(ne);
   ws.sxx.assign(ne, 0.0);
   ws.syy.assign(ne, 0.0);

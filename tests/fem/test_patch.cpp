@@ -29,7 +29,7 @@ BodyModelOptions options(int elements) {
   BodyModelOptions o;
   o.mesh.target_elements = elements;
   o.elastic = {7e10, 0.17, Plane::kStrain, 0.01};
-  o.influence_float = false;  // exactness tests; the single-precision S is checked against the direct path
+  o.influence_float = false;  // exactness tests; single precision is checked against the direct path
   return o;
 }
 
@@ -141,11 +141,13 @@ TEST(Equilibrium, LoadsAndReactionsBalanceForEverySupport) {
 
 TEST(Equilibrium, InfluenceAndDirectPathsAgree) {
   const Polygon body{{0.0, 0.0}, {0.02, 0.001}, {0.024, 0.014}, {0.008, 0.02}, {-0.004, 0.01}};
-  for (bool single : {false, true}) {
+  for (int variant = 0; variant < 4; ++variant) {
     BodyModelOptions o = options(200);
-    o.influence_float = single;
+    o.influence_float = variant % 2 == 1;
+    o.influence_displacement = variant >= 2;
     const BodyModel model(body, o);
-    const double tol = single ? 1e-6 : 1e-9;  // single-precision S: ~1e-7 relative
+    // single precision: ~1e-7 relative for S, ~1e-6 for U (stresses are differences of displacements)
+    const double tol = variant == 1 ? 1e-6 : variant == 3 ? 2e-5 : 1e-9;
     LoadCase lc;
     const double s = model.perimeter();
     const int p0 = model.add_arc_patch(lc, 0.9 * s, 1.03 * s);  // wraps past node 0
