@@ -6,7 +6,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <ctime>
 #include <memory>
 #include <numbers>
@@ -92,8 +91,9 @@ Measured measure(const std::vector<std::unique_ptr<fem::BodyModel>>& models,
 }  // namespace
 
 nlohmann::ordered_json run_fea_check_bench(int threads) {
-  const int n_particles = std::getenv("FEA_NP") ? std::atoi(std::getenv("FEA_NP")) : 64,
-            steps = 256000 / n_particles, n_sets = 32;
+  // 256 particles: their cached data (~0.25 MB each) far exceeds the caches, as in an assembly, where the
+  // DEM touches plenty of other memory between two checks of a particle.
+  const int n_particles = 256, steps = 400, n_sets = 32;
   fem::BodyModelOptions options;
   options.mesh.target_elements = 200;
   Rng rng(2011);
@@ -116,6 +116,14 @@ nlohmann::ordered_json run_fea_check_bench(int threads) {
   (void)measure(models, loads, 50, threads, breakage::Support::kPaper);  // warm caches
   const Measured paper = measure(models, loads, steps, threads, breakage::Support::kPaper);
   const Measured equil = measure(models, loads, steps, threads, breakage::Support::kEquilibrium);
+  // The same analyses on the first 16 particles only (all their data stays in cache): the compute-bound
+  // rate, to tell memory traffic from arithmetic.
+  std::vector<std::unique_ptr<fem::BodyModel>> few;
+  for (int p = 0; p < 16; ++p) few.push_back(std::make_unique<fem::BodyModel>(*models[p]));
+  const std::vector<std::vector<std::vector<breakage::ContactLoad>>> few_loads(loads.begin(),
+                                                                               loads.begin() + 16);
+  (void)measure(few, few_loads, 50, threads, breakage::Support::kPaper);
+  const Measured cached = measure(few, few_loads, 4000, threads, breakage::Support::kPaper);
   const double rate = paper.checks / paper.wall_s;
   const double first = first_total / n_particles;
   nlohmann::ordered_json j;
@@ -130,6 +138,7 @@ nlohmann::ordered_json run_fea_check_bench(int threads) {
   j["checks_per_cpu_s"] = paper.checks / paper.cpu_s;
   j["support"] = "paper";
   j["checks_per_s_equilibrium"] = equil.checks / equil.wall_s;
+  j["checks_per_s_cache_resident"] = cached.checks / cached.wall_s;
   j["elements_per_particle"] = static_cast<double>(elements) / n_particles;
   j["first_analysis_s"] = first;
   // How many cached checks one thread does in the time of one first analysis.

@@ -35,10 +35,10 @@ struct BodyModelOptions {
   // stresses as (D B)_e u_e, instead of caching the element stresses (S: 3 n_e x 2 n_b, ~2.6x larger).
   // The check's hot loop is memory-bound, so the smaller matrix is as fast and needs less memory.
   bool influence_displacement = true;
-  // Store the influence matrix in single precision: ~25 % less memory and traffic, for a relative stress
-  // error of ~1e-7 (S) or ~1e-6 (U, whose stresses are differences of displacements). Accumulation is
-  // always in double.
-  bool influence_float = false;
+  // Store the influence matrix in single precision: half the traffic of the check's memory-bound loop and
+  // ~25 % less memory per particle, for a relative stress error of ~1e-7 (S) or ~1e-6 (U, whose stresses
+  // are differences of displacements) - far below any modelling error. Accumulation is always in double.
+  bool influence_float = true;
 };
 
 // A unit force spread over boundary nodes: weights sum to 1. As a load it carries force F as w_i F at

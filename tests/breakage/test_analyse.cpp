@@ -140,8 +140,9 @@ TEST(Analyse, BothSupportModesBalanceAndAgreeAcrossPaths) {
     EXPECT_NEAR(da.load_sum.y, 0.0, 1e-9 * 20e3);
     EXPECT_EQ(da.n_plastic, db.n_plastic);
     // (the index may differ between paths when two elements tie to round-off; the SF may not)
-    EXPECT_NEAR(b.elements.sf[da.first.element], da.first.sf, 1e-9 * da.first.sf);
-    EXPECT_NEAR(da.first.sf, db.first.sf, 1e-9 * da.first.sf);
+    // single-precision influence data: stresses to ~1e-6 relative
+    EXPECT_NEAR(b.elements.sf[da.first.element], da.first.sf, 2e-5 * da.first.sf);
+    EXPECT_NEAR(da.first.sf, db.first.sf, 2e-5 * da.first.sf);
     EXPECT_GT(da.n_plastic, 0);
   }
 }
