@@ -57,6 +57,7 @@ struct Scratch {
   ElementState elements;
   std::vector<Vec2> points;     // plastic centroids
   std::vector<double> weights;  // 1 / SF
+  std::vector<int> plastic;     // their element indices
   std::vector<int> order;
 };
 

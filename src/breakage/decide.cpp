@@ -49,6 +49,9 @@ int evaluate_elements(const fem::BodyModel& model, const BreakageParams& params,
   es.sigma3.resize(ne);
   es.mode.resize(ne);
   es.sf.resize(ne);
+  scratch.points.clear();
+  scratch.weights.clear();
+  scratch.plastic.clear();
   const auto& ws = scratch.ws;
   const auto strength = model.strength_factors();
   const HoekBrown& rock = params.rock;
@@ -56,14 +59,27 @@ int evaluate_elements(const fem::BodyModel& model, const BreakageParams& params,
     safety_sqrt(ne, ws.sxx.data(), ws.syy.data(), ws.sxy.data(), strength.data(),
                 model.inverse_strength_factors().data(), rock.sigma_c, rock.m_b, rock.s, es.sigma1.data(),
                 es.sigma3.data(), es.sf.data());
+    // Decode the modes, apply the floor, and find the smallest SF and the plastic elements in one pass.
     const double inf = std::numeric_limits<double>::infinity();
+    int first = -1;
+    double best = inf;
+    const auto centroids = model.centroids();
     for (int e = 0; e < ne; ++e) {
-      const bool shear = es.sf[e] < 0.0;
-      const double v = shear ? -es.sf[e] - 1.0 : es.sf[e];
+      const double raw = es.sf[e];
+      const bool shear = raw < 0.0;
+      double v = shear ? -raw - 1.0 : raw;
       const bool none = v == inf;
       es.mode[e] = none ? FailureMode::kNone : shear ? FailureMode::kShear : FailureMode::kTensile;
-      es.sf[e] = none ? v : std::max(v, kSafetyFloor);
+      v = none ? v : std::max(v, kSafetyFloor);
+      es.sf[e] = v;
+      if (v < best) best = v, first = e;
+      if (v < 1.0) {
+        scratch.points.push_back(centroids[e]);
+        scratch.weights.push_back(1.0 / v);
+        scratch.plastic.push_back(e);
+      }
     }
+    return first;
   } else {
     HoekBrown hb = rock;
     for (int e = 0; e < ne; ++e) {
@@ -78,8 +94,14 @@ int evaluate_elements(const fem::BodyModel& model, const BreakageParams& params,
   }
   int first = -1;
   double best = std::numeric_limits<double>::infinity();
-  for (int e = 0; e < ne; ++e)
+  for (int e = 0; e < ne; ++e) {
     if (es.sf[e] < best) best = es.sf[e], first = e;
+    if (es.sf[e] < 1.0) {
+      scratch.points.push_back(model.centroids()[e]);
+      scratch.weights.push_back(1.0 / es.sf[e]);
+      scratch.plastic.push_back(e);
+    }
+  }
   return first;
 }
 
@@ -112,16 +134,8 @@ BreakageDecision decide(const fem::BodyModel& model, const BreakageParams& param
   const int first = evaluate_elements(model, params, scratch);
   d.first = describe_first(model, params, scratch, first);
   const auto areas = model.areas();
-  const auto& es = scratch.elements;
-  scratch.points.clear();
-  scratch.weights.clear();
   double plastic_area = 0.0;
-  for (int e = 0; e < d.n_elements; ++e) {
-    if (!(es.sf[e] < 1.0)) continue;
-    scratch.points.push_back(model.centroids()[e]);
-    scratch.weights.push_back(1.0 / es.sf[e]);
-    plastic_area += areas[e];
-  }
+  for (int e : scratch.plastic) plastic_area += areas[e];
   d.n_plastic = static_cast<int>(scratch.points.size());
   d.rat =
       params.count_by_area ? plastic_area / model.area() : static_cast<double>(d.n_plastic) / d.n_elements;
