@@ -101,7 +101,11 @@ void BodyModel::build_matrices() {
   factor->ldlt.compute(kred);
   if (factor->ldlt.info() != Eigen::Success) throw std::runtime_error("stiffness factorisation failed");
   factor_ = factor;
+  build_patterns();
+}
 
+void BodyModel::build_patterns() {
+  const int nn = n_nodes();
   // Body-force patterns: consistent nodal forces of a unit body force per area in x, in y, and of the
   // rotational field z x (r - c) about the centroid c; for a linear field on a CST the consistent force
   // at node i is A/12 (2 b_i + b_j + b_k).

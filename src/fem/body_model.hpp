@@ -154,10 +154,13 @@ class BodyModel {
  private:
   struct Factor;
   void build_matrices();
+  void build_patterns();
   void build_influence();
   Eigen::VectorXd full_load(const Workspace& ws) const;
   void solve_reduced(const Eigen::VectorXd& g, Eigen::VectorXd& u) const;  // K0 u = g, u_fixed = 0
   SolveStatus balance(const LoadCase& lc, Workspace& ws, bool use_influence) const;
+  void constraint_block_influence(const LoadCase& lc, Workspace& ws, double kappa) const;
+  void constraint_block_direct(const LoadCase& lc, Workspace& ws, double kappa) const;
   void stresses_from_displacement(Workspace& ws) const;
   int edge_at(double s) const;
 

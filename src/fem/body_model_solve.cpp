@@ -124,26 +124,99 @@ Eigen::VectorXd BodyModel::internal_forces(const Eigen::VectorXd& u) const {
   return (*stiffness_) * u;
 }
 
+namespace {
+
+// Adds the patch's nodal forces for a resultant f to the boundary force vector.
+void spread(const LoadCase& lc, int patch, Vec2 f, std::vector<double>& gb) {
+  const Patch& pa = lc.patches[patch];
+  for (int i = pa.begin; i < pa.end; ++i) {
+    gb[2 * lc.entries[i].bnode] += lc.entries[i].weight * f.x;
+    gb[2 * lc.entries[i].bnode + 1] += lc.entries[i].weight * f.y;
+  }
+}
+
+// v_k . field, with v_k the boundary vector of constraint k (its patch weights times its direction).
+template <class Field>
+double constraint_dot(const LoadCase& lc, int k, const Field& field) {
+  const auto& con = lc.constraints[k];
+  const Patch& pa = lc.patches[con.patch];
+  double s = 0.0;
+  for (int i = pa.begin; i < pa.end; ++i) {
+    const int b = lc.entries[i].bnode;
+    s += lc.entries[i].weight * (con.direction.x * field(2 * b) + con.direction.y * field(2 * b + 1));
+  }
+  return s;
+}
+
+}  // namespace
+
+void BodyModel::constraint_block_influence(const LoadCase& lc, Workspace& ws, double kappa) const {
+  // D is symmetric, so v_k^T D x = (D v_k)^T x: form w_k = D v_k from a few contiguous columns of Dbb,
+  // then every entry of A and of the right-hand side is a short dot product.
+  const int n = static_cast<int>(lc.constraints.size());
+  const std::size_t m = 2 * static_cast<std::size_t>(n_boundary());
+  ws.wk.assign(n * m, 0.0);
+  for (int k = 0; k < n; ++k) {
+    const auto& ck = lc.constraints[k];
+    const Patch& pk = lc.patches[ck.patch];
+    double* w = &ws.wk[k * m];
+    for (int q = pk.begin; q < pk.end; ++q) {
+      const int b = lc.entries[q].bnode;
+      const double wx = lc.entries[q].weight * ck.direction.x, wy = lc.entries[q].weight * ck.direction.y;
+      const double* cx = &dbb_[static_cast<std::size_t>(2 * b) * m];
+      const double* cy = &dbb_[static_cast<std::size_t>(2 * b + 1) * m];
+      for (std::size_t i = 0; i < m; ++i) w[i] += wx * cx[i] + wy * cy[i];
+    }
+  }
+  for (int k = 0; k < n; ++k) {
+    const double* w = &ws.wk[k * m];
+    for (int l = 0; l < n; ++l) ws.sys(l, k) = kappa * constraint_dot(lc, l, [&](int i) { return w[i]; });
+    double r = 0.0;
+    for (std::size_t j = 0; j < m; ++j) r += w[j] * ws.gb[j];
+    for (int p = 0; p < 3; ++p)  // body patterns: v_k^T D_body c
+      if (ws.body[p] != 0.0)
+        r += constraint_dot(lc, k, [&](int i) { return dbody_[static_cast<std::size_t>(p) * m + i]; }) *
+             ws.body[p];
+    ws.rhs[k] = -kappa * r;
+  }
+}
+
+void BodyModel::constraint_block_direct(const LoadCase& lc, Workspace& ws, double kappa) const {
+  // One back-substitution per constraint (u_l = K0^-1 v_l) and one for the loads.
+  const int n = static_cast<int>(lc.constraints.size());
+  ws.cols.resize(n + 1);
+  Workspace unit;
+  unit.body = {0.0, 0.0, 0.0};
+  for (int l = 0; l <= n; ++l) {
+    if (l < n) {
+      unit.gb.assign(2 * n_boundary(), 0.0);
+      spread(lc, lc.constraints[l].patch, lc.constraints[l].direction, unit.gb);
+    }
+    solve_reduced(full_load(l < n ? unit : ws), ws.cols[l]);
+  }
+  for (int l = 0; l <= n; ++l) {
+    const Eigen::VectorXd& ul = ws.cols[l];
+    auto field = [&](int i) { return ul[2 * mesh_.boundary[i / 2] + i % 2]; };
+    for (int k = 0; k < n; ++k)
+      (l < n ? ws.sys(k, l) : ws.rhs[k]) = (l < n ? kappa : -kappa) * constraint_dot(lc, k, field);
+  }
+}
+
 SolveStatus BodyModel::balance(const LoadCase& lc, Workspace& ws, bool use_influence) const {
-  const int nb = n_boundary();
-  ws.gb.assign(2 * nb, 0.0);
+  ws.gb.assign(2 * n_boundary(), 0.0);
   ws.body = {0.0, 0.0, 0.0};
   ws.rigid = {0.0, 0.0, 0.0};
-  double tot[3] = {0.0, 0.0, 0.0};
-  double scale = 0.0;  // sum of |F|, N: the yardstick for "balanced"
+  double tot[3] = {0.0, 0.0, 0.0};  // net force (N) and moment about the origin (N m) of the loads
+  double scale = 0.0;               // sum of |F|, N: the yardstick for "balanced"
   for (const auto& ld : lc.loads) {
-    const Patch& pa = lc.patches[ld.patch];
-    for (int i = pa.begin; i < pa.end; ++i) {
-      ws.gb[2 * lc.entries[i].bnode] += lc.entries[i].weight * ld.force.x;
-      ws.gb[2 * lc.entries[i].bnode + 1] += lc.entries[i].weight * ld.force.y;
-    }
+    spread(lc, ld.patch, ld.force, ws.gb);
     tot[0] += ld.force.x;
     tot[1] += ld.force.y;
-    tot[2] += cross(pa.mean, ld.force);
+    tot[2] += cross(lc.patches[ld.patch].mean, ld.force);
     scale += length(ld.force);
   }
   const double size = std::sqrt(total_area_);
-  if (lc.inertia) {
+  if (lc.inertia) {  // body-force coefficients that cancel the net force and moment exactly
     Eigen::Matrix3d m;
     for (int p = 0; p < 3; ++p)
       for (int c = 0; c < 3; ++c) m(c, p) = pattern_totals_[p][c];
@@ -166,72 +239,10 @@ SolveStatus BodyModel::balance(const LoadCase& lc, Workspace& ws, bool use_influ
   const double kappa = options_.elastic.youngs * options_.elastic.thickness;
   ws.sys.setZero(n + 3, n + 3);
   ws.rhs.setZero(n + 3);
-  auto vdot = [&](int k, const auto& field) {  // v_k . field(boundary dof)
-    const auto& con = lc.constraints[k];
-    const Patch& pa = lc.patches[con.patch];
-    double s = 0.0;
-    for (int i = pa.begin; i < pa.end; ++i) {
-      const int b = lc.entries[i].bnode;
-      s += lc.entries[i].weight * (con.direction.x * field(2 * b) + con.direction.y * field(2 * b + 1));
-    }
-    return s;
-  };
-  if (use_influence) {
-    // D is symmetric, so v_k^T D x = (D v_k)^T x: form w_k = D v_k from a few contiguous columns of Dbb,
-    // then every entry of A and of the right-hand side is a short dot product.
-    const std::size_t m = 2 * static_cast<std::size_t>(nb);
-    ws.wk.assign(n * m, 0.0);
-    for (int k = 0; k < n; ++k) {
-      const auto& ck = lc.constraints[k];
-      const Patch& pk = lc.patches[ck.patch];
-      double* w = &ws.wk[k * m];
-      for (int q = pk.begin; q < pk.end; ++q) {
-        const int b = lc.entries[q].bnode;
-        const double wx = lc.entries[q].weight * ck.direction.x, wy = lc.entries[q].weight * ck.direction.y;
-        const double* cx = &dbb_[static_cast<std::size_t>(2 * b) * m];
-        const double* cy = &dbb_[static_cast<std::size_t>(2 * b + 1) * m];
-        for (std::size_t i = 0; i < m; ++i) w[i] += wx * cx[i] + wy * cy[i];
-      }
-    }
-    for (int k = 0; k < n; ++k) {
-      const double* w = &ws.wk[k * m];
-      for (int l = 0; l < n; ++l) ws.sys(l, k) = kappa * vdot(l, [&](int i) { return w[i]; });
-      double r = 0.0;
-      for (std::size_t j = 0; j < m; ++j) r += w[j] * ws.gb[j];
-      for (int p = 0; p < 3; ++p)  // body patterns: v_k^T D_body c
-        if (ws.body[p] != 0.0)
-          r += vdot(k, [&](int i) { return dbody_[static_cast<std::size_t>(p) * m + i]; }) * ws.body[p];
-      ws.rhs[k] = -kappa * r;
-    }
-  } else {
-    ws.cols.resize(n + 1);
-    Workspace tmp_ws;
-    tmp_ws.body = {0.0, 0.0, 0.0};
-    for (int l = 0; l <= n; ++l) {
-      tmp_ws.gb.assign(2 * nb, 0.0);
-      if (l < n) {
-        const auto& cl = lc.constraints[l];
-        const Patch& pl = lc.patches[cl.patch];
-        for (int q = pl.begin; q < pl.end; ++q) {
-          tmp_ws.gb[2 * lc.entries[q].bnode] += lc.entries[q].weight * cl.direction.x;
-          tmp_ws.gb[2 * lc.entries[q].bnode + 1] += lc.entries[q].weight * cl.direction.y;
-        }
-        solve_reduced(full_load(tmp_ws), ws.cols[l]);
-      } else {
-        solve_reduced(full_load(ws), ws.cols[l]);
-      }
-    }
-    for (int l = 0; l <= n; ++l) {
-      const Eigen::VectorXd& ul = ws.cols[l];
-      auto field = [&](int i) { return ul[2 * mesh_.boundary[i / 2] + i % 2]; };
-      for (int k = 0; k < n; ++k) {
-        if (l < n)
-          ws.sys(k, l) = kappa * vdot(k, field);
-        else
-          ws.rhs[k] = -kappa * vdot(k, field);
-      }
-    }
-  }
+  if (use_influence)
+    constraint_block_influence(lc, ws, kappa);
+  else
+    constraint_block_direct(lc, ws, kappa);
   for (int k = 0; k < n; ++k) {
     const auto& ck = lc.constraints[k];
     const double row[3] = {ck.direction.x, ck.direction.y,
@@ -246,13 +257,8 @@ SolveStatus BodyModel::balance(const LoadCase& lc, Workspace& ws, bool use_influ
   if (ws.lu.rank() < n + 3) return SolveStatus::kMechanism;
   ws.sol = ws.lu.solve(ws.rhs);
   for (int k = 0; k < n; ++k) {
-    const auto& ck = lc.constraints[k];
-    const Patch& pa = lc.patches[ck.patch];
     ws.reactions[k] = ws.sol[k];
-    for (int i = pa.begin; i < pa.end; ++i) {
-      ws.gb[2 * lc.entries[i].bnode] += lc.entries[i].weight * ck.direction.x * ws.sol[k];
-      ws.gb[2 * lc.entries[i].bnode + 1] += lc.entries[i].weight * ck.direction.y * ws.sol[k];
-    }
+    spread(lc, lc.constraints[k].patch, ws.sol[k] * lc.constraints[k].direction, ws.gb);
   }
   ws.rigid = {ws.sol[n] / kappa, ws.sol[n + 1] / kappa, ws.sol[n + 2] / (kappa * size)};
   return SolveStatus::kOk;
