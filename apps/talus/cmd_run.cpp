@@ -38,6 +38,8 @@ int run(const RunOptions& o) {
   // 2. Build and run.
   const auto t0 = std::chrono::steady_clock::now();
   dem::World world = protocols::build_world(c);
+  double solid_area_initial = 0.0;
+  for (double a : world.particles().area) solid_area_initial += a;
   app::CaseObserver obs(c, out, o.quiet);
   const protocols::RunOutcome outcome = protocols::run_case(c, world, obs);
   obs.finish(world, c.test.kind == protocols::TestKind::kDeposition ? "deposition" : "compression");
@@ -55,8 +57,13 @@ int run(const RunOptions& o) {
   s["threads"] = c.threads;
   s["n_particles_initial"] = c.sample.n_particles;
   s["n_particles_final"] = world.particles().size_n();
-  s["n_break_events"] = 0;
-  s["n_vetoed_splits"] = 0;
+  s["n_break_events"] = outcome.n_break_events;
+  s["n_vetoed_splits"] = outcome.n_vetoed_splits;
+  s["n_unmeshable_particles"] = outcome.n_mesh_failures;
+  s["solid_area_initial_m2"] = solid_area_initial;
+  double solid_area_final = 0.0;
+  for (double a : world.particles().area) solid_area_final += a;
+  s["solid_area_final_m2"] = solid_area_final;
   const auto st = world.stats();
   s["kinetic_energy_final_j"] = st.kinetic_energy;
   s["max_overlap_ratio_final"] = st.max_overlap_ratio;

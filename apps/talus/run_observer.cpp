@@ -20,10 +20,14 @@ extern "C" void on_signal(int) {
 CaseObserver::CaseObserver(const protocols::Case& c, const std::filesystem::path& out, bool quiet)
     : case_(c),
       history_(out / "history.csv"),
+      breaks_(out / "breaks.csv"),
       vtk_(out / "vtk"),
       quiet_(quiet),
       tty_(isatty(STDERR_FILENO) != 0) {
   start_ = last_progress_ = std::chrono::steady_clock::now();
+  breaks_.stream()
+      << "step,axial_strain,parent_id,child_a_id,child_b_id,rat,ind,first_mode,first_sf,line_px,line_py,"
+         "line_dx,line_dy,area_parent_m2,area_a_m2,area_b_m2,generation\n";
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 }
@@ -38,6 +42,7 @@ void CaseObserver::row(const dem::World& w, std::string_view stage) {
     h0_ = protocols::box_height(w.walls());
   }
   analysis::HistoryRow r = analysis::basic_row(w, stage);
+  if (case_.breakage.enabled) analysis::add_breakage_columns(w, case_.sample.n_particles, n_events_, r);
   if (case_.test.kind == protocols::TestKind::kCompression) analysis::add_box_columns(w, w0_, h0_, r);
   history_.write(r);
   last_row_ = w.step_count();
@@ -53,8 +58,24 @@ void CaseObserver::on_step(const dem::World& w, std::string_view stage) {
   progress(w, stage, false);
 }
 
+void CaseObserver::on_breaks(const dem::World&, const std::vector<protocols::BreakEvent>& events) {
+  auto& out = breaks_.stream();
+  using io::format_double;
+  for (const protocols::BreakEvent& e : events) {
+    out << e.step << ',' << format_double(e.axial_strain) << ',' << e.parent_id << ',' << e.child_a_id << ','
+        << e.child_b_id << ',' << format_double(e.rat) << ',' << format_double(e.ind) << ','
+        << breakage::to_string(e.first_mode) << ',' << format_double(e.first_sf) << ','
+        << format_double(e.line_point.x) << ',' << format_double(e.line_point.y) << ','
+        << format_double(e.line_direction.x) << ',' << format_double(e.line_direction.y) << ','
+        << format_double(e.area_parent) << ',' << format_double(e.area_a) << ',' << format_double(e.area_b)
+        << ',' << e.generation << '\n';
+  }
+  n_events_ += static_cast<std::int64_t>(events.size());
+}
+
 void CaseObserver::finish(const dem::World& w, std::string_view stage) {
   if (last_row_ != w.step_count()) row(w, stage);
+  breaks_.commit();
   if (last_vtk_ != w.step_count()) vtk_.write(w);
   history_.commit();
   progress(w, stage, true);

@@ -252,6 +252,85 @@ void World::integrate() {
   for (Wall& w : walls_) w.point += (dt * w.velocity) * w.normal;
 }
 
+std::vector<SplitIds> World::apply_splits(std::span<const Split> splits) {
+  std::vector<SplitIds> ids;
+  if (splits.empty()) return ids;
+  std::vector<std::uint8_t> remove(p_.size_n(), 0);
+  std::vector<NewParticle> born;
+  for (const Split& s : splits) {
+    const std::uint32_t i = s.parent;
+    remove[i] = 1;
+    SplitIds sid{p_.id[i], take_id(), take_id()};
+    for (int k = 0; k < 2; ++k) {
+      NewParticle np;
+      np.shape_world = k == 0 ? s.a : s.b;
+      np.id = k == 0 ? sid.a : sid.b;
+      np.parent_id = p_.id[i];
+      np.origin_id = p_.origin_id[i];
+      np.generation = p_.generation[i] + 1;
+      np.motion = p_.motion[i];
+      // Rigid-body velocity of the parent at the fragment's centroid: sum m_k v_k = m v exactly, and the
+      // spin about the fragments' own centroids plus their orbital motion give back the parent's I w.
+      np.omega = p_.omega[i];
+      np.velocity = p_.velocity[i] + cross(p_.omega[i], centroid(np.shape_world) - p_.position[i]);
+      born.push_back(std::move(np));
+    }
+    ids.push_back(sid);
+  }
+  hand_over_histories(ids, splits);
+  remove_particles(p_, remove);
+  for (const NewParticle& np : born) append_particle(p_, np, params_.density, params_.thickness);
+  // Fragments have the parent's mass-scaling status re-evaluated with their own (smaller) areas.
+  update_time_step();
+  // Re-index the current contact lists (kept as the next step's history) by id.
+  auto index_of = [&](std::int64_t id) {
+    return static_cast<std::uint32_t>(std::lower_bound(p_.id.begin(), p_.id.end(), id) - p_.id.begin());
+  };
+  for (Contact& c : contacts_) {
+    c.i = index_of(c.id_i);
+    c.j = index_of(c.id_j);
+  }
+  for (WallContact& c : wall_contacts_) c.i = index_of(c.id);
+  return ids;
+}
+
+void World::hand_over_histories(const std::vector<SplitIds>& ids, std::span<const Split> splits) {
+  // The fragment holding a contact point is the one on whose side of the cut the point lies; the
+  // signed distance to each fragment's nearest edge line decides (largest, i.e. deepest inside, wins).
+  auto inside_depth = [](const Polygon& poly, Vec2 x) {
+    double depth = INFINITY;
+    for (std::size_t k = 0; k < poly.size(); ++k) {
+      const Vec2 a = poly[k];
+      const Vec2 e = poly[(k + 1) % poly.size()] - a;
+      depth = std::min(depth, cross(e, x - a) / length(e));
+    }
+    return depth;
+  };
+  auto daughter = [&](std::int64_t id, Vec2 x) -> std::int64_t {
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      if (ids[k].parent != id) continue;
+      return inside_depth(splits[k].a, x) >= inside_depth(splits[k].b, x) ? ids[k].a : ids[k].b;
+    }
+    return id;
+  };
+  for (Contact& c : contacts_) {
+    c.id_i = daughter(c.id_i, c.geom.point);
+    c.id_j = daughter(c.id_j, c.geom.point);
+    if (c.id_i > c.id_j) {
+      // Keep id_i < id_j: swap the roles, so the force on j and the normal from i to j flip sign.
+      std::swap(c.id_i, c.id_j);
+      c.geom.normal = -c.geom.normal;
+      c.ft = -c.ft;
+      c.force = -c.force;
+    }
+  }
+  std::sort(contacts_.begin(), contacts_.end(),
+            [](const Contact& a, const Contact& b) { return key_less(a.id_i, a.id_j, b.id_i, b.id_j); });
+  for (WallContact& c : wall_contacts_) c.id = daughter(c.id, c.geom.point);
+  std::sort(wall_contacts_.begin(), wall_contacts_.end(),
+            [](const WallContact& a, const WallContact& b) { return key_less(a.id, a.wall, b.id, b.wall); });
+}
+
 StepStats World::stats() const {
   StepStats s;
   std::size_t n_free = 0;

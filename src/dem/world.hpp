@@ -1,6 +1,7 @@
 #pragma once
 // The DEM world: particles, walls, contacts with their history, and the explicit time step.
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "dem/broad_phase.hpp"
@@ -34,6 +35,21 @@ struct WallContact {
   Vec2 ft;
   Vec2 force;
   bool slipped = false;
+};
+
+// One particle replaced by two fragments (world coordinates, counter-clockwise). The fragments' areas
+// must add up to the parent's.
+struct Split {
+  std::uint32_t parent = 0;  // index of the particle being split
+  Polygon a;
+  Polygon b;
+};
+
+// Ids given to the fragments of one split.
+struct SplitIds {
+  std::int64_t parent = 0;
+  std::int64_t a = 0;
+  std::int64_t b = 0;
 };
 
 // Velocity field of the kinematic boundary particles: v = diag(exx, eyy) (x - center).
@@ -82,6 +98,11 @@ class World {
   // How often the Verlet neighbour list has been rebuilt (for benchmarks and tests).
   std::int64_t neighbour_list_builds() const { return neighbours_.builds; }
 
+  // Topology change (breakage), applied after the loop that found it: each parent is replaced by its two
+  // fragments, which get new ids, parent id, generation + 1, the parent's spin and the parent's velocity
+  // field at their own centroid (v + w x r), so mass and momentum are conserved exactly. Contact
+  // histories of the parent pass to the fragment that holds the contact point. The time step is updated.
+  std::vector<SplitIds> apply_splits(std::span<const Split> splits);
   // Recomputes dt (and, with mass scaling, the scaled masses) after particles were added or removed.
   void update_time_step();
   // Statistics of the state after the last step (computed on demand; cheap).
@@ -95,6 +116,7 @@ class World {
   void accumulate_forces();
   void control_walls();
   void integrate();
+  void hand_over_histories(const std::vector<SplitIds>& ids, std::span<const Split> splits);
 
   DemParams params_;
   Particles p_;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "io/fea_spec.hpp"
+
 namespace talus::io {
 namespace {
 
@@ -78,6 +80,33 @@ void read_test(TomlView t, protocols::TestParams& p) {
   t.finish();
 }
 
+// [rock], [fem] and [breakage]: the per-particle FE model and the breakage criterion. The rock and the
+// criterion tables are the ones of the FE spec (shared readers); [fem] and the DEM-only breakage keys
+// are read here.
+void read_breakage_tables(TomlView& root, protocols::BreakageConfig& b, double thickness) {
+  FeaSpec rock;
+  read_rock(root.table("rock"), rock);
+  TomlView fem = root.table("fem");
+  b.model.mesh.target_elements = static_cast<int>(fem.integer("elements_per_particle", 200, 8, 100000));
+  b.model.elastic = rock.model.elastic;
+  b.model.elastic.thickness = thickness;
+  b.model.elastic.plane = fem.choice("plane", {"strain", "stress"}, "strain") == "stress"
+                              ? fem::Plane::kStress
+                              : fem::Plane::kStrain;
+  const std::string support = fem.choice("support", {"paper", "equilibrium"}, "paper");
+  fem.finish();
+  b.model.stress_influence = true;  // every particle is checked every step: cache its influence data
+  TomlView t = root.table("breakage");
+  b.enabled = t.boolean("enabled", false);
+  b.check_every = t.integer("check_every", 1, 1);
+  b.min_fragment_size = t.number("min_fragment_size", Dim::kLength, 0.0005, Range::positive());
+  b.max_vertices = static_cast<int>(t.integer("max_vertices", 24, 4, 64));
+  b.min_contacts = static_cast<int>(t.integer("min_contacts", 2, 2, 100));
+  read_breakage(t, rock);
+  b.params = rock.breakage;
+  b.params.support = support == "paper" ? breakage::Support::kPaper : breakage::Support::kEquilibrium;
+}
+
 LoadedCase load(TomlDocument doc, const std::vector<std::string>& overrides) {
   for (const std::string& o : overrides) doc.set_override(o);
   LoadedCase out;
@@ -88,6 +117,7 @@ LoadedCase load(TomlDocument doc, const std::vector<std::string>& overrides) {
   read_material(root.table("material"), c.dem);
   read_test(root.table("test"), c.test);
   read_dem(root.table("dem"), c.dem, c.test.kind);
+  read_breakage_tables(root, c.breakage, c.dem.thickness);
   TomlView output = root.table("output");
   c.output.every = output.integer("every", 1000, 1);
   c.output.vtk_every = output.integer("vtk_every", 0, 0);

@@ -1,6 +1,7 @@
 #include "protocols/run.hpp"
 
 #include <algorithm>
+#include <memory>
 
 #include "protocols/box.hpp"
 
@@ -16,17 +17,47 @@ dem::World build_world(const Case& c) {
 
 namespace {
 
+// Steps the world once and runs the breakage check when it is due.
+class Stepper {
+ public:
+  explicit Stepper(const Case& c) : c_(c) {
+    if (c.breakage.enabled) crusher_ = std::make_unique<Crusher>(c.breakage);
+  }
+  void step(dem::World& world, Observer& obs, double axial_strain) {
+    world.step();
+    if (crusher_ && world.step_count() % c_.breakage.check_every == 0) {
+      const std::vector<BreakEvent> events = crusher_->check(world, axial_strain);
+      if (!events.empty()) {
+        n_events_ += static_cast<std::int64_t>(events.size());
+        obs.on_breaks(world, events);
+      }
+    }
+  }
+  void fill(RunOutcome& out) const {
+    out.n_break_events = n_events_;
+    out.n_vetoed_splits = crusher_ ? crusher_->n_vetoed() : 0;
+    out.n_mesh_failures = crusher_ ? crusher_->n_mesh_failures() : 0;
+  }
+
+ private:
+  const Case& c_;
+  std::unique_ptr<Crusher> crusher_;
+  std::int64_t n_events_ = 0;
+};
+
 RunOutcome run_deposition(const Case& c, dem::World& world, Observer& obs) {
   RunOutcome out;
+  Stepper stepper(c);
   double peak = 0.0;
   while (world.step_count() < c.test.max_steps) {
-    world.step();
+    stepper.step(world, obs, 0.0);
     obs.on_step(world, "deposition");
     const double ke = world.stats().kinetic_energy;
     peak = std::max(peak, ke);
     if (obs.stop_requested()) {
       out.stop_reason = "interrupted";
       out.steps = world.step_count();
+      stepper.fill(out);
       return out;
     }
     if (world.step_count() >= c.test.min_steps && ke <= c.test.settle_ratio * peak) {
@@ -37,21 +68,24 @@ RunOutcome run_deposition(const Case& c, dem::World& world, Observer& obs) {
   if (out.stop_reason.empty()) out.stop_reason = "max_steps";
   out.completed = true;
   out.steps = world.step_count();
+  stepper.fill(out);
   return out;
 }
 
 RunOutcome run_compression(const Case& c, dem::World& world, Observer& obs) {
   RunOutcome out;
+  Stepper stepper(c);
   auto& walls = world.walls();
   const double h0 = box_height(walls);
   walls[kTop].velocity = c.test.strain_rate * h0;
   while (world.step_count() < c.test.max_steps) {
-    world.step();
+    stepper.step(world, obs, (h0 - box_height(walls)) / h0);
     update_box_lengths(walls);
     obs.on_step(world, "compression");
     if (obs.stop_requested()) {
       out.stop_reason = "interrupted";
       out.steps = world.step_count();
+      stepper.fill(out);
       return out;
     }
     if ((h0 - box_height(walls)) / h0 >= c.test.axial_strain_max) {
@@ -62,6 +96,7 @@ RunOutcome run_compression(const Case& c, dem::World& world, Observer& obs) {
   if (out.stop_reason.empty()) out.stop_reason = "max_steps";
   out.completed = true;
   out.steps = world.step_count();
+  stepper.fill(out);
   return out;
 }
 

@@ -15,7 +15,7 @@ std::set<std::string> documented_keys() {
   std::ifstream in(TALUS_DOCS "/config.md");
   std::set<std::string> keys;
   std::string line;
-  const std::regex row("^\\| `([a-z_.]+)` \\|");
+  const std::regex row("^\\| `([A-Za-z0-9_.]+)` \\|");
   while (std::getline(in, line)) {
     std::smatch m;
     if (std::regex_search(line, m, row)) keys.insert(m[1]);

@@ -1,0 +1,135 @@
+#include "protocols/crusher.hpp"
+
+#include <omp.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "geometry/split.hpp"
+
+namespace talus::protocols {
+
+Crusher::Crusher(const BreakageConfig& config) : config_(config) {}
+
+std::vector<Crusher::Candidate> Crusher::gather(const dem::World& world) const {
+  const dem::Particles& p = world.particles();
+  std::vector<std::vector<breakage::ContactLoad>> loads(p.size_n());
+  // Contact data into particle i's body frame: x_body = R(-theta) (x - x_i).
+  auto add = [&](std::uint32_t i, const dem::ContactGeometry& g, Vec2 force) {
+    const double c = std::cos(p.angle[i]);
+    const double s = -std::sin(p.angle[i]);
+    auto local = [&](Vec2 x) { return rotate(x - p.position[i], c, s); };
+    loads[i].push_back({local(g.point), rotate(force, c, s), local(g.zone_a), local(g.zone_b)});
+  };
+  for (const dem::Contact& c : world.contacts()) {
+    add(c.j, c.geom, c.force);
+    add(c.i, c.geom, -c.force);
+  }
+  for (const dem::WallContact& c : world.wall_contacts()) add(c.i, c.geom, c.force);
+  std::vector<Candidate> out;
+  for (std::uint32_t i = 0; i < p.size_n(); ++i) {
+    if (p.motion[i] != dem::Motion::kFree) continue;
+    if (static_cast<int>(loads[i].size()) < config_.min_contacts) continue;
+    if (unmeshable_.count(p.id[i])) continue;
+    out.push_back({i, std::move(loads[i])});
+  }
+  return out;
+}
+
+void Crusher::build_missing_models(const dem::World& world, const std::vector<Candidate>& candidates) {
+  const dem::Particles& p = world.particles();
+  std::vector<std::uint32_t> missing;
+  for (const Candidate& c : candidates) {
+    if (!models_.count(p.id[c.index])) missing.push_back(c.index);
+  }
+  std::vector<std::unique_ptr<fem::BodyModel>> built(missing.size());
+  const auto n = static_cast<std::ptrdiff_t>(missing.size());
+  // Meshing and factorising are independent per particle; each result goes to its own slot.
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    try {
+      built[k] = std::make_unique<fem::BodyModel>(p.local(missing[k]), config_.model);
+    } catch (const std::exception&) {
+      built[k].reset();  // a sliver CGAL cannot mesh well: left whole, counted below
+    }
+  }
+  for (std::size_t k = 0; k < missing.size(); ++k) {
+    const std::int64_t id = p.id[missing[k]];
+    if (built[k]) {
+      models_.emplace(id, std::move(built[k]));
+    } else {
+      unmeshable_.emplace(id, 1);
+      ++n_mesh_failures_;
+      ++last_.mesh_failures;
+    }
+  }
+}
+
+std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
+  last_ = CheckStats{};
+  // 1. Contact loads of every candidate, in its body frame; FE models for the newcomers.
+  std::vector<Candidate> candidates = gather(world);
+  build_missing_models(world, candidates);
+  const dem::Particles& p = world.particles();
+  // 2. Evaluation pass (parallel; every decision depends only on its own particle).
+  std::vector<breakage::BreakageDecision> decisions(candidates.size());
+  scratch_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  const auto n = static_cast<std::ptrdiff_t>(candidates.size());
+#pragma omp parallel for schedule(dynamic, 4)
+  for (std::ptrdiff_t k = 0; k < n; ++k) {
+    const auto it = models_.find(p.id[candidates[k].index]);
+    if (it == models_.end()) continue;
+    decisions[k] = breakage::analyse(*it->second, candidates[k].loads, config_.params,
+                                     scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
+  }
+  // 3. Cuts of the particles that break, in index order; vetoes counted.
+  std::vector<dem::Split> splits;
+  std::vector<BreakEvent> events;
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const breakage::BreakageDecision& d = decisions[k];
+    last_.analysed += d.analysed ? 1 : 0;
+    if (!d.breaks || !d.line) continue;
+    ++last_.breaking;
+    const std::uint32_t i = candidates[k].index;
+    const double c = std::cos(p.angle[i]);
+    const double s = std::sin(p.angle[i]);
+    const Vec2 point = rotate(d.line->point, c, s) + p.position[i];
+    const Vec2 dir = rotate(d.line->direction, c, s);
+    auto cut = split_by_line(p.world(i), point, dir);
+    const bool ok = cut && min_feret_width(cut->left) >= config_.min_fragment_size &&
+                    min_feret_width(cut->right) >= config_.min_fragment_size &&
+                    static_cast<int>(cut->left.size()) <= config_.max_vertices &&
+                    static_cast<int>(cut->right.size()) <= config_.max_vertices;
+    if (!ok) {
+      ++last_.vetoed;
+      ++n_vetoed_;
+      continue;
+    }
+    BreakEvent e;
+    e.step = world.step_count();
+    e.axial_strain = axial_strain;
+    e.parent_id = p.id[i];
+    e.generation = p.generation[i];
+    e.rat = d.rat;
+    e.ind = d.ind;
+    e.first_mode = d.first.mode;
+    e.first_sf = d.first.sf;
+    e.line_point = point;
+    e.line_direction = dir;
+    e.area_parent = p.area[i];
+    e.area_a = area(cut->left);
+    e.area_b = area(cut->right);
+    events.push_back(e);
+    splits.push_back({i, std::move(cut->left), std::move(cut->right)});
+  }
+  // 4. Topology change after the loop that found it.
+  const std::vector<dem::SplitIds> ids = world.apply_splits(splits);
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    events[k].child_a_id = ids[k].a;
+    events[k].child_b_id = ids[k].b;
+    models_.erase(ids[k].parent);
+  }
+  return events;
+}
+
+}  // namespace talus::protocols

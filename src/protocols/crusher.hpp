@@ -1,0 +1,74 @@
+#pragma once
+// Breakage inside the DEM: every loaded particle analysed by its cached FE model under its current
+// contact forces; particles that meet the criterion are split along their breakage line after the
+// evaluation pass (METHOD.md sections 5-9).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "breakage/analyse.hpp"
+#include "dem/world.hpp"
+#include "fem/body_model.hpp"
+#include "protocols/case.hpp"
+
+namespace talus::protocols {
+
+// One breakage event, as breaks.csv reports it (world coordinates, SI).
+struct BreakEvent {
+  std::int64_t step = 0;
+  double axial_strain = 0;
+  std::int64_t parent_id = 0;
+  std::int64_t child_a_id = 0;
+  std::int64_t child_b_id = 0;
+  int generation = 0;  // of the parent
+  double rat = 0;
+  double ind = 0;
+  breakage::FailureMode first_mode = breakage::FailureMode::kNone;
+  double first_sf = 0;
+  Vec2 line_point;
+  Vec2 line_direction;
+  double area_parent = 0;  // m^2
+  double area_a = 0;
+  double area_b = 0;
+};
+
+struct CheckStats {
+  int analysed = 0;       // particles analysed in the last check
+  int breaking = 0;       // that met the criterion
+  int vetoed = 0;         // whose split was vetoed (comminution limit, sliver, vertex cap, no cut)
+  int mesh_failures = 0;  // that could not be meshed (counted, left whole)
+};
+
+class Crusher {
+ public:
+  explicit Crusher(const BreakageConfig& config);
+
+  // Analyses every free particle with at least `min_contacts` contacts and splits those that break.
+  // The analysis runs in parallel; its result does not depend on the thread count.
+  std::vector<BreakEvent> check(dem::World& world, double axial_strain);
+
+  const CheckStats& last() const { return last_; }
+  std::int64_t n_vetoed() const { return n_vetoed_; }
+  std::int64_t n_mesh_failures() const { return n_mesh_failures_; }
+  std::size_t n_models() const { return models_.size(); }
+
+ private:
+  struct Candidate {
+    std::uint32_t index;
+    std::vector<breakage::ContactLoad> loads;  // body frame
+  };
+  std::vector<Candidate> gather(const dem::World& world) const;
+  void build_missing_models(const dem::World& world, const std::vector<Candidate>& candidates);
+
+  BreakageConfig config_;
+  std::unordered_map<std::int64_t, std::unique_ptr<fem::BodyModel>> models_;  // by particle id
+  std::unordered_map<std::int64_t, int> unmeshable_;                          // ids that failed to mesh
+  std::vector<breakage::Scratch> scratch_;                                    // one per thread
+  CheckStats last_;
+  std::int64_t n_vetoed_ = 0;
+  std::int64_t n_mesh_failures_ = 0;
+};
+
+}  // namespace talus::protocols

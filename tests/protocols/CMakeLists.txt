@@ -1,0 +1,1 @@
+talus_add_test(test_crusher SOURCES test_crusher.cpp LIBS talus_protocols talus_analysis)

@@ -1,0 +1,138 @@
+// Breakage inside the DEM: one particle crushed between two walls, and the bookkeeping of a crushed box.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "analysis/measure.hpp"
+#include "protocols/box.hpp"
+#include "protocols/crusher.hpp"
+#include "protocols/run.hpp"
+
+using namespace talus;
+using namespace talus::protocols;
+
+namespace {
+
+BreakageConfig reference_breakage() {
+  BreakageConfig b;
+  b.enabled = true;
+  b.model.elastic.thickness = 0.01;
+  b.model.mesh.target_elements = 200;
+  return b;
+}
+
+// Elastic energy in the contact springs: 1/2 Fn^2 / kn + 1/2 Ft^2 / ks (depth law, linear springs).
+double contact_energy(const dem::World& w) {
+  const auto& cp = w.params().contact;
+  double e = 0.0;
+  auto add = [&](double fn, Vec2 ft) { e += 0.5 * fn * fn / cp.kn + 0.5 * length_squared(ft) / cp.ks; };
+  for (const auto& c : w.contacts()) add(c.fn, c.ft);
+  for (const auto& c : w.wall_contacts()) add(c.fn, c.ft);
+  return e;
+}
+
+}  // namespace
+
+TEST(Crusher, ParticleSqueezedBetweenWallsSplitsAlongTheLoadingAxis) {
+  omp_set_num_threads(1);
+  // A hexagon standing on a vertex, 3 mm across, between a floor and a descending platen: two point-like
+  // loads on the vertical axis, as in a Brazilian test, so it must split in tension near that axis.
+  dem::Particles p;
+  dem::NewParticle np;
+  np.shape_world = regular_polygon(6, 0.0015, {0.0, 0.0}, 0.5 * std::numbers::pi);
+  np.id = 0;
+  dem::append_particle(p, np, 2500.0, 0.01);
+  std::vector<dem::Wall> walls = make_box_walls(-0.01, 0.01, -0.0015, 0.0015);
+  walls[kTop].velocity = 0.01;  // m/s down
+  dem::DemParams params;
+  params.local_damping = 0.7;
+  dem::World w(params, std::move(p), std::move(walls));
+  Crusher crusher(reference_breakage());
+  std::vector<BreakEvent> events;
+  double energy_before = 0.0;
+  for (int s = 0; s < 400000 && events.empty(); ++s) {
+    w.step();
+    energy_before = contact_energy(w) + w.stats().kinetic_energy;
+    events = crusher.check(w, 0.0);
+  }
+  ASSERT_EQ(events.size(), 1U) << "the particle never broke";
+  const BreakEvent& e = events[0];
+  // The line runs close to the loading axis (vertical through the centre).
+  const double tilt = std::acos(std::min(1.0, std::abs(e.line_direction.y)));
+  EXPECT_LT(tilt, 15.0 * std::numbers::pi / 180.0) << tilt;
+  EXPECT_LT(std::abs(e.line_point.x - e.line_direction.x / e.line_direction.y * e.line_point.y), 0.3e-3);
+  EXPECT_NEAR(e.area_a + e.area_b, e.area_parent, 1e-12 * e.area_parent);
+  ASSERT_EQ(w.particles().size_n(), 2U);
+  // The cut itself creates no overlap: the halves share the cut edge exactly.
+  Overlap ov;
+  EXPECT_FALSE(convex_overlap(w.particles().world(0), w.particles().world(1), ov) &&
+               ov.area > 1e-12 * e.area_parent);
+  // Stop the platen; from here on only the stored elastic energy can feed the fragments' motion. The
+  // halves may then touch like any two particles, with a small overlap.
+  w.walls()[kTop].velocity = 0.0;
+  double ke_max = 0.0;
+  double ratio_max = 0.0;
+  for (int s = 0; s < 20000; ++s) {
+    w.step();
+    ke_max = std::max(ke_max, w.stats().kinetic_energy);
+    for (const auto& c : w.contacts()) {
+      ratio_max = std::max(ratio_max, c.geom.depth / std::min(w.particles().size[0], w.particles().size[1]));
+    }
+  }
+  EXPECT_LE(ke_max, energy_before);
+  EXPECT_LT(ratio_max, 0.01);
+}
+
+TEST(Crusher, CrushedBoxKeepsItsBookkeeping) {
+  omp_set_num_threads(1);
+  Case c;
+  c.sample.n_particles = 40;
+  c.sample.seed = 2;
+  c.test.kind = TestKind::kCompression;
+  c.test.strain_rate = 4.0;
+  c.test.axial_strain_max = 0.55;
+  c.dem.local_damping = 0.7;
+  c.dem.target_dt = 1e-6;
+  c.breakage = reference_breakage();
+  c.breakage.min_fragment_size = 0.0005;
+  dem::World w = build_world(c);
+  double area0 = 0.0;
+  for (double a : w.particles().area) area0 += a;
+  struct Log : Observer {
+    std::vector<BreakEvent> events;
+    std::vector<std::int64_t> gone;
+    double min_size = INFINITY;
+    void on_step(const dem::World&, std::string_view) override {}
+    void on_breaks(const dem::World& world, const std::vector<BreakEvent>& ev) override {
+      events.insert(events.end(), ev.begin(), ev.end());
+      for (const auto& e : ev) gone.push_back(e.parent_id);
+      for (double s : world.particles().size) min_size = std::min(min_size, s);
+    }
+  } log;
+  const RunOutcome r = run_case(c, w, log);
+  ASSERT_TRUE(r.completed);
+  ASSERT_GT(log.events.size(), 3U) << "nothing broke";
+  EXPECT_EQ(r.n_break_events, static_cast<std::int64_t>(log.events.size()));
+  const dem::Particles& p = w.particles();
+  double area = 0.0;
+  for (double a : p.area) area += a;
+  EXPECT_NEAR(area / area0, 1.0, 1e-12);
+  EXPECT_GE(log.min_size, c.breakage.min_fragment_size);
+  // Every broken parent is gone; every fragment comes from a logged event; counts add up.
+  for (std::int64_t id : log.gone) EXPECT_FALSE(std::binary_search(p.id.begin(), p.id.end(), id)) << id;
+  std::set<std::int64_t> children;
+  for (const auto& e : log.events) {
+    children.insert(e.child_a_id);
+    children.insert(e.child_b_id);
+    EXPECT_NEAR(e.area_a + e.area_b, e.area_parent, 1e-12 * e.area_parent);
+  }
+  for (std::size_t i = 0; i < p.size_n(); ++i) {
+    if (p.generation[i] > 0) {
+      EXPECT_TRUE(children.count(p.id[i])) << p.id[i];
+    }
+  }
+  EXPECT_EQ(p.size_n(), static_cast<std::size_t>(c.sample.n_particles) + log.events.size());
+}
