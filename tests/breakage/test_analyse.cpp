@@ -256,3 +256,31 @@ TEST(Decide, VectorisedSafetyEqualsReference) {
   EXPECT_EQ(d.n_plastic, plastic);
   EXPECT_GT(plastic, 0);
 }
+
+TEST(Decide, OnePlasticElementGivesTheLineAlongItsFailureDirection) {
+  // Only element 7 is stressed: 24 MPa tension along x (internal tension positive). Compression positive
+  // that is sigma3 = -24 MPa along x, sigma1 = 0 along y: tensile failure (SF 0.5), crack along sigma1, so
+  // the line is the vertical through its centroid, written as an X-form x = 0 y + x_c.
+  const fem::BodyModel model(rectangle(0.01, 0.01), {});
+  Scratch s;
+  const int ne = model.n_elements();
+  s.ws.sxx.assign(ne, 0.0);
+  s.ws.syy.assign(ne, 0.0);
+  s.ws.sxy.assign(ne, 0.0);
+  s.ws.gb.assign(2 * model.n_boundary(), 0.0);
+  s.ws.sxx[7] = 24e6;
+  const BreakageDecision d = decide(model, BreakageParams{}, s);
+  ASSERT_EQ(d.n_plastic, 1);
+  EXPECT_EQ(d.first.element, 7);
+  EXPECT_EQ(d.first.mode, FailureMode::kTensile);
+  EXPECT_NEAR(d.first.sf, 0.5, 1e-12);
+  EXPECT_EQ(d.line_source, LineSource::kSingleElement);
+  ASSERT_TRUE(d.line);
+  EXPECT_EQ(d.line->kind, FitKind::kX);
+  EXPECT_NEAR(d.line->m, 0.0, 1e-12);
+  EXPECT_NEAR(d.line->b, model.centroids()[7].x, 1e-15);
+  EXPECT_GT(d.n_crossed, 0);
+  EXPECT_NEAR(d.ind, 1.0 / d.n_crossed, 1e-15);
+  EXPECT_NEAR(d.rat, 1.0 / ne, 1e-15);
+  EXPECT_FALSE(d.breaks);  // Rat = 1/n < 0.4
+}
