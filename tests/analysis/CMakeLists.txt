@@ -1,0 +1,2 @@
+talus_add_test(test_analysis SOURCES test_grading.cpp test_breakage_factors.cpp test_rothenburg.cpp
+               LIBS talus_analysis talus_protocols)
