@@ -9,4 +9,9 @@ namespace talus::app {
 // The preparation (compaction) is not timed.
 nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int steps);
 
+// 500 particles compacted to 2 MPa by servo walls, then `steps` DEM-only steps and `steps` steps with a
+// breakage check of every loaded particle after each step, from the same state; reports both costs and
+// their ratio (the FE models are built before timing).
+nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int steps);
+
 }  // namespace talus::app

@@ -4,36 +4,50 @@
 
 #include "bench.hpp"
 #include "protocols/box.hpp"
+#include "protocols/crusher.hpp"
 #include "protocols/run.hpp"
 
 namespace talus::app {
 
-nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int steps) {
-  omp_set_num_threads(threads);
+namespace {
+
+// A dense sample of n particles: frictionless compaction to `stress` (Pa) by servo walls (not timed).
+// Mass scaling to a 10 us step makes the preparation short; the cost of a step does not depend on masses.
+dem::World dense_sample(int n_particles, double stress, std::int64_t* prep_steps) {
   protocols::Case c;
   c.sample.n_particles = n_particles;
   c.sample.seed = 42;
   c.test.kind = protocols::TestKind::kCompression;
   c.dem.local_damping = 0.7;
-  // Mass scaling to a 10 us step makes the (untimed) compaction short; the cost of a step does not
-  // depend on the masses.
   c.dem.target_dt = 1e-5;
   dem::World world = protocols::build_world(c);
-  auto& walls = world.walls();
-  // Preparation (not timed): isotropic compaction to 1 MPa. Wall speeds scale with the box so that the
-  // preparation takes a similar number of steps at any size; a dynamic compaction is fine here, since
-  // only the cost of the dense steps that follow is measured.
+  // Wall speeds scale with the box so that the preparation takes a similar number of steps at any size;
+  // a dynamic compaction is fine here, since only the cost of the dense steps that follow is measured.
   protocols::Compaction k;
-  k.target_stress = 1e6;
-  k.wall_speed = 20.0 * protocols::box_width(walls);  // m/s
+  k.target_stress = stress;
+  k.wall_speed = 20.0 * protocols::box_width(world.walls());  // m/s
   k.servo_max_speed = 0.5 * k.wall_speed;
   k.tolerance = 0.05;
   k.max_unbalanced = 0.05;
   k.max_steps = 60000;
-  // Frictionless compaction packs densely in few steps; the timed steps use the reference friction.
   world.set_friction(0.0);
-  const std::int64_t prep_steps = protocols::compact_box(world, k);
+  *prep_steps = protocols::compact_box(world, k);
   world.set_friction(c.dem.contact.friction);
+  return world;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int steps) {
+  omp_set_num_threads(threads);
+  std::int64_t prep_steps = 0;
+  dem::World world = dense_sample(n_particles, 1e6, &prep_steps);
+  auto& walls = world.walls();
+  const double thickness = world.params().thickness;
   // Slow shear: the top wall moves in at a fixed speed, the lateral walls keep their servo.
   walls[protocols::kTop].control = dem::WallControl::kVelocity;
   walls[protocols::kTop].velocity = 0.01 * protocols::box_height(walls);
@@ -44,7 +58,7 @@ nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int ste
     world.step();
     protocols::update_box_lengths(walls);
   }
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall_s = seconds_since(t0);
   nlohmann::ordered_json j;
   j["scenario"] = "dem-dense-" + std::to_string(n_particles);
   j["particles"] = n_particles;
@@ -56,10 +70,51 @@ nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int ste
   j["coordination_number"] = world.stats().coordination;
   j["preparation_steps"] = prep_steps;
   double mean_stress = 0.0;
-  for (const auto& w : walls) mean_stress += 0.25 * dem::wall_stress(w, c.dem.thickness);
+  for (const auto& w : walls) mean_stress += 0.25 * dem::wall_stress(w, thickness);
   j["wall_stress_mean_pa"] = mean_stress;
   j["unbalanced_force_ratio"] = world.stats().unbalanced_force_ratio;
   j["neighbour_list_builds"] = world.neighbour_list_builds();
+  return j;
+}
+
+nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int steps) {
+  omp_set_num_threads(threads);
+  std::int64_t prep_steps = 0;
+  dem::World world = dense_sample(n_particles, 2e6, &prep_steps);
+  protocols::BreakageConfig b;
+  b.enabled = true;
+  b.model.elastic.thickness = world.params().thickness;
+  protocols::Crusher crusher(b);
+  crusher.check(world, 0.0);  // builds every loaded particle's FE model (not timed)
+  const std::size_t models = crusher.n_models();
+  // The same number of steps without and with checks, both from this state.
+  dem::World without = world;
+  auto t0 = std::chrono::steady_clock::now();
+  for (int s = 0; s < steps; ++s) without.step();
+  const double dem_s = seconds_since(t0);
+  std::int64_t analysed = 0;
+  std::int64_t events = 0;
+  t0 = std::chrono::steady_clock::now();
+  for (int s = 0; s < steps; ++s) {
+    world.step();
+    events += static_cast<std::int64_t>(crusher.check(world, 0.0).size());
+    analysed += crusher.last().analysed;
+  }
+  const double wb_s = seconds_since(t0);
+  nlohmann::ordered_json j;
+  j["scenario"] = "biaxial-wb-" + std::to_string(n_particles);
+  j["particles"] = n_particles;
+  j["steps"] = steps;
+  j["threads"] = threads;
+  j["wall_s"] = wb_s;
+  j["particle_steps_per_s"] = static_cast<double>(n_particles) * steps / wb_s;
+  j["checks_per_s"] = static_cast<double>(analysed) / wb_s;
+  j["dem_only_wall_s"] = dem_s;
+  j["step_cost_ratio"] = wb_s / dem_s;
+  j["analysed_per_step"] = static_cast<double>(analysed) / steps;
+  j["fe_models"] = models;
+  j["break_events"] = events;
+  j["preparation_steps"] = prep_steps;
   return j;
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bench.hpp"
+#include "bench_fea.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
 

@@ -37,10 +37,12 @@ bool CaseObserver::stop_requested() {
 }
 
 void CaseObserver::row(const dem::World& w, std::string_view stage) {
-  if (last_row_ < 0) {
+  // Strains are measured from the state at the start of the loading stage (after any compaction).
+  if (last_row_ < 0 || (stage != stage_ && stage == "compression")) {
     w0_ = protocols::box_width(w.walls());
     h0_ = protocols::box_height(w.walls());
   }
+  stage_ = std::string(stage);
   analysis::HistoryRow r = analysis::basic_row(w, stage);
   if (case_.breakage.enabled) analysis::add_breakage_columns(w, case_.sample.n_particles, n_events_, r);
   if (case_.test.kind == protocols::TestKind::kCompression) analysis::add_box_columns(w, w0_, h0_, r);

@@ -31,6 +31,7 @@ class CaseObserver : public protocols::Observer {
   io::VtkSeries vtk_;
   bool quiet_;
   bool tty_;
+  std::string stage_;
   double w0_ = 0;
   double h0_ = 0;
   std::int64_t last_row_ = -1;

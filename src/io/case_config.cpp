@@ -77,6 +77,8 @@ void read_test(TomlView t, protocols::TestParams& p) {
   p.settle_ratio = t.number("settle_ratio", Dim::kNone, 1e-6, {0.0, 1.0, false, false});
   p.strain_rate = t.number("strain_rate", Dim::kStrainRate, 0.05, Range::positive());
   p.axial_strain_max = t.number("axial_strain_max", Dim::kFraction, 0.05, {0.0, 0.9, false, true});
+  p.confining_pressure = t.number("confining_pressure", Dim::kPressure, 0.0, Range::non_negative());
+  p.compaction_friction = t.number("compaction_friction", Dim::kNone, -1.0, {-1.0, 10.0, true, true});
   t.finish();
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // A rectangular box of four rigid walls around a sample, and the sample itself turned into particles.
 #include <array>
+#include <functional>
 
 #include "dem/generation.hpp"
 #include "dem/world.hpp"
@@ -31,7 +32,8 @@ struct Compaction {
   double servo_max_speed = 0.2;
   std::int64_t max_steps = 200000;
 };
-std::int64_t compact_box(dem::World& w, const Compaction& c);
+// `after_step`, if given, is called after every step (e.g. to write the history of the stage).
+std::int64_t compact_box(dem::World& w, const Compaction& c, const std::function<void()>& after_step = {});
 
 // The generated sample as free particles with ids 0..n-1.
 dem::Particles particles_from_sample(const dem::Sample& s, double density, double thickness);

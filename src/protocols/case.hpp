@@ -23,6 +23,11 @@ struct TestParams {
   // axial_strain_max; the other walls are fixed.
   double strain_rate = 0.05;
   double axial_strain_max = 0.05;
+  // compression: if > 0, the sample is first compacted isotropically to this wall stress (Pa) by the
+  // box walls (stage "compaction", without breakage), with contact friction `compaction_friction`
+  // (a lower friction gives a denser sample); strains are then measured from the compacted state.
+  double confining_pressure = 0.0;
+  double compaction_friction = -1.0;  // < 0: the material's friction
 };
 
 struct OutputParams {

@@ -101,8 +101,9 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
                     static_cast<int>(cut->left.size()) <= config_.max_vertices &&
                     static_cast<int>(cut->right.size()) <= config_.max_vertices;
     if (!ok) {
+      // A vetoed particle stays whole and is analysed again at the next check; it is counted once.
       ++last_.vetoed;
-      ++n_vetoed_;
+      if (vetoed_ids_.insert(p.id[i]).second) ++n_vetoed_;
       continue;
     }
     BreakEvent e;
@@ -128,6 +129,7 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
     events[k].child_a_id = ids[k].a;
     events[k].child_b_id = ids[k].b;
     models_.erase(ids[k].parent);
+    vetoed_ids_.erase(ids[k].parent);
   }
   return events;
 }

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "breakage/analyse.hpp"
@@ -50,6 +51,7 @@ class Crusher {
   std::vector<BreakEvent> check(dem::World& world, double axial_strain);
 
   const CheckStats& last() const { return last_; }
+  // Particles whose split was vetoed at least once (each counted once, however often it is re-analysed).
   std::int64_t n_vetoed() const { return n_vetoed_; }
   std::int64_t n_mesh_failures() const { return n_mesh_failures_; }
   std::size_t n_models() const { return models_.size(); }
@@ -65,7 +67,8 @@ class Crusher {
   BreakageConfig config_;
   std::unordered_map<std::int64_t, std::unique_ptr<fem::BodyModel>> models_;  // by particle id
   std::unordered_map<std::int64_t, int> unmeshable_;                          // ids that failed to mesh
-  std::vector<breakage::Scratch> scratch_;                                    // one per thread
+  std::unordered_set<std::int64_t> vetoed_ids_;
+  std::vector<breakage::Scratch> scratch_;  // one per thread
   CheckStats last_;
   std::int64_t n_vetoed_ = 0;
   std::int64_t n_mesh_failures_ = 0;

@@ -76,6 +76,21 @@ RunOutcome run_compression(const Case& c, dem::World& world, Observer& obs) {
   RunOutcome out;
   Stepper stepper(c);
   auto& walls = world.walls();
+  if (c.test.confining_pressure > 0.0) {
+    Compaction k;
+    k.target_stress = c.test.confining_pressure;
+    k.wall_speed = 5.0 * box_width(walls);  // 1/s times the box: a few thousand steps to close the voids
+    k.servo_max_speed = 0.5 * k.wall_speed;
+    k.max_steps = c.test.max_steps;
+    if (c.test.compaction_friction >= 0.0) world.set_friction(c.test.compaction_friction);
+    compact_box(world, k, [&]() { obs.on_step(world, "compaction"); });
+    world.set_friction(c.dem.contact.friction);
+    // Oedometric loading from here: side and bottom walls fixed.
+    for (auto& w : walls) {
+      w.control = dem::WallControl::kVelocity;
+      w.velocity = 0.0;
+    }
+  }
   const double h0 = box_height(walls);
   walls[kTop].velocity = c.test.strain_rate * h0;
   while (world.step_count() < c.test.max_steps) {
