@@ -89,8 +89,10 @@ TEST(Sieving, DemParticlesUseAreaTimesThicknessTimesDensity) {
   dem::Particles p;
   dem::NewParticle a;
   a.shape_world = rectangle(1e-3, 1e-3, {0.0, 0.0});
+  a.id = 0;
   dem::NewParticle b;
   b.shape_world = rectangle(3e-3, 3e-3, {5e-3, 0.0});
+  b.id = 1;
   dem::append_particle(p, a, 2500.0, 0.01);
   dem::append_particle(p, b, 2500.0, 0.01);
   p.mass = {1.0, 1.0};

@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "analysis/rothenburg.hpp"
 #include "dem/world.hpp"
@@ -165,6 +166,10 @@ TEST(Rothenburg, FrictionlessCompactedBoxEqualsTheWallStresses) {
   EXPECT_NEAR(s.xx / b.wall_xx, 1.0, 0.02);
   EXPECT_NEAR(s.yy / b.wall_yy, 1.0, 0.02);
   EXPECT_LT(std::abs(s.xy), 0.02 * 0.5 * (b.wall_xx + b.wall_yy));
+  const Stress2 bs = wall_boundary_stress(w, b.area, b.centre);
+  EXPECT_NEAR(bs.xx / b.wall_xx, 1.0, 0.01);
+  EXPECT_NEAR(bs.yy / b.wall_yy, 1.0, 0.01);
+  std::printf("mu 0: boundary (%.4g, %.4g, %.4g) Pa\n", bs.xx, bs.yy, bs.xy);
   const Stress2 inner = rothenburg_stress(w, b.area, RothenburgTerms::kParticles);
   std::printf(
       "mu 0: walls (%.4g, %.4g) Pa, Rothenburg (%.4g, %.4g, %.4g) Pa, particle contacts only "
