@@ -60,7 +60,9 @@ Stress2 wall_boundary_stress(const dem::World& w, double box_area_m2, Vec2 centr
 // Void ratio e = (A - sum A_p) / sum A_p (0 if there are no solids) and specific volume v = 1 + e.
 double void_ratio(double total_area_m2, double solids_area_m2);
 double void_ratio(double total_area_m2, std::span<const double> particle_areas_m2);
-inline double specific_volume(double e) { return 1.0 + e; }
+inline double specific_volume(double e) {
+  return 1.0 + e;
+}
 
 // The stress scalars of METHOD.md 4 / INTERFACE.md history.csv (Pa, compression positive):
 // p = (s1 + 2 s3) / 3, q = s1 - s3, p2d = (s1 + s3) / 2, sin phi = (s1 - s3) / (s1 + s3) (0 if s1 + s3 <= 0).
