@@ -5,13 +5,13 @@
 #include <cstdlib>
 
 #ifndef NDEBUG
-#define TALUS_ASSERT(cond)                                                                      \
-  do {                                                                                          \
-    if (!(cond)) {                                                                              \
-      std::fprintf(stderr, "talus: internal error: %s:%d: assertion failed: %s\n", __FILE__,  \
-                   __LINE__, #cond);                                                            \
-      std::abort();                                                                             \
-    }                                                                                           \
+#define TALUS_ASSERT(cond)                                                                             \
+  do {                                                                                                 \
+    if (!(cond)) {                                                                                     \
+      std::fprintf(stderr, "talus: internal error: %s:%d: assertion failed: %s\n", __FILE__, __LINE__, \
+                   #cond);                                                                             \
+      std::abort();                                                                                    \
+    }                                                                                                  \
   } while (false)
 #else
 #define TALUS_ASSERT(cond) \

@@ -83,12 +83,18 @@ double bounding_radius(std::span<const Vec2> p, Vec2 about) {
 
 const char* describe(PolygonIssue issue) {
   switch (issue) {
-    case PolygonIssue::kNone: return "valid convex polygon";
-    case PolygonIssue::kTooFewVertices: return "fewer than 3 vertices";
-    case PolygonIssue::kNonFinite: return "a vertex coordinate is NaN or infinite";
-    case PolygonIssue::kRepeatedVertex: return "repeated vertex";
-    case PolygonIssue::kZeroArea: return "zero area (degenerate polygon)";
-    case PolygonIssue::kNonConvex: return "not convex or self-intersecting";
+    case PolygonIssue::kNone:
+      return "valid convex polygon";
+    case PolygonIssue::kTooFewVertices:
+      return "fewer than 3 vertices";
+    case PolygonIssue::kNonFinite:
+      return "a vertex coordinate is NaN or infinite";
+    case PolygonIssue::kRepeatedVertex:
+      return "repeated vertex";
+    case PolygonIssue::kZeroArea:
+      return "zero area (degenerate polygon)";
+    case PolygonIssue::kNonConvex:
+      return "not convex or self-intersecting";
   }
   return "unknown";
 }
@@ -122,7 +128,9 @@ PolygonIssue check_convex(std::span<const Vec2> p) {
   return PolygonIssue::kNone;
 }
 
-bool is_ccw(std::span<const Vec2> p) { return signed_area(p) > 0.0; }
+bool is_ccw(std::span<const Vec2> p) {
+  return signed_area(p) > 0.0;
+}
 
 Polygon make_ccw(Polygon p) {
   if (!is_ccw(p)) std::reverse(p.begin(), p.end());

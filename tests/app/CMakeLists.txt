@@ -9,3 +9,9 @@ talus_add_test(test_fea_cli SOURCES test_fea_cli.cpp LIBS talus_core nlohmann_js
 target_compile_definitions(test_fea_cli PRIVATE TALUS_BIN="$<TARGET_FILE:talus>"
                                                 TALUS_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
 add_dependencies(test_fea_cli talus)
+
+# `talus run examples/crush_box.toml` (reduced) end to end: its result files agree with each other.
+talus_add_test(test_cli_crush SOURCES test_cli_crush.cpp LIBS talus_core LABEL integration WHOLE)
+target_compile_definitions(test_cli_crush PRIVATE TALUS_BIN="$<TARGET_FILE:talus>"
+                                                  TALUS_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+add_dependencies(test_cli_crush talus)

@@ -74,7 +74,8 @@ TEST(FeaCli, EveryExampleRunsAndItsOutputsParse) {
       EXPECT_TRUE(j["line"]["fit"] == "X" || j["line"]["fit"] == "Y");
     }
     if (!j["first_plastic"].is_null()) {
-      for (const char* key : {"element", "mode", "sf", "x", "y"}) EXPECT_TRUE(j["first_plastic"].contains(key));
+      for (const char* key : {"element", "mode", "sf", "x", "y"})
+        EXPECT_TRUE(j["first_plastic"].contains(key));
     }
     const std::string csv = slurp(out / "elements.csv");
     EXPECT_EQ(csv.substr(0, csv.find('\n')),
