@@ -1,5 +1,7 @@
 #include "analysis/measure.hpp"
 
+#include "analysis/breakage_factors.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -80,19 +82,10 @@ void add_box_columns(const dem::World& w, double w0, double h0, HistoryRow& row)
   row[Col::kSpecificVolume] = 1.0 + e;
 }
 
-std::int64_t n_broken_original(const dem::Particles& p) {
-  std::vector<std::int64_t> origins;
-  for (std::size_t i = 0; i < p.size_n(); ++i) {
-    if (p.generation[i] > 0) origins.push_back(p.origin_id[i]);
-  }
-  std::sort(origins.begin(), origins.end());
-  return std::unique(origins.begin(), origins.end()) - origins.begin();
-}
-
 void add_breakage_columns(const dem::World& w, int n_initial, std::int64_t n_events, HistoryRow& row) {
-  const auto broken = static_cast<double>(n_broken_original(w.particles()));
-  row[Col::kNBrokenOriginal] = broken;
-  row[Col::kBreakagePercent] = n_initial > 0 ? 100.0 * broken / n_initial : 0.0;
+  const dem::Particles& p = w.particles();
+  row[Col::kNBrokenOriginal] = static_cast<double>(count_broken_originals(p.origin_id, p.generation));
+  row[Col::kBreakagePercent] = breakage_percent(p.origin_id, p.generation, n_initial);
   row[Col::kNBreakEvents] = static_cast<double>(n_events);
 }
 

@@ -35,9 +35,6 @@ HistoryRow basic_row(const dem::World& w, std::string_view stage);
 // reference box width w0 and height h0 (m); volumetric strain is dilation positive.
 void add_box_columns(const dem::World& w, double w0, double h0, HistoryRow& row);
 
-// Originals broken at least once: distinct generation-0 ancestors of the particles that are fragments.
-std::int64_t n_broken_original(const dem::Particles& p);
-
 // Adds n_broken_original, breakage_percent (of n_initial originals) and n_break_events.
 void add_breakage_columns(const dem::World& w, int n_initial, std::int64_t n_events, HistoryRow& row);
 
