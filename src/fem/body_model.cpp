@@ -79,18 +79,73 @@ void BodyModel::build_matrices() {
   const Mat3 dmat = constitutive(options_.elastic);
   const double t = options_.elastic.thickness;
   std::vector<Eigen::Triplet<double>> full, red;
-  db_.resize(n_elements());
-  for (int e = 0; e < n_elements(); ++e) {
+  auto add = [&](int gr, int gc, double v) {
+    full.emplace_back(gr, gc, v);
+    if (reduced_[gr] >= 0 && reduced_[gc] >= 0) red.emplace_back(reduced_[gr], reduced_[gc], v);
+  };
+  const int ne = n_elements();
+  db_.resize(ne);
+  std::vector<CstGeometry> geo(ne);
+  for (int e = 0; e < ne; ++e) {
     const auto& tri = mesh_.elements[e];
-    const CstGeometry g = cst_geometry(mesh_.nodes[tri[0]], mesh_.nodes[tri[1]], mesh_.nodes[tri[2]]);
-    db_[e] = stress_displacement(dmat, strain_displacement(g));
-    const Mat6 k = local_stiffness(g, dmat, t);
-    for (int r = 0; r < 6; ++r)
-      for (int c = 0; c < 6; ++c) {
-        const int gr = 2 * tri[r / 2] + r % 2, gc = 2 * tri[c / 2] + c % 2;
-        full.emplace_back(gr, gc, k[r][c]);
-        if (reduced_[gr] >= 0 && reduced_[gc] >= 0) red.emplace_back(reduced_[gr], reduced_[gc], k[r][c]);
+    geo[e] = cst_geometry(mesh_.nodes[tri[0]], mesh_.nodes[tri[1]], mesh_.nodes[tri[2]]);
+    db_[e] = stress_displacement(dmat, strain_displacement(geo[e]));
+  }
+  if (!options_.edge_smoothing) {
+    for (int e = 0; e < ne; ++e) {
+      const auto& tri = mesh_.elements[e];
+      const Mat6 k = local_stiffness(geo[e], dmat, t);
+      for (int r = 0; r < 6; ++r)
+        for (int c = 0; c < 6; ++c) add(2 * tri[r / 2] + r % 2, 2 * tri[c / 2] + c % 2, k[r][c]);
+    }
+  } else {
+    // Edges as (smaller node, larger node, element), sorted: the one or two triangles of each edge are
+    // adjacent in the list (deterministic order).
+    std::vector<std::array<int, 3>> half;
+    half.reserve(3 * mesh_.elements.size());
+    for (int e = 0; e < ne; ++e)
+      for (int k = 0; k < 3; ++k) {
+        const int a = mesh_.elements[e][k], b = mesh_.elements[e][(k + 1) % 3];
+        half.push_back({std::min(a, b), std::max(a, b), e});
       }
+    std::sort(half.begin(), half.end());
+    for (std::size_t i = 0; i < half.size();) {
+      std::size_t j = i + 1;
+      while (j < half.size() && half[j][0] == half[i][0] && half[j][1] == half[i][1]) ++j;
+      // Smoothed shape-function gradients over the edge's domain: sum_tri (A/3) grad N / sum_tri (A/3).
+      std::array<int, 4> node{};
+      std::array<double, 4> gx{}, gy{};
+      int nk = 0;
+      double ak = 0.0;
+      for (std::size_t q = i; q < j; ++q) ak += geo[half[q][2]].area / 3.0;
+      for (std::size_t q = i; q < j; ++q) {
+        const int e = half[q][2];
+        const double w = geo[e].area / 3.0 / ak;
+        for (int c = 0; c < 3; ++c) {
+          const int n = mesh_.elements[e][c];
+          int slot = 0;
+          while (slot < nk && node[slot] != n) ++slot;
+          if (slot == nk) node[nk++] = n;
+          gx[slot] += w * geo[e].dndx[c];
+          gy[slot] += w * geo[e].dndy[c];
+        }
+      }
+      // K_k = t A_k Bk^T D Bk with Bk's node columns [[gx, 0], [0, gy], [gy, gx]].
+      for (int r = 0; r < nk; ++r) {
+        const double br[2][3] = {{gx[r], 0.0, gy[r]}, {0.0, gy[r], gx[r]}};
+        for (int c = 0; c < nk; ++c) {
+          const double bc[2][3] = {{gx[c], 0.0, gy[c]}, {0.0, gy[c], gx[c]}};
+          for (int dr = 0; dr < 2; ++dr)
+            for (int dc = 0; dc < 2; ++dc) {
+              double v = 0.0;
+              for (int p = 0; p < 3; ++p)
+                for (int q = 0; q < 3; ++q) v += br[dr][p] * dmat[p][q] * bc[dc][q];
+              add(2 * node[r] + dr, 2 * node[c] + dc, t * ak * v);
+            }
+        }
+      }
+      i = j;
+    }
   }
   auto kfull = std::make_shared<Eigen::SparseMatrix<double>>(2 * nn, 2 * nn);
   kfull->setFromTriplets(full.begin(), full.end());

@@ -28,6 +28,13 @@ namespace talus::fem {
 struct BodyModelOptions {
   MeshOptions mesh;
   Elastic elastic;
+  // Stiffness from edge-based smoothed strains (ES-FEM, Liu, Nguyen-Thoi & Lam 2009): the strain on the
+  // smoothing domain of each mesh edge (a third of each adjacent triangle) is the area-weighted mean of the
+  // adjacent triangles' constant strains, K = sum_edges t A_k Bk^T D Bk. Same nodes and DOFs as the CST,
+  // passes the patch test, softer and more accurate at ~200 elements (docs/fem.md: the Brazilian centre
+  // stresses within 1.5 % at 206 elements instead of 4.7 %). false (the default for now): the plain CST
+  // stiffness sum_e t A_e B^T D B. Element stresses are D B u in both cases, so the check path is the same.
+  bool edge_smoothing = false;
   // Precompute S and Dbb (about 8 (3 n_e + 2 n_b) 2 n_b bytes, ~0.35 MB for 200 elements). Without it every
   // analysis runs a sparse back-substitution instead (the "direct" path).
   bool stress_influence = true;

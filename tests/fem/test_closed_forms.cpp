@@ -32,12 +32,13 @@ struct BrazilianError {
   double rms;         // RMS error vs the exact field at the centroids, r < D/4, relative to 6P/(pi D t)
 };
 
-BrazilianError brazilian(int elements, int segments) {
+BrazilianError brazilian(int elements, int segments, bool edge_smoothing = false) {
   const double d = 0.05, r = d / 2, t = 0.01, p = 10e3;
   BodyModelOptions o;
   o.mesh.target_elements = elements;
   o.elastic = {7e10, 0.17, Plane::kStrain, t};
   o.stress_influence = false;
+  o.edge_smoothing = edge_smoothing;
   const BodyModel model(regular_polygon(segments, r, {}, kPi / 2), o);
   LoadCase lc;
   // Loads spread over D/100 of arc: the change of the centre stresses from point loads is O(alpha^2) ~ 1e-4.
@@ -89,6 +90,29 @@ TEST(Brazilian, CentreStressesWithinThreePercentAt800Elements) {
   EXPECT_LT(e.centre_syy, 0.03);
 }
 
+// Edge-based strain smoothing (BodyModelOptions::edge_smoothing) at the default resolution meets the
+// issue's 3 % for both centre stresses.
+TEST(Brazilian, EdgeSmoothedCentreStressesWithinThreePercentAtDefaultResolution) {
+  const BrazilianError e = brazilian(200, 40, true);
+  EXPECT_LT(e.centre_sxx, 0.03);
+  EXPECT_LT(e.centre_syy, 0.03);
+  const BrazilianError f = brazilian(800, 80, true);
+  EXPECT_LT(f.centre_sxx, 0.03);
+  EXPECT_LT(f.centre_syy, 0.03);
+}
+
+TEST(Brazilian, EdgeSmoothedErrorFallsWithRefinement) {
+  const BrazilianError a = brazilian(200, 40, true), b = brazilian(800, 80, true),
+                       c = brazilian(3200, 160, true);
+  std::printf("edge-smoothed rms error: 200 %.4f  800 %.4f  3200 %.4f\n", a.rms, b.rms, c.rms);
+  std::printf("centre sxx: %.4f %.4f %.4f  syy: %.4f %.4f %.4f\n", a.centre_sxx, b.centre_sxx, c.centre_sxx,
+              a.centre_syy, b.centre_syy, c.centre_syy);
+  EXPECT_LT(b.rms, a.rms);
+  EXPECT_LT(c.rms, b.rms);
+  EXPECT_LT(c.rms, 0.6 * a.rms);
+  EXPECT_LT(c.centre_sxx, a.centre_sxx);
+}
+
 TEST(Brazilian, ErrorFallsWithRefinement) {
   const BrazilianError a = brazilian(200, 40), b = brazilian(800, 80), c = brazilian(3200, 160);
   std::printf("brazilian rms error: 200 %.4f  800 %.4f  3200 %.4f\n", a.rms, b.rms, c.rms);
@@ -99,7 +123,9 @@ TEST(Brazilian, ErrorFallsWithRefinement) {
   EXPECT_LT(c.rms, 0.6 * a.rms);
 }
 
-TEST(Beam, BendingStressesMatchBeamTheoryAwayFromLoadAndSupports) {
+class Beam : public ::testing::TestWithParam<bool> {};
+
+TEST_P(Beam, BendingStressesMatchBeamTheoryAwayFromLoadAndSupports) {
   // Simply supported, span L, depth h, central load P: M(x) = P x / 2 for x < L/2 from a support and
   // sigma_xx = -M y / I with I = t h^3 / 12 (tension at the bottom). L/h = 8 so that x = L/4 is two depths
   // from both the support and the load (Saint-Venant: the flexure solution holds there).
@@ -108,6 +134,7 @@ TEST(Beam, BendingStressesMatchBeamTheoryAwayFromLoadAndSupports) {
   o.mesh.element_size = h / 16;  // sixteen elements through the depth
   o.elastic = {7e10, 0.17, Plane::kStress, t};
   o.stress_influence = false;
+  o.edge_smoothing = GetParam();
   const BodyModel model(rectangle(span, h), o);
   LoadCase lc;
   const double s_load = model.arc_position({0.0, h / 2});
@@ -136,3 +163,5 @@ TEST(Beam, BendingStressesMatchBeamTheoryAwayFromLoadAndSupports) {
   }
   EXPECT_GT(checked, 50);
 }
+
+INSTANTIATE_TEST_SUITE_P(CstAndEdgeSmoothed, Beam, ::testing::Bool());

@@ -35,9 +35,13 @@ BodyModelOptions options(int elements) {
 
 }  // namespace
 
-TEST(PatchTest, UniformStressOnIrregularMesh) {
+class PatchTest : public ::testing::TestWithParam<bool> {};
+
+TEST_P(PatchTest, UniformStressOnIrregularMesh) {
   const Polygon body{{-0.011, -0.009}, {0.012, -0.01}, {0.016, 0.004}, {0.003, 0.013}, {-0.013, 0.006}};
-  const BodyModel model(body, options(150));
+  BodyModelOptions o = options(150);
+  o.edge_smoothing = GetParam();  // CST and edge-smoothed stiffness
+  const BodyModel model(body, o);
   const double sxx = -3e6, syy = -8e6, sxy = 1.5e6;
   for (SolvePath path : {SolvePath::kInfluence, SolvePath::kDirect}) {
     for (bool inertia : {false, true}) {
@@ -57,13 +61,14 @@ TEST(PatchTest, UniformStressOnIrregularMesh) {
   }
 }
 
-TEST(PatchTest, DisplacementsOfCompressedRectangle) {
+TEST_P(PatchTest, DisplacementsOfCompressedRectangle) {
   // Plane strain: shortening q H / E' and lateral growth nu' q W / E' with E' = E/(1-nu^2), nu' = nu/(1-nu).
   const double w = 0.025, h = 0.05, t = 0.01, q = 10e6, e = 7e10, nu = 0.2;
   const Polygon body = rectangle(w, h);
   BodyModelOptions o = options(200);
   o.elastic.poisson = nu;
   o.elastic.youngs = e;
+  o.edge_smoothing = GetParam();
   const BodyModel model(body, o);
   LoadCase lc;
   uniform_stress_loads(model, body, 0.0, -q, 0.0, t, lc);
@@ -84,10 +89,15 @@ TEST(PatchTest, DisplacementsOfCompressedRectangle) {
   EXPECT_NEAR(ws.u[2 * right] - ws.u[2 * left], nup * q * w / ep, 1e-10 * q * h / ep);
 }
 
+INSTANTIATE_TEST_SUITE_P(CstAndEdgeSmoothed, PatchTest, ::testing::Bool());
+
 TEST(Equilibrium, LoadsAndReactionsBalanceForEverySupport) {
   const Polygon body = regular_polygon(6, 0.01, {}, 0.2);
-  const BodyModel model(body, options(200));
-  for (int mode = 0; mode < 3; ++mode) {
+  for (int variant = 0; variant < 6; ++variant) {
+    BodyModelOptions o = options(200);
+    o.edge_smoothing = variant >= 3;
+    const BodyModel model(body, o);
+    const int mode = variant % 3;
     for (SolvePath path : {SolvePath::kInfluence, SolvePath::kDirect}) {
       LoadCase lc;
       const double s = model.perimeter();
@@ -141,13 +151,15 @@ TEST(Equilibrium, LoadsAndReactionsBalanceForEverySupport) {
 
 TEST(Equilibrium, InfluenceAndDirectPathsAgree) {
   const Polygon body{{0.0, 0.0}, {0.02, 0.001}, {0.024, 0.014}, {0.008, 0.02}, {-0.004, 0.01}};
-  for (int variant = 0; variant < 4; ++variant) {
+  for (int variant = 0; variant < 8; ++variant) {
     BodyModelOptions o = options(200);
     o.influence_float = variant % 2 == 1;
-    o.influence_displacement = variant >= 2;
+    o.influence_displacement = variant % 4 >= 2;
+    o.edge_smoothing = variant >= 4;
+    const int precision = variant % 4;
     const BodyModel model(body, o);
     // single precision: ~1e-7 relative for S, ~1e-6 for U (stresses are differences of displacements)
-    const double tol = variant == 1 ? 1e-6 : variant == 3 ? 2e-5 : 1e-9;
+    const double tol = precision == 1 ? 1e-6 : precision == 3 ? 2e-5 : 1e-9;
     LoadCase lc;
     const double s = model.perimeter();
     const int p0 = model.add_arc_patch(lc, 0.9 * s, 1.03 * s);  // wraps past node 0
