@@ -1,5 +1,7 @@
 #include <omp.h>
 
+#include <time.h>
+
 #include <chrono>
 
 #include "bench.hpp"
@@ -40,6 +42,14 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// CPU time of the whole process (all threads), s: on a shared machine it is not inflated by waiting for
+// a core, so the per-CPU-second rates are the steadier figure.
+double process_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 }  // namespace
 
 nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int steps) {
@@ -54,11 +64,13 @@ nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int ste
   walls[protocols::kBottom].control = dem::WallControl::kVelocity;
   walls[protocols::kBottom].velocity = 0.0;
   const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = process_cpu_s();
   for (int s = 0; s < steps; ++s) {
     world.step();
     protocols::update_box_lengths(walls);
   }
   const double wall_s = seconds_since(t0);
+  const double cpu_s = process_cpu_s() - c0;
   nlohmann::ordered_json j;
   j["scenario"] = "dem-dense-" + std::to_string(n_particles);
   j["particles"] = n_particles;
@@ -66,6 +78,8 @@ nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int ste
   j["threads"] = threads;
   j["wall_s"] = wall_s;
   j["particle_steps_per_s"] = static_cast<double>(n_particles) * steps / wall_s;
+  j["cpu_s"] = cpu_s;
+  j["particle_steps_per_cpu_s"] = static_cast<double>(n_particles) * steps / cpu_s;
   j["contacts_per_particle"] = static_cast<double>(world.contacts().size()) / n_particles;
   j["coordination_number"] = world.stats().coordination;
   j["preparation_steps"] = prep_steps;
@@ -90,17 +104,21 @@ nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int step
   // The same number of steps without and with checks, both from this state.
   dem::World without = world;
   auto t0 = std::chrono::steady_clock::now();
+  double c0 = process_cpu_s();
   for (int s = 0; s < steps; ++s) without.step();
   const double dem_s = seconds_since(t0);
+  const double dem_cpu_s = process_cpu_s() - c0;
   std::int64_t analysed = 0;
   std::int64_t events = 0;
   t0 = std::chrono::steady_clock::now();
+  c0 = process_cpu_s();
   for (int s = 0; s < steps; ++s) {
     world.step();
     events += static_cast<std::int64_t>(crusher.check(world, 0.0).size());
     analysed += crusher.last().analysed;
   }
   const double wb_s = seconds_since(t0);
+  const double wb_cpu_s = process_cpu_s() - c0;
   nlohmann::ordered_json j;
   j["scenario"] = "biaxial-wb-" + std::to_string(n_particles);
   j["particles"] = n_particles;
@@ -111,6 +129,9 @@ nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int step
   j["checks_per_s"] = static_cast<double>(analysed) / wb_s;
   j["dem_only_wall_s"] = dem_s;
   j["step_cost_ratio"] = wb_s / dem_s;
+  j["cpu_s"] = wb_cpu_s;
+  j["dem_only_cpu_s"] = dem_cpu_s;
+  j["step_cost_ratio_cpu"] = wb_cpu_s / dem_cpu_s;
   j["analysed_per_step"] = static_cast<double>(analysed) / steps;
   j["fe_models"] = models;
   j["break_events"] = events;

@@ -26,6 +26,11 @@ std::vector<Scenario> scenarios() {
        [](int t) { return run_dem_dense_bench(500, t, 2000); }},
       {"dem-dense-5000", "5000 particles, the same set-up",
        [](int t) { return run_dem_dense_bench(5000, t, 300); }},
+      {"fea-check", "FE breakage checks of cached 200-element particles under new loads",
+       [](int t) { return talus::app::run_fea_check_bench(t); }},
+      {"biaxial-wb-500",
+       "500 particles at 2 MPa: step cost with a breakage check of every particle vs DEM only",
+       [](int t) { return talus::app::run_breakage_bench(500, t, 200); }},
   };
 }
 
