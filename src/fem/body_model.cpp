@@ -86,10 +86,19 @@ void BodyModel::build_matrices() {
   const int ne = n_elements();
   db_.resize(ne);
   std::vector<CstGeometry> geo(ne);
+  gx_.resize(3 * mesh_.elements.size());
+  gy_.resize(3 * mesh_.elements.size());
+  dof_.resize(3 * mesh_.elements.size());
+  d11_ = dmat[0][0], d12_ = dmat[0][1], d33_ = dmat[2][2];
   for (int e = 0; e < ne; ++e) {
     const auto& tri = mesh_.elements[e];
     geo[e] = cst_geometry(mesh_.nodes[tri[0]], mesh_.nodes[tri[1]], mesh_.nodes[tri[2]]);
     db_[e] = stress_displacement(dmat, strain_displacement(geo[e]));
+    for (int i = 0; i < 3; ++i) {
+      gx_[3 * e + i] = geo[e].dndx[i];
+      gy_[3 * e + i] = geo[e].dndy[i];
+      dof_[3 * e + i] = 2 * tri[i];
+    }
   }
   if (!options_.edge_smoothing) {
     for (int e = 0; e < ne; ++e) {

@@ -178,6 +178,12 @@ class BodyModel {
   std::vector<double> strength_;
   std::vector<double> inv_strength_;
   std::vector<Mat36> db_;  // D B per element, Pa/m
+  // The same data compactly for the check's recovery loop (structure of arrays): shape-function gradients
+  // gx[3 e + i], gy[3 e + i] (1/m) and the element's DOF base 2 n_i; D is applied per element from
+  // d11_, d12_, d33_ (Pa). 60 bytes per element instead of the 156 of D B and the node triple.
+  std::vector<double> gx_, gy_;
+  std::vector<int> dof_;
+  double d11_ = 0.0, d12_ = 0.0, d33_ = 0.0;
   double total_area_ = 0.0;
   std::vector<double> arc_;          // arc length at boundary node k (size n_b + 1; last = perimeter)
   std::vector<Vec2> corners_;        // the body's vertices (ccw), for O(n_vertices) projections

@@ -290,11 +290,37 @@ TALUS_SIMD_CLONES void axpy3f(int ne, const float* __restrict col, double f, dou
 }  // namespace
 
 namespace {
-TALUS_SIMD_CLONES void axpyf(int n, const float* __restrict col, double f, double* __restrict acc) {
-  for (int i = 0; i < n; ++i) acc[i] += f * static_cast<double>(col[i]);
-}
 TALUS_SIMD_CLONES void axpyd(int n, const double* __restrict col, double f, double* __restrict acc) {
   for (int i = 0; i < n; ++i) acc[i] += f * col[i];
+}
+// acc += fx col[0, n) + fy col[n, 2n): the two DOF columns of one boundary node.
+TALUS_SIMD_CLONES void axpy2f(int n, const float* __restrict col, double fx, double fy,
+                              double* __restrict acc) {
+  for (int i = 0; i < n; ++i)
+    acc[i] += fx * static_cast<double>(col[i]) + fy * static_cast<double>(col[n + i]);
+}
+TALUS_SIMD_CLONES void axpy2d(int n, const double* __restrict col, double fx, double fy,
+                              double* __restrict acc) {
+  for (int i = 0; i < n; ++i) acc[i] += fx * col[i] + fy * col[n + i];
+}
+// Element stresses from nodal displacements: strain from the shape-function gradients, then the isotropic
+// D. The same arithmetic as (D B)_e u_e up to rounding.
+TALUS_SIMD_CLONES void recover(int ne, const double* __restrict gx, const double* __restrict gy,
+                               const int* __restrict dof, const double* __restrict u, double d11, double d12,
+                               double d33, double* __restrict sxx, double* __restrict syy,
+                               double* __restrict sxy) {
+  for (int e = 0; e < ne; ++e) {
+    double exx = 0.0, eyy = 0.0, gam = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      const double ux = u[dof[3 * e + i]], uy = u[dof[3 * e + i] + 1];
+      exx += gx[3 * e + i] * ux;
+      eyy += gy[3 * e + i] * uy;
+      gam += gy[3 * e + i] * ux + gx[3 * e + i] * uy;
+    }
+    sxx[e] = d11 * exx + d12 * eyy;
+    syy[e] = d12 * exx + d11 * eyy;
+    sxy[e] = d33 * gam;
+  }
 }
 }  // namespace
 
@@ -305,31 +331,22 @@ void BodyModel::stresses_from_influence(Workspace& ws) const {
     const int nd = 2 * n_nodes();
     ws.uacc.assign(nd, 0.0);
     double* u = ws.uacc.data();
-    for (std::size_t j = 0; j < ws.gb.size(); ++j) {
-      if (ws.gb[j] == 0.0) continue;
+    // Boundary node k's two DOF columns are adjacent: one pass over both (the columns stream from memory).
+    for (std::size_t k = 0; k + 1 < ws.gb.size(); k += 2) {
+      const double fx = ws.gb[k], fy = ws.gb[k + 1];
+      if (fx == 0.0 && fy == 0.0) continue;
       if (!u_float_.empty())
-        axpyf(nd, &u_float_[j * nd], ws.gb[j], u);
+        axpy2f(nd, &u_float_[k * nd], fx, fy, u);
       else
-        axpyd(nd, &u_[j * nd], ws.gb[j], u);
+        axpy2d(nd, &u_[k * nd], fx, fy, u);
     }
     for (std::size_t p = 0; p < 3; ++p)
       if (ws.body[p] != 0.0) axpyd(nd, &u_body_[p * nd], ws.body[p], u);
     ws.sxx.resize(ne);
     ws.syy.resize(ne);
     ws.sxy.resize(ne);
-    for (int e = 0; e < ne; ++e) {
-      const auto& t = mesh_.elements[e];
-      const double ue[6] = {u[2 * t[0]],     u[2 * t[0] + 1], u[2 * t[1]],
-                            u[2 * t[1] + 1], u[2 * t[2]],     u[2 * t[2] + 1]};
-      const Mat36& db = db_[e];
-      double s[3];
-      for (int r = 0; r < 3; ++r)
-        s[r] = db[r][0] * ue[0] + db[r][1] * ue[1] + db[r][2] * ue[2] + db[r][3] * ue[3] + db[r][4] * ue[4] +
-               db[r][5] * ue[5];
-      ws.sxx[e] = s[0];
-      ws.syy[e] = s[1];
-      ws.sxy[e] = s[2];
-    }
+    recover(ne, gx_.data(), gy_.data(), dof_.data(), u, d11_, d12_, d33_, ws.sxx.data(), ws.syy.data(),
+            ws.sxy.data());
     return;
   }
   const std::size_t len = 3 * static_cast<std::size_t>(ne);
