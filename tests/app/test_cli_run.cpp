@@ -47,7 +47,8 @@ class CliRun : public ::testing::Test {
     fs::remove_all(kRoot);
     fs::create_directories(kRoot);
     const std::string base =
-        std::string("run ") + TALUS_EXAMPLES + "/deposition.toml --quiet --set sample.n_particles=60 ";
+        std::string("run ") + TALUS_EXAMPLES +
+        "/deposition.toml --quiet --set sample.n_particles=60 --set test.max_steps=20000 ";
     ASSERT_EQ(talus(base + "--out " + (kRoot / "a").string(), kRoot / "a.log"), 0) << slurp(kRoot / "a.log");
     ASSERT_EQ(talus(base + "--threads 2 --out " + (kRoot / "b").string(), kRoot / "b.log"), 0);
   }
