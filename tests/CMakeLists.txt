@@ -10,11 +10,14 @@ function(talus_add_test name)
   endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock talus_options)
+  # One OpenMP thread unless a test asks for more (the determinism tests call omp_set_num_threads(2)),
+  # and passive waiting: ctest runs tests side by side, and spinning threads would starve each other.
+  set(env "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
   if(T_WHOLE)
     add_test(NAME ${name} COMMAND ${name})
-    set_tests_properties(${name} PROPERTIES LABELS ${T_LABEL})
+    set_tests_properties(${name} PROPERTIES LABELS ${T_LABEL} ENVIRONMENT "${env}")
   else()
-    gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+    gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} ENVIRONMENT "${env}" DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()
 
