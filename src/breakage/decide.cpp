@@ -59,26 +59,31 @@ int evaluate_elements(const fem::BodyModel& model, const BreakageParams& params,
     safety_sqrt(ne, ws.sxx.data(), ws.syy.data(), ws.sxy.data(), strength.data(),
                 model.inverse_strength_factors().data(), rock.sigma_c, rock.m_b, rock.s, es.sigma1.data(),
                 es.sigma3.data(), es.sf.data());
-    // Decode the modes, apply the floor, and find the smallest SF and the plastic elements in one pass.
+    // Decode the modes, apply the floor and find the smallest SF (through local pointers: writes through
+    // the vectors would make the compiler reload their data pointers every iteration), then collect the
+    // plastic elements in a second, cheap pass.
     const double inf = std::numeric_limits<double>::infinity();
     int first = -1;
     double best = inf;
-    const auto centroids = model.centroids();
+    double* __restrict sf = es.sf.data();
+    FailureMode* __restrict mode = es.mode.data();
     for (int e = 0; e < ne; ++e) {
-      const double raw = es.sf[e];
+      const double raw = sf[e];
       const bool shear = raw < 0.0;
       double v = shear ? -raw - 1.0 : raw;
       const bool none = v == inf;
-      es.mode[e] = none ? FailureMode::kNone : shear ? FailureMode::kShear : FailureMode::kTensile;
+      mode[e] = none ? FailureMode::kNone : shear ? FailureMode::kShear : FailureMode::kTensile;
       v = none ? v : std::max(v, kSafetyFloor);
-      es.sf[e] = v;
+      sf[e] = v;
       if (v < best) best = v, first = e;
-      if (v < 1.0) {
+    }
+    const auto centroids = model.centroids();
+    for (int e = 0; e < ne; ++e)
+      if (sf[e] < 1.0) {
         scratch.points.push_back(centroids[e]);
-        scratch.weights.push_back(1.0 / v);
+        scratch.weights.push_back(1.0 / sf[e]);
         scratch.plastic.push_back(e);
       }
-    }
     return first;
   } else {
     HoekBrown hb = rock;

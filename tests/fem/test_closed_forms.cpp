@@ -30,6 +30,7 @@ struct BrazilianError {
   double centre_sxx;  // error of the element nearest the centre, relative to 2P/(pi D t)
   double centre_syy;  // the same for syy, relative to 6P/(pi D t)
   double rms;         // RMS error vs the exact field at the centroids, r < D/4, relative to 6P/(pi D t)
+  int elements = 0, nodes = 0;
 };
 
 BrazilianError brazilian(int elements, int segments, bool edge_smoothing = false) {
@@ -51,7 +52,7 @@ BrazilianError brazilian(int elements, int segments, bool edge_smoothing = false
   Workspace ws;
   EXPECT_EQ(model.solve(lc, ws, SolvePath::kDirect), SolveStatus::kOk);
   const double s0 = 2 * p / (kPi * d * t);
-  BrazilianError err{0, 0, 0};
+  BrazilianError err{0, 0, 0, model.n_elements(), model.n_nodes()};
   double sum2 = 0.0, wsum = 0.0;
   double nearest = INFINITY;
   for (int e = 0; e < model.n_elements(); ++e) {
@@ -111,6 +112,19 @@ TEST(Brazilian, EdgeSmoothedErrorFallsWithRefinement) {
   EXPECT_LT(c.rms, b.rms);
   EXPECT_LT(c.rms, 0.6 * a.rms);
   EXPECT_LT(c.centre_sxx, a.centre_sxx);
+}
+
+// The convergence table of docs/validation.md (slow at 12800 elements, so not run by default):
+//   build/bin/test_fem --gtest_also_run_disabled_tests --gtest_filter='Brazilian.DISABLED_ConvergenceTable'
+TEST(Brazilian, DISABLED_ConvergenceTable) {
+  for (bool smoothing : {false, true})
+    for (auto [target, segments] :
+         {std::pair{150, 40}, {200, 40}, {250, 40}, {300, 40}, {800, 80}, {3200, 160}, {12800, 320}}) {
+      const BrazilianError e = brazilian(target, segments, smoothing);
+      std::printf("| %s | %d | %d | %d | %d | %.2f %% | %.2f %% | %.2f %% |\n",
+                  smoothing ? "edge-smoothed" : "CST", target, segments, e.elements, e.nodes,
+                  100 * e.centre_sxx, 100 * e.centre_syy, 100 * e.rms);
+    }
 }
 
 TEST(Brazilian, ErrorFallsWithRefinement) {
