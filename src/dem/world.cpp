@@ -24,6 +24,17 @@ void gather(std::vector<std::vector<T>>& parts, std::vector<T>& out) {
   for (auto& part : parts) out.insert(out.end(), part.begin(), part.end());
 }
 
+// The contact laws of METHOD.md 3 on one contact (particle-particle or wall): normal spring plus viscous
+// damping (never attractive), tangential spring capped by Coulomb, total force on the second body.
+template <class C>
+void apply_contact_laws(C& c, NormalLawFn law, const ContactParams& cp, Vec2 ft_old, Vec2 v_rel, double m_eff,
+                        double dt) {
+  const double fn_spring = law(c.geom, cp);
+  c.fn = std::max(fn_spring + normal_damping(c.geom.normal, v_rel, m_eff, cp), 0.0);
+  c.ft = tangential_force(ft_old, c.geom.normal, v_rel, dt, fn_spring, cp, &c.slipped);
+  c.force = c.fn * c.geom.normal + c.ft;
+}
+
 bool key_less(std::int64_t a0, std::int64_t a1, std::int64_t b0, std::int64_t b1) {
   return a0 < b0 || (a0 == b0 && a1 < b1);
 }
@@ -125,10 +136,7 @@ void World::detect_particle_contacts() {
         if (it != previous_.end() && it->id_i == c.id_i && it->id_j == c.id_j) ft_old = it->ft;
         const Vec2 v_rel = point_velocity(p_, j, c.geom.point) - point_velocity(p_, i, c.geom.point);
         const double m_eff = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
-        const double fn_spring = normal_law_(c.geom, cp);
-        c.fn = std::max(fn_spring + normal_damping(c.geom.normal, v_rel, m_eff, cp), 0.0);
-        c.ft = tangential_force(ft_old, c.geom.normal, v_rel, dt, fn_spring, cp, &c.slipped);
-        c.force = c.fn * c.geom.normal + c.ft;
+        apply_contact_laws(c, normal_law_, cp, ft_old, v_rel, m_eff, dt);
         mine.push_back(c);
       }
     }
@@ -173,10 +181,7 @@ void World::detect_wall_contacts() {
         if (it != previous_wall_.end() && it->id == c.id && it->wall == k) ft_old = it->ft;
         const Vec2 v_wall = w.velocity * w.normal;
         const Vec2 v_rel = point_velocity(p_, i, c.geom.point) - v_wall;
-        const double fn_spring = normal_law_(c.geom, cp);
-        c.fn = std::max(fn_spring + normal_damping(c.geom.normal, v_rel, p_.mass[i], cp), 0.0);
-        c.ft = tangential_force(ft_old, c.geom.normal, v_rel, dt, fn_spring, cp, &c.slipped);
-        c.force = c.fn * c.geom.normal + c.ft;
+        apply_contact_laws(c, normal_law_, cp, ft_old, v_rel, p_.mass[i], dt);
         mine.push_back(c);
       }
     }

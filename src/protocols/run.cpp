@@ -45,8 +45,17 @@ class Stepper {
   std::int64_t n_events_ = 0;
 };
 
-RunOutcome run_deposition(const Case& c, dem::World& world, Observer& obs) {
+// The outcome of a run that ended with `reason` ("interrupted" runs are not completed).
+RunOutcome finish(const dem::World& world, const Stepper& stepper, std::string reason) {
   RunOutcome out;
+  out.completed = reason != "interrupted";
+  out.stop_reason = std::move(reason);
+  out.steps = world.step_count();
+  stepper.fill(out);
+  return out;
+}
+
+RunOutcome run_deposition(const Case& c, dem::World& world, Observer& obs) {
   Stepper stepper(c);
   double peak = 0.0;
   while (world.step_count() < c.test.max_steps) {
@@ -54,26 +63,15 @@ RunOutcome run_deposition(const Case& c, dem::World& world, Observer& obs) {
     obs.on_step(world, "deposition");
     const double ke = world.stats().kinetic_energy;
     peak = std::max(peak, ke);
-    if (obs.stop_requested()) {
-      out.stop_reason = "interrupted";
-      out.steps = world.step_count();
-      stepper.fill(out);
-      return out;
-    }
+    if (obs.stop_requested()) return finish(world, stepper, "interrupted");
     if (world.step_count() >= c.test.min_steps && ke <= c.test.settle_ratio * peak) {
-      out.stop_reason = "settled";
-      break;
+      return finish(world, stepper, "settled");
     }
   }
-  if (out.stop_reason.empty()) out.stop_reason = "max_steps";
-  out.completed = true;
-  out.steps = world.step_count();
-  stepper.fill(out);
-  return out;
+  return finish(world, stepper, "max_steps");
 }
 
 RunOutcome run_compression(const Case& c, dem::World& world, Observer& obs) {
-  RunOutcome out;
   Stepper stepper(c);
   auto& walls = world.walls();
   if (c.test.confining_pressure > 0.0) {
@@ -97,22 +95,11 @@ RunOutcome run_compression(const Case& c, dem::World& world, Observer& obs) {
     stepper.step(world, obs, (h0 - box_height(walls)) / h0);
     update_box_lengths(walls);
     obs.on_step(world, "compression");
-    if (obs.stop_requested()) {
-      out.stop_reason = "interrupted";
-      out.steps = world.step_count();
-      stepper.fill(out);
-      return out;
-    }
-    if ((h0 - box_height(walls)) / h0 >= c.test.axial_strain_max) {
-      out.stop_reason = "strain reached";
-      break;
-    }
+    if (obs.stop_requested()) return finish(world, stepper, "interrupted");
+    if ((h0 - box_height(walls)) / h0 >= c.test.axial_strain_max)
+      return finish(world, stepper, "strain reached");
   }
-  if (out.stop_reason.empty()) out.stop_reason = "max_steps";
-  out.completed = true;
-  out.steps = world.step_count();
-  stepper.fill(out);
-  return out;
+  return finish(world, stepper, "max_steps");
 }
 
 }  // namespace
