@@ -10,8 +10,10 @@ if(TALUS_WERROR)
   target_compile_options(talus_options INTERFACE -Werror)
 endif()
 if(TALUS_SANITIZE)
+  # -Wno-maybe-uninitialized: with the sanitizers' instrumentation GCC 12 reports false positives inside
+  # libstdc++ (std::regex's std::function members); the release tree keeps the warning as an error.
   target_compile_options(talus_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                                 -fno-sanitize-recover=undefined)
+                                                 -fno-sanitize-recover=undefined -Wno-maybe-uninitialized)
   target_link_options(talus_options INTERFACE -fsanitize=address,undefined)
 endif()
 # Debug-only internal invariants (TALUS_ASSERT) are on unless NDEBUG.
