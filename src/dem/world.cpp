@@ -35,6 +35,24 @@ void apply_contact_laws(C& c, NormalLawFn law, const ContactParams& cp, Vec2 ft_
   c.force = c.fn * c.geom.normal + c.ft;
 }
 
+// Runs body(i, this_thread_output) for every particle i in parallel, each thread owning a contiguous block
+// of particles (schedule(static)), then concatenates the outputs in thread order: the result is in particle
+// order whatever the thread count.
+template <class T, class Body>
+void parallel_collect(std::ptrdiff_t n, std::vector<std::vector<T>>& parts, std::vector<T>& out,
+                      Body&& body) {
+  const int nthreads = omp_get_max_threads();
+  parts.resize(static_cast<std::size_t>(nthreads));
+#pragma omp parallel num_threads(nthreads)
+  {
+    auto& mine = parts[static_cast<std::size_t>(omp_get_thread_num())];
+    mine.clear();
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) body(static_cast<std::uint32_t>(i), mine);
+  }
+  gather(parts, out);
+}
+
 bool key_less(std::int64_t a0, std::int64_t a1, std::int64_t b0, std::int64_t b1) {
   return a0 < b0 || (a0 == b0 && a1 < b1);
 }
@@ -102,91 +120,70 @@ void World::detect_particle_contacts() {
     build_neighbour_list(p_, grid_, neighbours_, std::isfinite(r_min) ? 0.1 * r_min : 0.0);
   }
   std::swap(previous_, contacts_);
-  const int nthreads = omp_get_max_threads();
-  auto& parts = contact_parts_;
-  parts.resize(static_cast<std::size_t>(nthreads));
-  const auto n = static_cast<std::ptrdiff_t>(p_.size_n());
   const ContactParams& cp = params_.contact;
   const double dt = dt_;
-#pragma omp parallel num_threads(nthreads)
-  {
-    auto& mine = parts[static_cast<std::size_t>(omp_get_thread_num())];
-    mine.clear();
-    Overlap ov;
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-      const auto i = static_cast<std::uint32_t>(ii);
-      for (std::uint32_t k = neighbours_.start[i]; k < neighbours_.start[i + 1]; ++k) {
-        const std::uint32_t j = neighbours_.j[k];
-        if (p_.motion[i] == Motion::kKinematic && p_.motion[j] == Motion::kKinematic) continue;
-        const double rr = p_.radius[i] + p_.radius[j];
-        if (length_squared(p_.position[j] - p_.position[i]) >= rr * rr) continue;
-        if (!convex_overlap(p_.world(i), p_.world(j), ov)) continue;
-        Contact c;
-        c.i = i;
-        c.j = j;
-        c.id_i = p_.id[i];
-        c.id_j = p_.id[j];
-        c.geom = make_contact_geometry(ov, p_.position[j] - p_.position[i]);
-        // History: the previous step's contact of the same pair (ids), found by binary search.
-        Vec2 ft_old{};
-        auto it = std::lower_bound(
-            previous_.begin(), previous_.end(), c,
-            [](const Contact& a, const Contact& b) { return key_less(a.id_i, a.id_j, b.id_i, b.id_j); });
-        if (it != previous_.end() && it->id_i == c.id_i && it->id_j == c.id_j) ft_old = it->ft;
-        const Vec2 v_rel = point_velocity(p_, j, c.geom.point) - point_velocity(p_, i, c.geom.point);
-        const double m_eff = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
-        apply_contact_laws(c, normal_law_, cp, ft_old, v_rel, m_eff, dt);
-        mine.push_back(c);
-      }
-    }
-  }
-  gather(parts, contacts_);
+  parallel_collect(
+      static_cast<std::ptrdiff_t>(p_.size_n()), contact_parts_, contacts_,
+      [&](std::uint32_t i, std::vector<Contact>& mine) {
+        Overlap ov;
+        for (std::uint32_t k = neighbours_.start[i]; k < neighbours_.start[i + 1]; ++k) {
+          const std::uint32_t j = neighbours_.j[k];
+          if (p_.motion[i] == Motion::kKinematic && p_.motion[j] == Motion::kKinematic) continue;
+          const double rr = p_.radius[i] + p_.radius[j];
+          if (length_squared(p_.position[j] - p_.position[i]) >= rr * rr) continue;
+          if (!convex_overlap(p_.world(i), p_.world(j), ov)) continue;
+          Contact c;
+          c.i = i;
+          c.j = j;
+          c.id_i = p_.id[i];
+          c.id_j = p_.id[j];
+          c.geom = make_contact_geometry(ov, p_.position[j] - p_.position[i]);
+          // History: the previous step's contact of the same pair (ids), by binary search.
+          Vec2 ft_old{};
+          auto it = std::lower_bound(
+              previous_.begin(), previous_.end(), c,
+              [](const Contact& a, const Contact& b) { return key_less(a.id_i, a.id_j, b.id_i, b.id_j); });
+          if (it != previous_.end() && it->id_i == c.id_i && it->id_j == c.id_j) ft_old = it->ft;
+          const Vec2 v_rel = point_velocity(p_, j, c.geom.point) - point_velocity(p_, i, c.geom.point);
+          const double m_eff = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
+          apply_contact_laws(c, normal_law_, cp, ft_old, v_rel, m_eff, dt);
+          mine.push_back(c);
+        }
+      });
 }
 
 void World::detect_wall_contacts() {
   std::swap(previous_wall_, wall_contacts_);
   wall_contacts_.clear();
   if (walls_.empty()) return;
-  const int nthreads = omp_get_max_threads();
-  auto& parts = wall_parts_;
-  parts.resize(static_cast<std::size_t>(nthreads));
-  const auto n = static_cast<std::ptrdiff_t>(p_.size_n());
   const ContactParams& cp = params_.contact;
   const double dt = dt_;
-#pragma omp parallel num_threads(nthreads)
-  {
-    auto& mine = parts[static_cast<std::size_t>(omp_get_thread_num())];
-    mine.clear();
-    Overlap ov;
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-      const auto i = static_cast<std::uint32_t>(ii);
-      if (p_.motion[i] == Motion::kKinematic) continue;
-      for (int k = 0; k < static_cast<int>(walls_.size()); ++k) {
-        const Wall& w = walls_[static_cast<std::size_t>(k)];
-        // Quick reject: the bounding circle is entirely on the sample side.
-        if (dot(w.normal, p_.position[i] - w.point) >= p_.radius[i]) continue;
-        if (!halfplane_overlap(p_.world(i), w.point, w.normal, ov)) continue;
-        WallContact c;
-        c.i = i;
-        c.id = p_.id[i];
-        c.wall = k;
-        c.geom = make_contact_geometry(ov, w.normal);
-        c.geom.normal = w.normal;  // a wall pushes along its own normal
-        Vec2 ft_old{};
-        auto it = std::lower_bound(
-            previous_wall_.begin(), previous_wall_.end(), c,
-            [](const WallContact& a, const WallContact& b) { return key_less(a.id, a.wall, b.id, b.wall); });
-        if (it != previous_wall_.end() && it->id == c.id && it->wall == k) ft_old = it->ft;
-        const Vec2 v_wall = w.velocity * w.normal;
-        const Vec2 v_rel = point_velocity(p_, i, c.geom.point) - v_wall;
-        apply_contact_laws(c, normal_law_, cp, ft_old, v_rel, p_.mass[i], dt);
-        mine.push_back(c);
-      }
-    }
-  }
-  gather(parts, wall_contacts_);
+  parallel_collect(static_cast<std::ptrdiff_t>(p_.size_n()), wall_parts_, wall_contacts_,
+                   [&](std::uint32_t i, std::vector<WallContact>& mine) {
+                     if (p_.motion[i] == Motion::kKinematic) return;
+                     Overlap ov;
+                     for (int k = 0; k < static_cast<int>(walls_.size()); ++k) {
+                       const Wall& w = walls_[static_cast<std::size_t>(k)];
+                       // Quick reject: the bounding circle is entirely on the sample side.
+                       if (dot(w.normal, p_.position[i] - w.point) >= p_.radius[i]) continue;
+                       if (!halfplane_overlap(p_.world(i), w.point, w.normal, ov)) continue;
+                       WallContact c;
+                       c.i = i;
+                       c.id = p_.id[i];
+                       c.wall = k;
+                       c.geom = make_contact_geometry(ov, w.normal);
+                       c.geom.normal = w.normal;  // a wall pushes along its own normal
+                       Vec2 ft_old{};
+                       auto it = std::lower_bound(previous_wall_.begin(), previous_wall_.end(), c,
+                                                  [](const WallContact& a, const WallContact& b) {
+                                                    return key_less(a.id, a.wall, b.id, b.wall);
+                                                  });
+                       if (it != previous_wall_.end() && it->id == c.id && it->wall == k) ft_old = it->ft;
+                       const Vec2 v_rel = point_velocity(p_, i, c.geom.point) - w.velocity * w.normal;
+                       apply_contact_laws(c, normal_law_, cp, ft_old, v_rel, p_.mass[i], dt);
+                       mine.push_back(c);
+                     }
+                   });
 }
 
 void World::accumulate_forces() {
