@@ -2,6 +2,8 @@
 // read back with the right counts, overrides, refusal to overwrite, reproducibility, exit codes.
 #include <gtest/gtest.h>
 
+#include "cli_helpers.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -10,27 +12,11 @@
 #include <string>
 
 namespace fs = std::filesystem;
+using talus_test::count_lines;
+using talus_test::slurp;
+using talus_test::talus;
 
 namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int talus(const std::string& args, const fs::path& log) {
-  const std::string cmd = std::string(TALUS_BIN) + " " + args + " >" + log.string() + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::size_t count_lines(const std::string& s) {
-  std::size_t n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
 
 // Value of an integer XML attribute such as NumberOfPolys="12".
 long attribute(const std::string& xml, const std::string& name) {

@@ -2,6 +2,8 @@
 // INTERFACE.md lists them, loads and reactions balance, bad input exits 2 with FILE:LINE: KEY.
 #include <gtest/gtest.h>
 
+#include "cli_helpers.hpp"
+
 #include <unistd.h>
 
 #include <cmath>
@@ -14,33 +16,17 @@
 #include <string>
 
 namespace fs = std::filesystem;
+using talus_test::count_lines;
+using talus_test::slurp;
+using talus_test::talus;
 
 namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int talus(const std::string& args, const fs::path& log) {
-  const std::string cmd = std::string(TALUS_BIN) + " " + args + " >" + log.string() + " 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("talus_test_fea_" + std::to_string(::getpid())) / name;
   fs::remove_all(d);
   fs::create_directories(d.parent_path());
   return d;
-}
-
-std::size_t count_lines(const std::string& s) {
-  std::size_t n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
 }
 
 void write(const fs::path& p, const std::string& text) {
