@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <chrono>
+#include <string>
 
 #include "bench.hpp"
 #include "protocols/box.hpp"
@@ -50,6 +51,22 @@ double process_cpu_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+// The fields every scenario reports (INTERFACE.md: scenario, particles, steps, threads, wall_s,
+// particle_steps_per_s), plus the CPU-time figures.
+nlohmann::ordered_json bench_record(const std::string& name, int n_particles, int steps, int threads,
+                                    double wall_s, double cpu_s) {
+  nlohmann::ordered_json j;
+  j["scenario"] = name;
+  j["particles"] = n_particles;
+  j["steps"] = steps;
+  j["threads"] = threads;
+  j["wall_s"] = wall_s;
+  j["particle_steps_per_s"] = static_cast<double>(n_particles) * steps / wall_s;
+  j["cpu_s"] = cpu_s;
+  j["particle_steps_per_cpu_s"] = static_cast<double>(n_particles) * steps / cpu_s;
+  return j;
+}
+
 }  // namespace
 
 nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int steps) {
@@ -71,15 +88,8 @@ nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int ste
   }
   const double wall_s = seconds_since(t0);
   const double cpu_s = process_cpu_s() - c0;
-  nlohmann::ordered_json j;
-  j["scenario"] = "dem-dense-" + std::to_string(n_particles);
-  j["particles"] = n_particles;
-  j["steps"] = steps;
-  j["threads"] = threads;
-  j["wall_s"] = wall_s;
-  j["particle_steps_per_s"] = static_cast<double>(n_particles) * steps / wall_s;
-  j["cpu_s"] = cpu_s;
-  j["particle_steps_per_cpu_s"] = static_cast<double>(n_particles) * steps / cpu_s;
+  nlohmann::ordered_json j =
+      bench_record("dem-dense-" + std::to_string(n_particles), n_particles, steps, threads, wall_s, cpu_s);
   j["contacts_per_particle"] = static_cast<double>(world.contacts().size()) / n_particles;
   j["coordination_number"] = world.stats().coordination;
   j["preparation_steps"] = prep_steps;
@@ -119,17 +129,11 @@ nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int step
   }
   const double wb_s = seconds_since(t0);
   const double wb_cpu_s = process_cpu_s() - c0;
-  nlohmann::ordered_json j;
-  j["scenario"] = "biaxial-wb-" + std::to_string(n_particles);
-  j["particles"] = n_particles;
-  j["steps"] = steps;
-  j["threads"] = threads;
-  j["wall_s"] = wb_s;
-  j["particle_steps_per_s"] = static_cast<double>(n_particles) * steps / wb_s;
+  nlohmann::ordered_json j =
+      bench_record("biaxial-wb-" + std::to_string(n_particles), n_particles, steps, threads, wb_s, wb_cpu_s);
   j["checks_per_s"] = static_cast<double>(analysed) / wb_s;
   j["dem_only_wall_s"] = dem_s;
   j["step_cost_ratio"] = wb_s / dem_s;
-  j["cpu_s"] = wb_cpu_s;
   j["dem_only_cpu_s"] = dem_cpu_s;
   j["step_cost_ratio_cpu"] = wb_cpu_s / dem_cpu_s;
   j["analysed_per_step"] = static_cast<double>(analysed) / steps;
