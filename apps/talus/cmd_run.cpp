@@ -3,8 +3,10 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <numbers>
 
 #include "commands.hpp"
 #include "io/case_config.hpp"
@@ -42,7 +44,7 @@ int run(const RunOptions& o) {
   for (double a : world.particles().area) solid_area_initial += a;
   app::CaseObserver obs(c, out, o.quiet);
   const protocols::RunOutcome outcome = protocols::run_case(c, world, obs);
-  obs.finish(world, c.test.kind == protocols::TestKind::kDeposition ? "deposition" : "compression");
+  obs.finish(world);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // 3. Final results.
   io::write_file_atomic(out / "particles_final.csv", io::particles_csv(world.particles()));
@@ -55,6 +57,23 @@ int run(const RunOptions& o) {
   s["steps"] = outcome.steps;
   s["wall_time_s"] = wall;
   s["threads"] = c.threads;
+  const app::PeakFigures& peak = obs.peak();
+  if (c.test.kind != protocols::TestKind::kDeposition) {
+    s["confining_pressure_pa"] = c.test.confining_pressure;
+    const bool sheared = peak.sin_phi_max >= 0.0;
+    s["phi_max_deg"] = sheared ? std::asin(std::min(peak.sin_phi_max, 1.0)) * 180.0 / std::numbers::pi : 0.0;
+    s["axial_strain_at_phi_max"] = peak.axial_strain_at_phi_max;
+    s["q_max_pa"] = peak.q_max;
+    s["shear_strain_rate_per_s"] = peak.axial_rate;
+    if (peak.inertial_number >= 0.0) s["inertial_number"] = peak.inertial_number;
+  }
+  s["breakage_percent_final"] = peak.breakage_percent;
+  s["marsal_bg_final"] = peak.marsal_bg;
+  if (c.test.kind == protocols::TestKind::kBiaxial) {
+    s["n_boundary_particles"] = outcome.n_boundary_particles;
+    s["relaxation_converged"] = outcome.relaxation_converged;
+    s["confining_converged"] = outcome.confining_converged;
+  }
   s["n_particles_initial"] = c.sample.n_particles;
   s["n_particles_final"] = world.particles().size_n();
   s["n_break_events"] = outcome.n_break_events;

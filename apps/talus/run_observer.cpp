@@ -3,11 +3,14 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <sstream>
 
+#include "analysis/grading.hpp"
 #include "analysis/measure.hpp"
-#include "protocols/box.hpp"
+#include "io/files.hpp"
 
 namespace talus::app {
 namespace {
@@ -15,16 +18,31 @@ volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int) {
   g_stop = 1;
 }
+
+// The stage strains are measured from: the loading stage of each protocol (INTERFACE.md: the shear stage
+// of a biaxial test).
+bool is_loading_stage(std::string_view s) {
+  return s == "shear" || s == "compression";
+}
 }  // namespace
+
+std::string grading_csv(const analysis::GradingCurve& g) {
+  std::ostringstream os;
+  os << "sieve_size_m,percent_passing\n";
+  for (std::size_t k = 0; k < g.sieve_size_m.size(); ++k)
+    os << io::format_double(g.sieve_size_m[k]) << ',' << io::format_double(g.percent_passing[k]) << '\n';
+  return os.str();
+}
 
 CaseObserver::CaseObserver(const protocols::Case& c, const std::filesystem::path& out, bool quiet)
     : case_(c),
+      out_(out),
       history_(out / "history.csv"),
       breaks_(out / "breaks.csv"),
       vtk_(out / "vtk"),
       quiet_(quiet),
       tty_(isatty(STDERR_FILENO) != 0) {
-  start_ = last_progress_ = std::chrono::steady_clock::now();
+  start_ = stage_start_ = last_progress_ = std::chrono::steady_clock::now();
   breaks_.stream()
       << "step,axial_strain,parent_id,child_a_id,child_b_id,rat,ind,first_mode,first_sf,line_px,line_py,"
          "line_dx,line_dy,area_parent_m2,area_a_m2,area_b_m2,generation\n";
@@ -36,28 +54,71 @@ bool CaseObserver::stop_requested() {
   return g_stop != 0;
 }
 
-void CaseObserver::row(const dem::World& w, std::string_view stage) {
-  // Strains are measured from the state at the start of the loading stage (after any compaction).
-  if (last_row_ < 0 || (stage != stage_ && stage == "compression")) {
-    w0_ = protocols::box_width(w.walls());
-    h0_ = protocols::box_height(w.walls());
-  }
-  stage_ = std::string(stage);
-  analysis::HistoryRow r = analysis::basic_row(w, stage);
-  if (case_.breakage.enabled) analysis::add_breakage_columns(w, case_.sample.n_particles, n_events_, r);
-  if (case_.test.kind == protocols::TestKind::kCompression) analysis::add_box_columns(w, w0_, h0_, r);
-  history_.write(r);
-  last_row_ = w.step_count();
+void CaseObserver::add_grading_columns(const dem::World& w, analysis::HistoryRow& r) {
+  const double t = w.params().thickness;
+  const double rho = case_.dem.density;
+  const analysis::GradingCurve now =
+      analysis::grading_curve(analysis::sieve_particles(sieves_, w.particles(), t, rho));
+  r[analysis::Col::kMarsalBg] = analysis::marsal_bg(initial_grading_, now);
+  r[analysis::Col::kHardinBr] = analysis::hardin_br(initial_grading_, now).br;
+  r[analysis::Col::kEinavBr] = analysis::einav_br(initial_grading_, now).br;
 }
 
-void CaseObserver::on_step(const dem::World& w, std::string_view stage) {
+void CaseObserver::row(const dem::World& w, const protocols::StepInfo& info) {
+  using analysis::Col;
+  const bool loading = is_loading_stage(info.stage);
+  const bool new_stage = info.stage != stage_;
+  stage_ = std::string(info.stage);
+  analysis::HistoryRow r = analysis::basic_row(w, info.stage);
+  if (case_.breakage.enabled) analysis::add_breakage_columns(w, case_.sample.n_particles, n_events_, r);
+  if (case_.test.kind != protocols::TestKind::kDeposition) {
+    const analysis::SampleOutline o = analysis::sample_outline(w);
+    // Strains are measured from the state at the start of the loading stage.
+    if (loading && (new_stage || !ref_)) ref_ = analysis::SampleReference{o.width, o.height, o.area};
+    add_sample_columns(w, o, loading ? &*ref_ : nullptr, r);
+    if (case_.test.kind == protocols::TestKind::kCompression) {
+      analysis::add_box_columns(w, ref_ ? ref_->width : o.width, ref_ ? ref_->height : o.height, r);
+    }
+  }
+  if (info.inertial_number >= 0.0) r[Col::kInertialNumber] = info.inertial_number;
+  add_grading_columns(w, r);
+  history_.write(r);
+  last_row_ = w.step_count();
+  if (loading) {
+    peak_.inertial_number = info.inertial_number;
+    peak_.axial_rate = info.axial_rate;
+    strain_ = r[Col::kAxialStrain].value_or(0.0);
+    const double sp = r[Col::kSinPhi].value_or(0.0);
+    if (sp > peak_.sin_phi_max) {
+      peak_.sin_phi_max = sp;
+      peak_.axial_strain_at_phi_max = strain_;
+    }
+    peak_.q_max = std::max(peak_.q_max, r[Col::kQ].value_or(0.0));
+  }
+  peak_.breakage_percent = r[Col::kBreakagePercent].value_or(0.0);
+  peak_.marsal_bg = r[Col::kMarsalBg].value_or(0.0);
+}
+
+void CaseObserver::on_step(const dem::World& w, const protocols::StepInfo& info) {
   const std::int64_t s = w.step_count();
-  if (last_row_ < 0 || s % case_.output.every == 0) row(w, stage);
-  if (last_vtk_ < 0 || (case_.output.vtk_every > 0 && s % case_.output.vtk_every == 0)) {
+  if (last_row_ < 0) {
+    // The sieve series covers the original sample down to the comminution limit (METHOD.md 4).
+    sieves_ = analysis::default_sieves(w.particles().size, case_.breakage.min_fragment_size);
+    initial_grading_ = analysis::grading_curve(
+        analysis::sieve_particles(sieves_, w.particles(), w.params().thickness, case_.dem.density));
+    io::write_file_atomic(out_ / "psd_initial.csv", grading_csv(initial_grading_));
+  }
+  // A row at every output interval and at the first step of every stage; a snapshot at the start of
+  // every stage too (the pictures of the start of shear need one).
+  const bool new_stage = info.stage != stage_;
+  if (new_stage) stage_start_ = std::chrono::steady_clock::now();
+  if (last_row_ < 0 || new_stage || s % case_.output.every == 0) row(w, info);
+  if (last_vtk_ < 0 || new_stage || (case_.output.vtk_every > 0 && s % case_.output.vtk_every == 0)) {
     vtk_.write(w);
     last_vtk_ = s;
   }
-  progress(w, stage, false);
+  last_info_ = info;
+  progress(w, false);
 }
 
 void CaseObserver::on_breaks(const dem::World&, const std::vector<protocols::BreakEvent>& events) {
@@ -75,16 +136,19 @@ void CaseObserver::on_breaks(const dem::World&, const std::vector<protocols::Bre
   n_events_ += static_cast<std::int64_t>(events.size());
 }
 
-void CaseObserver::finish(const dem::World& w, std::string_view stage) {
-  if (last_row_ != w.step_count()) row(w, stage);
+void CaseObserver::finish(const dem::World& w) {
+  if (last_row_ != w.step_count()) row(w, last_info_);
   breaks_.commit();
   if (last_vtk_ != w.step_count()) vtk_.write(w);
   history_.commit();
-  progress(w, stage, true);
+  const analysis::GradingCurve final_grading = analysis::grading_curve(
+      analysis::sieve_particles(sieves_, w.particles(), w.params().thickness, case_.dem.density));
+  io::write_file_atomic(out_ / "psd_final.csv", grading_csv(final_grading));
+  progress(w, true);
   if (!quiet_ && tty_) std::fputc('\n', stderr);
 }
 
-void CaseObserver::progress(const dem::World& w, std::string_view stage, bool force) {
+void CaseObserver::progress(const dem::World& w, bool force) {
   if (quiet_) return;
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_progress_).count();
@@ -92,11 +156,16 @@ void CaseObserver::progress(const dem::World& w, std::string_view stage, bool fo
   last_progress_ = now;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const double rate = elapsed > 0 ? static_cast<double>(w.step_count()) / elapsed : 0.0;
-  const auto stats = w.stats();
-  const std::string line =
-      fmt::format("{:<12} step {:>9}  t {:.4e} s  particles {:>5}  Ek {:.3e} J  {:.0f} steps/s", stage,
-                  w.step_count(), w.time(), w.particles().size_n(), stats.kinetic_energy, rate);
-  std::fprintf(stderr, tty_ ? "\r%s" : "%s\n", line.c_str());
+  std::string line = fmt::format("{:<11} step {:>9}  particles {:>5}  breaks {:>5}  {:.0f} steps/s",
+                                 last_info_.stage, w.step_count(), w.particles().size_n(), n_events_, rate);
+  if (is_loading_stage(last_info_.stage)) {
+    // ETA from the strain reached so far in this stage (the loading stage runs at a constant rate).
+    const double in_stage = std::chrono::duration<double>(now - stage_start_).count();
+    const double frac = strain_ / case_.test.axial_strain_max;
+    line += fmt::format("  strain {:.2f} %", 100.0 * strain_);
+    if (frac > 0.01) line += fmt::format("  ETA {:.0f} s", in_stage * (1.0 - frac) / frac);
+  }
+  std::fprintf(stderr, tty_ ? "\r%-110s" : "%s\n", line.c_str());
 }
 
 }  // namespace talus::app

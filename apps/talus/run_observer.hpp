@@ -1,9 +1,12 @@
 #pragma once
-// The observer of a case run: history rows, VTK snapshots and progress lines.
+// The observer of a case run: history rows, breaks.csv, grading curves, VTK snapshots, progress lines,
+// and the peak figures summary.json reports.
 #include <chrono>
 #include <filesystem>
 #include <optional>
 
+#include "analysis/breakage_factors.hpp"
+#include "analysis/sample.hpp"
 #include "io/history_writer.hpp"
 #include "io/vtk_writer.hpp"
 #include "protocols/case.hpp"
@@ -11,34 +14,56 @@
 
 namespace talus::app {
 
+// The figures of the shear (or loading) stage that summary.json reports, from the history rows.
+struct PeakFigures {
+  double sin_phi_max = -1;  // < 0: no loading stage row yet
+  double axial_strain_at_phi_max = 0;
+  double q_max = 0;
+  double breakage_percent = 0;  // of the last row
+  double marsal_bg = 0;
+  double inertial_number = -1;
+  double axial_rate = 0;
+};
+
 class CaseObserver : public protocols::Observer {
  public:
   CaseObserver(const protocols::Case& c, const std::filesystem::path& out, bool quiet);
-  void on_step(const dem::World& w, std::string_view stage) override;
+  void on_step(const dem::World& w, const protocols::StepInfo& info) override;
   void on_breaks(const dem::World& w, const std::vector<protocols::BreakEvent>& events) override;
   std::int64_t n_break_events() const { return n_events_; }
   bool stop_requested() override;
-  // Writes the final history row and snapshot and commits history.csv.
-  void finish(const dem::World& w, std::string_view stage);
+  // Writes the final history row, snapshot and grading curve and commits history.csv and breaks.csv.
+  void finish(const dem::World& w);
+  const PeakFigures& peak() const { return peak_; }
 
  private:
-  void row(const dem::World& w, std::string_view stage);
-  void progress(const dem::World& w, std::string_view stage, bool force);
+  void row(const dem::World& w, const protocols::StepInfo& info);
+  void add_grading_columns(const dem::World& w, analysis::HistoryRow& r);
+  void progress(const dem::World& w, bool force);
 
   const protocols::Case& case_;
+  std::filesystem::path out_;
   io::HistoryWriter history_;
   io::AtomicStream breaks_;
   io::VtkSeries vtk_;
   bool quiet_;
   bool tty_;
   std::string stage_;
-  double w0_ = 0;
-  double h0_ = 0;
+  protocols::StepInfo last_info_;
+  std::optional<analysis::SampleReference> ref_;
+  analysis::SieveSeries sieves_;
+  analysis::GradingCurve initial_grading_;
+  PeakFigures peak_;
+  double strain_ = 0;
   std::int64_t last_row_ = -1;
   std::int64_t n_events_ = 0;
   std::int64_t last_vtk_ = -1;
   std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point stage_start_;
   std::chrono::steady_clock::time_point last_progress_;
 };
+
+// psd_*.csv: sieve_size_m, percent_passing.
+std::string grading_csv(const analysis::GradingCurve& g);
 
 }  // namespace talus::app

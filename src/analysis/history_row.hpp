@@ -35,37 +35,22 @@ enum class Col : int {
   kMaxOverlapRatio,
   kInertialNumber,
   kDt,
+  kSxxBoundary,
+  kSyyBoundary,
+  kHardinBr,
+  kEinavBr,
   kCount
 };
 
 // Column names in file order; "stage" is written after time_s.
 inline constexpr std::array<std::string_view, static_cast<int>(Col::kCount)> kColumnNames = {
-    "step",
-    "time_s",
-    "axial_strain",
-    "lateral_strain",
-    "volumetric_strain",
-    "sxx_pa",
-    "syy_pa",
-    "sxy_pa",
-    "sigma1_pa",
-    "sigma3_pa",
-    "p_pa",
-    "q_pa",
-    "p2d_pa",
-    "sin_phi",
-    "void_ratio",
-    "specific_volume",
-    "n_particles",
-    "n_broken_original",
-    "breakage_percent",
-    "n_break_events",
-    "marsal_bg",
-    "coordination_number",
-    "kinetic_energy_j",
-    "max_overlap_ratio",
-    "inertial_number",
-    "dt_s"};
+    "step", "time_s", "axial_strain", "lateral_strain", "volumetric_strain", "sxx_pa", "syy_pa", "sxy_pa",
+    "sigma1_pa", "sigma3_pa", "p_pa", "q_pa", "p2d_pa", "sin_phi", "void_ratio", "specific_volume",
+    "n_particles", "n_broken_original", "breakage_percent", "n_break_events", "marsal_bg",
+    "coordination_number", "kinetic_energy_j", "max_overlap_ratio", "inertial_number", "dt_s",
+    // Extensions of INTERFACE.md: the boundary's stress (the cross-check of the Rothenburg tensor) and
+    // the relative breakage factors of Hardin and Einav.
+    "sxx_boundary_pa", "syy_boundary_pa", "hardin_br", "einav_br"};
 
 struct HistoryRow {
   std::string stage;

@@ -69,16 +69,47 @@ void read_dem(TomlView t, dem::DemParams& d, protocols::TestKind kind) {
   t.finish();
 }
 
+// The biaxial test's own keys (METHOD.md section 10).
+void read_biaxial(TomlView& t, protocols::TestParams& p) {
+  using protocols::Boundary;
+  p.boundary = t.choice("boundary", {"particles", "walls"}, "particles") == "particles" ? Boundary::kParticles
+                                                                                        : Boundary::kWalls;
+  if (t.has("strain_rate") && t.has("inertial_number"))
+    t.fail("inertial_number", "both strain_rate and inertial_number are given", "one of the two");
+  p.strain_rate =
+      t.has("strain_rate") ? t.number("strain_rate", Dim::kStrainRate, {}, Range::positive()) : 0.0;
+  p.inertial_number = t.number("inertial_number", Dim::kNone, 1e-3, {0.0, 1.0, false, true});
+  p.compaction_stress = t.number("compaction_stress", Dim::kPressure, 0.0, Range::non_negative());
+  p.compaction_rate = t.number("compaction_rate", Dim::kStrainRate, 5.0, Range::positive());
+  p.servo_gain = t.number("servo_gain", Dim::kNone, 0.2, {0.0, 1.0, false, true});
+  p.servo_integral = t.number("servo_integral", Dim::kNone, 0.02, Range::closed(0.0, 1.0));
+  p.servo_max_rate = t.number("servo_max_rate", Dim::kStrainRate, 0.0, Range::non_negative());
+  p.servo_tolerance = t.number("servo_tolerance", Dim::kFraction, 0.01, {0.0, 0.5, false, true});
+  p.max_unbalanced = t.number("max_unbalanced", Dim::kNone, 0.01, {0.0, 1.0, false, true});
+  p.hold_steps = t.integer("hold_steps", 500, 1);
+  p.stage_max_steps = t.integer("stage_max_steps", 200000, 1);
+  p.breakage_in_confining = t.boolean("breakage_in_confining", true);
+}
+
 void read_test(TomlView t, protocols::TestParams& p) {
-  const std::string kind = t.choice("kind", {"deposition", "compression"}, "deposition");
-  p.kind = kind == "deposition" ? protocols::TestKind::kDeposition : protocols::TestKind::kCompression;
-  p.max_steps = t.integer("max_steps", 200000, 1);
+  const std::string kind = t.choice("kind", {"deposition", "compression", "biaxial"}, "deposition");
+  p.kind = kind == "deposition"    ? protocols::TestKind::kDeposition
+           : kind == "compression" ? protocols::TestKind::kCompression
+                                   : protocols::TestKind::kBiaxial;
+  const bool biaxial = p.kind == protocols::TestKind::kBiaxial;
+  p.max_steps = t.integer("max_steps", biaxial ? 20000000 : 200000, 1);
   p.min_steps = t.integer("min_steps", 1000, 0);
   p.settle_ratio = t.number("settle_ratio", Dim::kNone, 1e-6, {0.0, 1.0, false, false});
-  p.strain_rate = t.number("strain_rate", Dim::kStrainRate, 0.05, Range::positive());
-  p.axial_strain_max = t.number("axial_strain_max", Dim::kFraction, 0.05, {0.0, 0.9, false, true});
-  p.confining_pressure = t.number("confining_pressure", Dim::kPressure, 0.0, Range::non_negative());
+  p.axial_strain_max =
+      t.number("axial_strain_max", Dim::kFraction, biaxial ? 0.2 : 0.05, {0.0, 0.9, false, true});
+  p.confining_pressure = t.number("confining_pressure", Dim::kPressure, biaxial ? 1e6 : 0.0,
+                                  biaxial ? Range::positive() : Range::non_negative());
   p.compaction_friction = t.number("compaction_friction", Dim::kNone, -1.0, {-1.0, 10.0, true, true});
+  if (biaxial) {
+    read_biaxial(t, p);
+  } else {
+    p.strain_rate = t.number("strain_rate", Dim::kStrainRate, 0.05, Range::positive());
+  }
   t.finish();
 }
 

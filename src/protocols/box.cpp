@@ -33,7 +33,7 @@ void update_box_lengths(std::vector<dem::Wall>& walls) {
   walls[kBottom].length = walls[kTop].length = w;
 }
 
-std::int64_t compact_box(dem::World& w, const Compaction& c, const std::function<void()>& after_step) {
+std::int64_t compact_box(dem::World& w, const Compaction& c, const std::function<bool()>& after_step) {
   auto& walls = w.walls();
   const double t = w.params().thickness;
   for (auto& wall : walls) {
@@ -51,7 +51,7 @@ std::int64_t compact_box(dem::World& w, const Compaction& c, const std::function
   for (; s < c.max_steps; ++s) {
     w.step();
     update_box_lengths(walls);
-    if (after_step) after_step();
+    if (after_step && !after_step()) return -1;
     double lo = INFINITY;
     double worst = 0.0;
     for (std::size_t k = 0; k < walls.size(); ++k) {

@@ -32,8 +32,9 @@ struct Compaction {
   double servo_max_speed = 0.2;
   std::int64_t max_steps = 200000;
 };
-// `after_step`, if given, is called after every step (e.g. to write the history of the stage).
-std::int64_t compact_box(dem::World& w, const Compaction& c, const std::function<void()>& after_step = {});
+// `after_step`, if given, is called after every step (e.g. to write the history of the stage); when it
+// returns false the compaction stops there and compact_box returns -1 (an interrupted run).
+std::int64_t compact_box(dem::World& w, const Compaction& c, const std::function<bool()>& after_step = {});
 
 // The generated sample as free particles with ids 0..n-1.
 dem::Particles particles_from_sample(const dem::Sample& s, double density, double thickness);

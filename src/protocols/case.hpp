@@ -10,7 +10,11 @@
 
 namespace talus::protocols {
 
-enum class TestKind { kDeposition, kCompression };
+enum class TestKind { kDeposition, kCompression, kBiaxial };
+
+// Boundary of a biaxial sample (METHOD.md section 3): a ring of kinematic particles (the reference) or
+// four rigid walls.
+enum class Boundary { kParticles, kWalls };
 
 struct TestParams {
   TestKind kind = TestKind::kDeposition;
@@ -28,6 +32,23 @@ struct TestParams {
   // (a lower friction gives a denser sample); strains are then measured from the compacted state.
   double confining_pressure = 0.0;
   double compaction_friction = -1.0;  // < 0: the material's friction
+
+  // biaxial (METHOD.md section 10): compaction by the four walls to compaction_stress (<= 0: the
+  // confining pressure), relaxation, isotropic confining by the servo, shear at axial strain_rate (or the
+  // rate of the target inertial_number when strain_rate <= 0) to axial_strain_max with the lateral stress
+  // held at confining_pressure.
+  Boundary boundary = Boundary::kParticles;
+  double inertial_number = 1e-3;
+  double compaction_stress = 0.0;  // Pa
+  double compaction_rate = 5.0;    // 1/s: wall speed over the box size while the walls close in
+  double servo_gain = 0.2;         // fraction of the stress gap closed per step on the affine stiffness
+  double servo_integral = 0.02;    // fraction of the proportional rate the servo learns per step
+  double servo_max_rate = 0.0;     // 1/s: cap on the servo's boundary strain rate (0: 3 x shear rate)
+  double servo_tolerance = 0.01;   // relative: confining is reached when both stresses are this close
+  double max_unbalanced = 0.01;    // relaxation and confining end below this unbalanced force ratio
+  std::int64_t hold_steps = 500;   // confining: steps the target must hold before shear starts
+  std::int64_t stage_max_steps = 200000;  // relaxation and confining: give up waiting after this
+  bool breakage_in_confining = true;      // the breakage check runs in the confining and shear stages
 };
 
 struct OutputParams {

@@ -1,9 +1,10 @@
 #include "protocols/run.hpp"
 
 #include <algorithm>
-#include <memory>
 
+#include "protocols/biaxial.hpp"
 #include "protocols/box.hpp"
+#include "protocols/stepper.hpp"
 
 namespace talus::protocols {
 
@@ -17,58 +18,20 @@ dem::World build_world(const Case& c) {
 
 namespace {
 
-// Steps the world once and runs the breakage check when it is due.
-class Stepper {
- public:
-  explicit Stepper(const Case& c) : c_(c) {
-    if (c.breakage.enabled) crusher_ = std::make_unique<Crusher>(c.breakage);
-  }
-  void step(dem::World& world, Observer& obs, double axial_strain) {
-    world.step();
-    if (crusher_ && world.step_count() % c_.breakage.check_every == 0) {
-      const std::vector<BreakEvent> events = crusher_->check(world, axial_strain);
-      if (!events.empty()) {
-        n_events_ += static_cast<std::int64_t>(events.size());
-        obs.on_breaks(world, events);
-      }
-    }
-  }
-  void fill(RunOutcome& out) const {
-    out.n_break_events = n_events_;
-    out.n_vetoed_splits = crusher_ ? crusher_->n_vetoed() : 0;
-    out.n_mesh_failures = crusher_ ? crusher_->n_mesh_failures() : 0;
-  }
-
- private:
-  const Case& c_;
-  std::unique_ptr<Crusher> crusher_;
-  std::int64_t n_events_ = 0;
-};
-
-// The outcome of a run that ended with `reason` ("interrupted" runs are not completed).
-RunOutcome finish(const dem::World& world, const Stepper& stepper, std::string reason) {
-  RunOutcome out;
-  out.completed = reason != "interrupted";
-  out.stop_reason = std::move(reason);
-  out.steps = world.step_count();
-  stepper.fill(out);
-  return out;
-}
-
 RunOutcome run_deposition(const Case& c, dem::World& world, Observer& obs) {
   Stepper stepper(c);
   double peak = 0.0;
   while (world.step_count() < c.test.max_steps) {
     stepper.step(world, obs, 0.0);
-    obs.on_step(world, "deposition");
+    obs.on_step(world, {"deposition"});
     const double ke = world.stats().kinetic_energy;
     peak = std::max(peak, ke);
-    if (obs.stop_requested()) return finish(world, stepper, "interrupted");
+    if (obs.stop_requested()) return stepper.finish(world, "interrupted");
     if (world.step_count() >= c.test.min_steps && ke <= c.test.settle_ratio * peak) {
-      return finish(world, stepper, "settled");
+      return stepper.finish(world, "settled");
     }
   }
-  return finish(world, stepper, "max_steps");
+  return stepper.finish(world, "max_steps");
 }
 
 RunOutcome run_compression(const Case& c, dem::World& world, Observer& obs) {
@@ -81,7 +44,12 @@ RunOutcome run_compression(const Case& c, dem::World& world, Observer& obs) {
     k.servo_max_speed = 0.5 * k.wall_speed;
     k.max_steps = c.test.max_steps;
     if (c.test.compaction_friction >= 0.0) world.set_friction(c.test.compaction_friction);
-    compact_box(world, k, [&]() { obs.on_step(world, "compaction"); });
+    if (compact_box(world, k, [&]() {
+          obs.on_step(world, {"compaction"});
+          return !obs.stop_requested();
+        }) < 0) {
+      return stepper.finish(world, "interrupted");
+    }
     world.set_friction(c.dem.contact.friction);
     // Oedometric loading from here: side and bottom walls fixed.
     for (auto& w : walls) {
@@ -94,12 +62,12 @@ RunOutcome run_compression(const Case& c, dem::World& world, Observer& obs) {
   while (world.step_count() < c.test.max_steps) {
     stepper.step(world, obs, (h0 - box_height(walls)) / h0);
     update_box_lengths(walls);
-    obs.on_step(world, "compression");
-    if (obs.stop_requested()) return finish(world, stepper, "interrupted");
+    obs.on_step(world, {"compression", c.test.strain_rate});
+    if (obs.stop_requested()) return stepper.finish(world, "interrupted");
     if ((h0 - box_height(walls)) / h0 >= c.test.axial_strain_max)
-      return finish(world, stepper, "strain reached");
+      return stepper.finish(world, "strain reached");
   }
-  return finish(world, stepper, "max_steps");
+  return stepper.finish(world, "max_steps");
 }
 
 }  // namespace
@@ -110,6 +78,8 @@ RunOutcome run_case(const Case& c, dem::World& world, Observer& obs) {
       return run_deposition(c, world, obs);
     case TestKind::kCompression:
       return run_compression(c, world, obs);
+    case TestKind::kBiaxial:
+      return run_biaxial(c, world, obs);
   }
   return {};
 }

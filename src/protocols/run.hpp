@@ -11,11 +11,18 @@
 
 namespace talus::protocols {
 
+// What a protocol tells its observer after each step.
+struct StepInfo {
+  std::string_view stage;       // e.g. "deposition", "compression", "confining", "shear"
+  double axial_rate = 0;        // engineering axial strain rate imposed in this stage, 1/s (0: none)
+  double inertial_number = -1;  // of the imposed axial rate at the confining pressure (< 0: not defined)
+};
+
 class Observer {
  public:
   virtual ~Observer() = default;
-  // Called after every step with the stage name (e.g. "deposition", "compression").
-  virtual void on_step(const dem::World& world, std::string_view stage) = 0;
+  // Called after every step.
+  virtual void on_step(const dem::World& world, const StepInfo& info) = 0;
   // Called after a breakage check that split particles (before on_step of that step).
   virtual void on_breaks(const dem::World& /*world*/, const std::vector<BreakEvent>& /*events*/) {}
   // Polled every step: returning true stops the run (e.g. on a signal).
@@ -29,6 +36,10 @@ struct RunOutcome {
   std::int64_t n_vetoed_splits = 0;
   std::int64_t n_mesh_failures = 0;
   std::string stop_reason;  // "settled", "max_steps", "strain reached", "interrupted"
+  // Protocol figures for summary.json (biaxial: whether the preparation stages met their targets).
+  bool relaxation_converged = true;
+  bool confining_converged = true;
+  std::int64_t n_boundary_particles = 0;
 };
 
 // Builds the world of a case: sample, walls and parameters. Exposed for tests and benchmarks.

@@ -18,7 +18,7 @@ namespace {
 
 class NullObserver : public protocols::Observer {
  public:
-  void on_step(const World&, std::string_view) override {}
+  void on_step(const World&, const protocols::StepInfo&) override {}
 };
 
 protocols::Case compression_case(int n, std::uint64_t seed) {
@@ -63,7 +63,7 @@ TEST(Deposition, SettlesWithSmallOverlapAndPlausibleCoordination) {
   NullObserver obs;
   struct Peak : protocols::Observer {
     double* peak;
-    void on_step(const World& world, std::string_view) override {
+    void on_step(const World& world, const protocols::StepInfo&) override {
       *peak = std::max(*peak, world.stats().kinetic_energy);
     }
   } track;

@@ -44,7 +44,7 @@ CrushRun crush(int threads) {
   for (double a : w.particles().area) out.area0 += a;
   struct Log : Observer {
     CrushRun* run;
-    void on_step(const dem::World&, std::string_view) override {}
+    void on_step(const dem::World&, const StepInfo&) override {}
     void on_breaks(const dem::World& world, const std::vector<BreakEvent>& ev) override {
       run->events.insert(run->events.end(), ev.begin(), ev.end());
       for (const auto& e : ev) run->gone.push_back(e.parent_id);

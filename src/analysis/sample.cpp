@@ -1,0 +1,129 @@
+#include "analysis/sample.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "analysis/rothenburg.hpp"
+#include "geometry/hull.hpp"
+#include "geometry/intersection.hpp"
+
+namespace talus::analysis {
+
+SampleOutline sample_outline(const dem::World& w) {
+  SampleOutline o;
+  const auto& walls = w.walls();
+  if (walls.size() >= 4) {
+    const double x0 = walls[0].point.x, x1 = walls[1].point.x;
+    const double y0 = walls[2].point.y, y1 = walls[3].point.y;
+    o.width = x1 - x0;
+    o.height = y1 - y0;
+    o.area = o.width * o.height;
+    o.centre = {0.5 * (x0 + x1), 0.5 * (y0 + y1)};
+    return o;
+  }
+  const dem::Particles& p = w.particles();
+  Polygon centroids;
+  for (std::size_t i = 0; i < p.size_n(); ++i) {
+    if (p.motion[i] == dem::Motion::kKinematic) centroids.push_back(p.position[i]);
+  }
+  if (centroids.empty()) return o;
+  o.ring = true;
+  o.hull = convex_hull(centroids);
+  const Aabb box = bounding_box(centroids);
+  o.width = box.hi.x - box.lo.x;
+  o.height = box.hi.y - box.lo.y;
+  o.centre = 0.5 * (box.lo + box.hi);
+  o.area = o.hull.size() >= 3 ? area(o.hull) : 0.0;
+  return o;
+}
+
+double solids_area(const dem::World& w, const SampleOutline& o) {
+  const dem::Particles& p = w.particles();
+  double solids = 0.0;
+  if (!o.ring) {
+    for (double a : p.area) solids += a;
+    return solids;
+  }
+  if (o.hull.size() < 3) return 0.0;
+  const Aabb hb = bounding_box(o.hull);
+  Overlap ov;
+  for (std::size_t i = 0; i < p.size_n(); ++i) {
+    const Vec2 c = p.position[i];
+    const double r = p.radius[i];
+    // Particles whose bounding circle lies inside the hull's inner box need no clipping: with the ring's
+    // near-rectangular hull that is nearly every inner particle. The test is exact only for the box, so a
+    // particle is clipped unless its circle is also inside every hull edge.
+    bool inside = c.x - r >= hb.lo.x && c.x + r <= hb.hi.x && c.y - r >= hb.lo.y && c.y + r <= hb.hi.y;
+    for (std::size_t k = 0; inside && k < o.hull.size(); ++k) {
+      const Vec2 a = o.hull[k];
+      const Vec2 b = o.hull[(k + 1) % o.hull.size()];
+      const Vec2 e = b - a;
+      inside = cross(e, c - a) >= r * std::sqrt(dot(e, e));
+    }
+    if (inside) {
+      solids += p.area[i];
+    } else if (convex_overlap(p.world(i), o.hull, ov)) {
+      solids += ov.area;
+    }
+  }
+  return solids;
+}
+
+SampleStress sample_stress(const dem::World& w, const SampleOutline& o) {
+  SampleStress s;
+  if (!(o.area > 0.0)) return s;
+  const std::vector<BranchForce> terms = branch_forces(w, RothenburgTerms::kParticlesAndWalls);
+  s.stress = rothenburg_stress(terms, o.area, w.params().thickness);
+  double sxx = 0.0, syy = 0.0;
+  const dem::Particles& p = w.particles();
+  auto add = [&](Vec2 n, Vec2 l) {
+    sxx += (n.x * l.x) * (n.x * l.x);
+    syy += (n.y * l.y) * (n.y * l.y);
+  };
+  for (const dem::Contact& c : w.contacts()) add(c.geom.normal, p.position[c.j] - p.position[c.i]);
+  for (const dem::WallContact& c : w.wall_contacts()) add(c.geom.normal, c.geom.point - p.position[c.i]);
+  const double scale = w.params().contact.kn / (o.area * w.params().thickness);
+  s.dxx = scale * sxx;
+  s.dyy = scale * syy;
+  return s;
+}
+
+Stress2 boundary_stress(const dem::World& w, const SampleOutline& o) {
+  if (!(o.area > 0.0)) return {};
+  if (!o.ring) return wall_boundary_stress(w, o.area, o.centre);
+  const dem::Particles& p = w.particles();
+  std::vector<BranchForce> terms;
+  for (std::size_t i = 0; i < p.size_n(); ++i) {
+    if (p.motion[i] == dem::Motion::kKinematic) terms.push_back({p.position[i] - o.centre, p.force[i]});
+  }
+  return rothenburg_stress(terms, o.area, w.params().thickness);
+}
+
+void add_sample_columns(const dem::World& w, const SampleOutline& o, const SampleReference* ref,
+                        HistoryRow& row) {
+  if (!(o.area > 0.0)) return;
+  const Stress2 s = sample_stress(w, o).stress;
+  const StressScalars sc = stress_scalars(s);
+  row[Col::kSxx] = s.xx;
+  row[Col::kSyy] = s.yy;
+  row[Col::kSxy] = s.xy;
+  row[Col::kSigma1] = sc.sigma1;
+  row[Col::kSigma3] = sc.sigma3;
+  row[Col::kP] = sc.p;
+  row[Col::kQ] = sc.q;
+  row[Col::kP2d] = sc.p2d;
+  row[Col::kSinPhi] = sc.sin_phi;
+  const Stress2 b = boundary_stress(w, o);
+  row[Col::kSxxBoundary] = b.xx;
+  row[Col::kSyyBoundary] = b.yy;
+  const double e = void_ratio(o.area, solids_area(w, o));
+  row[Col::kVoidRatio] = e;
+  row[Col::kSpecificVolume] = specific_volume(e);
+  if (ref && ref->height > 0.0 && ref->width > 0.0 && ref->area > 0.0) {
+    row[Col::kAxialStrain] = (ref->height - o.height) / ref->height;
+    row[Col::kLateralStrain] = (ref->width - o.width) / ref->width;
+    row[Col::kVolumetricStrain] = (o.area - ref->area) / ref->area;
+  }
+}
+
+}  // namespace talus::analysis
