@@ -149,9 +149,9 @@ Vec2 control_boundary(Run& r, double axial_rate, double h0) {
   const analysis::SampleOutline o = analysis::sample_outline(r.w);
   const BoundaryLoad load = boundary_load(r.w, o);
   const double exx = r.servo_x.rate(load.sxx, sc, load.kxx, t.servo_gain, t.servo_integral, dt, r.max_rate);
-  const double eyy = axial_rate > 0.0
-                         ? -axial_rate * h0 / o.height
-                         : r.servo_y.rate(load.syy, sc, load.kyy, t.servo_gain, t.servo_integral, dt, r.max_rate);
+  const double eyy = axial_rate > 0.0 ? -axial_rate * h0 / o.height
+                                      : r.servo_y.rate(load.syy, sc, load.kyy, t.servo_gain, t.servo_integral,
+                                                       dt, r.max_rate);
   if (o.ring) {
     dem::AffineField& f = r.w.boundary_field();
     f.exx = exx;
@@ -213,6 +213,8 @@ void shear(Run& r) {
   const double inertial =
       *analysis::inertial_number(rate, mean_size(r.w), r.c.dem.density, t.confining_pressure);
   const double h0 = analysis::sample_outline(r.w).height;
+  // The state strains are measured from, reported before the first shear step.
+  r.obs.on_step(r.w, {"shear", rate, inertial});
   while (r.w.step_count() < t.max_steps) {
     control_boundary(r, rate, h0);
     if (!advance(r, {"shear", rate, inertial})) {
@@ -248,7 +250,8 @@ RunOutcome run_biaxial(const Case& c, dem::World& world, Observer& obs) {
   shear(r);
   r.out.relaxation_converged = relaxed;
   r.out.confining_converged = confined;
-  for (const dem::Motion m : world.particles().motion) r.out.n_boundary_particles += m == dem::Motion::kKinematic;
+  for (const dem::Motion m : world.particles().motion)
+    r.out.n_boundary_particles += m == dem::Motion::kKinematic;
   return r.out;
 }
 

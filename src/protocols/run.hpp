@@ -21,7 +21,8 @@ struct StepInfo {
 class Observer {
  public:
   virtual ~Observer() = default;
-  // Called after every step.
+  // Called after every step, and once more before the first step of a stage whose strains are measured
+  // from its initial state (the shear stage of the biaxial test).
   virtual void on_step(const dem::World& world, const StepInfo& info) = 0;
   // Called after a breakage check that split particles (before on_step of that step).
   virtual void on_breaks(const dem::World& /*world*/, const std::vector<BreakEvent>& /*events*/) {}

@@ -15,3 +15,9 @@ talus_add_test(test_cli_crush SOURCES test_cli_crush.cpp LIBS talus_core LABEL i
 target_compile_definitions(test_cli_crush PRIVATE TALUS_BIN="$<TARGET_FILE:talus>"
                                                   TALUS_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
 add_dependencies(test_cli_crush talus)
+
+# The biaxial test (examples/demo.toml, reduced) end to end: every output, and the files agree.
+talus_add_test(test_cli_biaxial SOURCES test_cli_biaxial.cpp LIBS talus_core nlohmann_json::nlohmann_json LABEL integration WHOLE)
+target_compile_definitions(test_cli_biaxial PRIVATE TALUS_BIN="$<TARGET_FILE:talus>"
+                                                    TALUS_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+add_dependencies(test_cli_biaxial talus)

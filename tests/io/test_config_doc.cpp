@@ -37,11 +37,13 @@ void flatten(const toml::table& t, const std::string& prefix, std::set<std::stri
 }  // namespace
 
 TEST(ConfigDoc, EveryKeyReadIsDocumentedAndEveryDocumentedKeyIsRead) {
-  // A case that takes the conditional branches too (a gradation), so every key is read.
-  const auto loaded = talus::io::load_case_text(
-      "[sample]\ndistribution = \"gradation\"\ngradation = [[0.002, 0], [0.004, 100]]\n", "case.toml", {});
+  // Cases that take the conditional branches too (a gradation, the biaxial test's keys), so every key is
+  // read by one of them.
   std::set<std::string> read;
-  flatten(toml::parse(loaded.resolved_toml), "", read);
+  for (const char* text : {"[sample]\ndistribution = \"gradation\"\ngradation = [[0.002, 0], [0.004, 100]]\n",
+                           "[test]\nkind = \"biaxial\"\n"}) {
+    flatten(toml::parse(talus::io::load_case_text(text, "case.toml", {}).resolved_toml), "", read);
+  }
   const std::set<std::string> doc = documented_keys();
   ASSERT_GT(doc.size(), 20U);
   for (const std::string& k : read) EXPECT_TRUE(doc.count(k)) << k << " is read but not in docs/config.md";

@@ -1,0 +1,188 @@
+// The biaxial test end to end (examples/demo.toml reduced to 60 particles and 4 % axial strain, breakage
+// on): every case output of INTERFACE.md is written, and history.csv, summary.json, breaks.csv and the
+// grading files agree with each other and with quantities recomputed here from their definitions.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_helpers.hpp"
+
+namespace fs = std::filesystem;
+using talus_test::slurp;
+
+namespace {
+
+// A CSV file as named columns of text cells.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t col(const std::string& name) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << "no column " << name;
+    return static_cast<std::size_t>(it - header.begin());
+  }
+  double num(std::size_t r, const std::string& name) const {
+    const std::string& s = rows[r][col(name)];
+    return s.empty() ? std::nan("") : std::stod(s);
+  }
+};
+
+Table read_table(const fs::path& p) {
+  std::ifstream in(p);
+  Table t;
+  std::string line;
+  bool first = true;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    if (first) {
+      t.header = cells;
+      first = false;
+    } else {
+      t.rows.push_back(cells);
+    }
+  }
+  return t;
+}
+
+class CliBiaxial : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / "talus_cli_biaxial";
+    fs::remove_all(dir_);
+    const std::string args =
+        std::string("run ") + TALUS_EXAMPLES +
+        "/demo.toml --quiet --set sample.n_particles=60 --set test.axial_strain_max=0.04 "
+        "--set output.every=100 --out " +
+        dir_.string();
+    rc_ = talus_test::talus(args, fs::temp_directory_path() / "talus_cli_biaxial.log");
+  }
+  static inline fs::path dir_;
+  static inline int rc_ = -1;
+};
+
+TEST_F(CliBiaxial, WritesEveryCaseOutput) {
+  ASSERT_EQ(rc_, 0) << slurp(fs::temp_directory_path() / "talus_cli_biaxial.log");
+  for (const char* f : {"config.resolved.toml", "history.csv", "summary.json", "breaks.csv",
+                        "psd_initial.csv", "psd_final.csv", "particles_final.csv", "vtk/series.pvd"}) {
+    EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+  }
+}
+
+TEST_F(CliBiaxial, HistoryColumnsAreConsistent) {
+  ASSERT_EQ(rc_, 0);
+  const Table h = read_table(dir_ / "history.csv");
+  ASSERT_GT(h.rows.size(), 10U);
+  // Stages in protocol order, each at least once.
+  const std::vector<std::string> order = {"compaction", "relaxation", "confining", "shear"};
+  std::size_t at = 0;
+  for (std::size_t r = 0; r < h.rows.size(); ++r) {
+    const std::string& st = h.rows[r][h.col("stage")];
+    while (at < order.size() && order[at] != st) ++at;
+    ASSERT_LT(at, order.size()) << "stage " << st << " out of order at row " << r;
+  }
+  EXPECT_EQ(at, order.size() - 1);
+  double last_strain = -1.0;
+  for (std::size_t r = 0; r < h.rows.size(); ++r) {
+    const bool shear = h.rows[r][h.col("stage")] == "shear";
+    // Strains are measured from the start of shear and are empty before it.
+    EXPECT_EQ(std::isnan(h.num(r, "axial_strain")), !shear) << r;
+    const double sxx = h.num(r, "sxx_pa"), syy = h.num(r, "syy_pa"), sxy = h.num(r, "sxy_pa");
+    const double c = 0.5 * (sxx + syy), rad = std::hypot(0.5 * (sxx - syy), sxy);
+    const double s1 = h.num(r, "sigma1_pa"), s3 = h.num(r, "sigma3_pa");
+    const double tol = 1e-9 * (std::abs(c) + rad) + 1e-6;
+    EXPECT_NEAR(s1, c + rad, tol) << r;
+    EXPECT_NEAR(s3, c - rad, tol) << r;
+    EXPECT_NEAR(h.num(r, "p_pa"), (s1 + 2.0 * s3) / 3.0, tol) << r;
+    EXPECT_NEAR(h.num(r, "q_pa"), s1 - s3, tol) << r;
+    EXPECT_NEAR(h.num(r, "p2d_pa"), 0.5 * (s1 + s3), tol) << r;
+    if (s1 + s3 > 0.0) {
+      EXPECT_NEAR(h.num(r, "sin_phi"), (s1 - s3) / (s1 + s3), 1e-12) << r;
+    }
+    EXPECT_NEAR(h.num(r, "specific_volume"), 1.0 + h.num(r, "void_ratio"), 1e-12) << r;
+    if (shear) {
+      EXPECT_GE(h.num(r, "axial_strain"), last_strain) << r;
+      last_strain = h.num(r, "axial_strain");
+      EXPECT_GT(h.num(r, "inertial_number"), 0.0);
+    }
+  }
+  EXPECT_GE(last_strain, 0.04);
+}
+
+TEST_F(CliBiaxial, SummaryAgreesWithHistoryAndBreaks) {
+  ASSERT_EQ(rc_, 0);
+  const Table h = read_table(dir_ / "history.csv");
+  const auto s = nlohmann::json::parse(slurp(dir_ / "summary.json"));
+  EXPECT_EQ(s["status"], "completed");
+  double sin_max = -1.0, q_max = 0.0;
+  for (std::size_t r = 0; r < h.rows.size(); ++r) {
+    if (h.rows[r][h.col("stage")] != "shear") continue;
+    sin_max = std::max(sin_max, h.num(r, "sin_phi"));
+    q_max = std::max(q_max, h.num(r, "q_pa"));
+  }
+  EXPECT_NEAR(s["phi_max_deg"].get<double>(), std::asin(sin_max) * 180.0 / std::numbers::pi, 1e-9);
+  EXPECT_NEAR(s["q_max_pa"].get<double>(), q_max, 1e-6 * q_max);
+  const std::size_t last = h.rows.size() - 1;
+  EXPECT_NEAR(s["breakage_percent_final"].get<double>(), h.num(last, "breakage_percent"), 1e-12);
+  EXPECT_NEAR(s["marsal_bg_final"].get<double>(), h.num(last, "marsal_bg"), 1e-12);
+  const Table b = read_table(dir_ / "breaks.csv");
+  EXPECT_EQ(s["n_break_events"].get<std::size_t>(), b.rows.size());
+  EXPECT_EQ(h.num(last, "n_break_events"), static_cast<double>(b.rows.size()));
+  const double a0 = s["solid_area_initial_m2"].get<double>();
+  EXPECT_NEAR(s["solid_area_final_m2"].get<double>(), a0, 1e-12 * a0);
+  EXPECT_EQ(s["confining_pressure_pa"].get<double>(), 2e6);
+}
+
+// The grading files and Marsal's Bg recomputed from their definitions (METHOD.md section 4): sieving
+// particles_final.csv by min Feret width with mass proportional to area, and Bg = sum max(dW, 0) over the
+// percent retained on each sieve and in the pan.
+TEST_F(CliBiaxial, GradingAndMarsalFromDefinitions) {
+  ASSERT_EQ(rc_, 0);
+  const Table p0 = read_table(dir_ / "psd_initial.csv");
+  const Table p1 = read_table(dir_ / "psd_final.csv");
+  ASSERT_EQ(p0.rows.size(), p1.rows.size());
+  ASSERT_GE(p0.rows.size(), 3U);
+  const Table parts = read_table(dir_ / "particles_final.csv");
+  double total = 0.0;
+  for (std::size_t r = 0; r < parts.rows.size(); ++r) total += parts.num(r, "area_m2");
+  std::vector<double> passing0, passing1;
+  for (std::size_t k = 0; k < p1.rows.size(); ++k) {
+    const double sieve = p1.num(k, "sieve_size_m");
+    EXPECT_EQ(sieve, p0.num(k, "sieve_size_m"));
+    double finer = 0.0;
+    for (std::size_t r = 0; r < parts.rows.size(); ++r) {
+      if (parts.num(r, "min_feret_m") < sieve) finer += parts.num(r, "area_m2");
+    }
+    EXPECT_NEAR(p1.num(k, "percent_passing"), 100.0 * finer / total, 1e-9) << "sieve " << sieve;
+    passing0.push_back(p0.num(k, "percent_passing"));
+    passing1.push_back(p1.num(k, "percent_passing"));
+    if (k) {
+      EXPECT_GE(passing0[k], passing0[k - 1]);
+    }
+  }
+  EXPECT_NEAR(passing0.back(), 100.0, 1e-9);  // the top sieve retains nothing
+  auto retained = [](const std::vector<double>& pass, std::size_t k) {
+    return k == 0 ? pass[0] : pass[k] - pass[k - 1];  // k = 0: the pan
+  };
+  double bg = 0.0;
+  for (std::size_t k = 0; k < passing0.size(); ++k) {
+    bg += std::max(retained(passing0, k) - retained(passing1, k), 0.0);
+  }
+  bg += std::max((100.0 - passing0.back()) - (100.0 - passing1.back()), 0.0);
+  const auto s = nlohmann::json::parse(slurp(dir_ / "summary.json"));
+  EXPECT_NEAR(s["marsal_bg_final"].get<double>(), bg, 1e-9);
+}
+
+}  // namespace
