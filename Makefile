@@ -16,7 +16,7 @@ DEB_PACKAGES := g++ cmake ninja-build make git pkg-config \
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libfmt-dev \
   libgtest-dev libgmock-dev googletest libbenchmark-dev libomp-dev \
   libopenmpi-dev openmpi-bin clang clang-format \
-  python3 python3-numpy python3-matplotlib
+  python3 python3-numpy python3-matplotlib python3-pil
 
 .PHONY: deps build build-asan test test-release test-asan demo bench format format-check clean
 
@@ -51,8 +51,7 @@ test: deps format-check
 	$(MAKE) test-asan
 
 demo: deps build
-	@if [ -f examples/demo.toml ]; then case=examples/demo.toml; else case=examples/deposition.toml; fi; \
-	$(TALUS) run $$case --out out/demo --force && $(TALUS) plot out/demo
+	$(TALUS) run examples/demo.toml --out out/demo --force && $(TALUS) plot out/demo
 	@echo "make demo: results in out/demo, figures in out/demo/figures"
 
 bench: deps build
