@@ -8,3 +8,6 @@ talus_add_test(test_geometry_reference SOURCES test_reference.cpp LIBS talus_geo
 # far too coarse for a reference. NO_ROBUSTNESS makes it intersect in plain doubles.
 target_compile_definitions(test_geometry_reference PRIVATE BOOST_GEOMETRY_NO_ROBUSTNESS
                                                            BOOST_ALLOW_DEPRECATED_HEADERS)
+# The convex hull against its defining properties and Boost.Geometry's hull (same Boost settings as above).
+talus_add_test(test_hull SOURCES test_hull.cpp LIBS talus_geometry Boost::headers LABEL unit)
+target_compile_definitions(test_hull PRIVATE BOOST_GEOMETRY_NO_ROBUSTNESS BOOST_ALLOW_DEPRECATED_HEADERS)
