@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 void register_run_command(CLI::App& app);
+void register_resume_command(CLI::App& app);
 void register_bench_command(CLI::App& app);
 void register_plot_command(CLI::App& app);
 void register_fea_command(CLI::App& app);

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   register_fea_command(app);
   register_calibrate_command(app);
   register_run_command(app);
+  register_resume_command(app);
   register_bench_command(app);
   register_plot_command(app);
   try {

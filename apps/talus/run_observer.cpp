@@ -10,6 +10,8 @@
 
 #include "analysis/grading.hpp"
 #include "analysis/measure.hpp"
+#include "io/binary.hpp"
+#include "io/checkpoint.hpp"
 #include "io/files.hpp"
 
 namespace talus::app {
@@ -34,20 +36,122 @@ std::string grading_csv(const analysis::GradingCurve& g) {
   return os.str();
 }
 
-CaseObserver::CaseObserver(const protocols::Case& c, const std::filesystem::path& out, bool quiet)
+std::string encode_observer_state(const ObserverState& s) {
+  io::BinaryWriter w;
+  w.put(s.history_bytes);
+  w.put(s.breaks_bytes);
+  w.put_vector(s.vtk_times);
+  w.put_string(s.stage);
+  w.put(s.axial_rate);
+  w.put(s.inertial_number);
+  w.put(s.has_reference);
+  w.put(s.reference);
+  w.put_vector(s.sieves_m);
+  w.put_vector(s.initial_grading.sieve_size_m);
+  w.put_vector(s.initial_grading.percent_passing);
+  w.put(s.peak);
+  w.put(s.strain);
+  w.put(s.last_row);
+  w.put(s.n_events);
+  w.put(s.last_vtk);
+  w.put(s.solid_area_initial);
+  w.put(s.wall_time_s);
+  return w.bytes();
+}
+
+ObserverState decode_observer_state(const std::string& bytes) {
+  io::BinaryReader r(bytes.data(), bytes.size(), "checkpoint (observer)");
+  ObserverState s;
+  s.history_bytes = r.get<std::uint64_t>();
+  s.breaks_bytes = r.get<std::uint64_t>();
+  s.vtk_times = r.get_vector<double>();
+  s.stage = r.get_string();
+  s.axial_rate = r.get<double>();
+  s.inertial_number = r.get<double>();
+  s.has_reference = r.get<bool>();
+  s.reference = r.get<analysis::SampleReference>();
+  s.sieves_m = r.get_vector<double>();
+  s.initial_grading.sieve_size_m = r.get_vector<double>();
+  s.initial_grading.percent_passing = r.get_vector<double>();
+  s.peak = r.get<PeakFigures>();
+  s.strain = r.get<double>();
+  s.last_row = r.get<std::int64_t>();
+  s.n_events = r.get<std::int64_t>();
+  s.last_vtk = r.get<std::int64_t>();
+  s.solid_area_initial = r.get<double>();
+  s.wall_time_s = r.get<double>();
+  return s;
+}
+
+namespace {
+io::HistoryWriter open_history(const std::filesystem::path& out, const ObserverState* resume) {
+  return resume ? io::HistoryWriter(out / "history.csv", resume->history_bytes)
+                : io::HistoryWriter(out / "history.csv");
+}
+io::AtomicStream open_breaks(const std::filesystem::path& out, const ObserverState* resume) {
+  return resume ? io::AtomicStream(out / "breaks.csv", resume->breaks_bytes)
+                : io::AtomicStream(out / "breaks.csv");
+}
+}  // namespace
+
+CaseObserver::CaseObserver(const protocols::Case& c, const std::filesystem::path& out, bool quiet,
+                           const ObserverState* resume)
     : case_(c),
       out_(out),
-      history_(out / "history.csv"),
-      breaks_(out / "breaks.csv"),
+      history_(open_history(out, resume)),
+      breaks_(open_breaks(out, resume)),
       vtk_(out / "vtk"),
       quiet_(quiet),
       tty_(isatty(STDERR_FILENO) != 0) {
   start_ = stage_start_ = last_progress_ = std::chrono::steady_clock::now();
-  breaks_.stream()
-      << "step,axial_strain,parent_id,child_a_id,child_b_id,rat,ind,first_mode,first_sf,line_px,line_py,"
-         "line_dx,line_dy,area_parent_m2,area_a_m2,area_b_m2,generation\n";
+  if (resume) {
+    const ObserverState& r = *resume;
+    vtk_.restore(r.vtk_times);
+    stage_ = last_stage_ = r.stage;
+    last_info_ = {last_stage_, r.axial_rate, r.inertial_number};
+    if (r.has_reference) ref_ = r.reference;
+    sieves_.sizes_m = r.sieves_m;
+    initial_grading_ = r.initial_grading;
+    peak_ = r.peak;
+    strain_ = r.strain;
+    last_row_ = r.last_row;
+    n_events_ = r.n_events;
+    last_vtk_ = r.last_vtk;
+    solid_area_initial_ = r.solid_area_initial;
+    wall_before_ = r.wall_time_s;
+  } else {
+    breaks_.stream()
+        << "step,axial_strain,parent_id,child_a_id,child_b_id,rat,ind,first_mode,first_sf,line_px,line_py,"
+           "line_dx,line_dy,area_parent_m2,area_a_m2,area_b_m2,generation\n";
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+}
+
+double CaseObserver::wall_time_s() const {
+  return wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void CaseObserver::on_checkpoint(const dem::World& w, const protocols::ProtocolState& st) {
+  ObserverState s;
+  s.history_bytes = history_.offset();
+  s.breaks_bytes = breaks_.offset();
+  s.vtk_times = vtk_.times();
+  s.stage = stage_;
+  s.axial_rate = last_info_.axial_rate;
+  s.inertial_number = last_info_.inertial_number;
+  s.has_reference = ref_.has_value();
+  if (ref_) s.reference = *ref_;
+  s.sieves_m = sieves_.sizes_m;
+  s.initial_grading = initial_grading_;
+  s.peak = peak_;
+  s.strain = strain_;
+  s.last_row = last_row_;
+  s.n_events = n_events_;
+  s.last_vtk = last_vtk_;
+  s.solid_area_initial = solid_area_initial_;
+  s.wall_time_s = wall_time_s();
+  io::write_checkpoint(out_, io::make_checkpoint(w, st, encode_observer_state(s)));
 }
 
 bool CaseObserver::stop_requested() {
@@ -102,6 +206,7 @@ void CaseObserver::row(const dem::World& w, const protocols::StepInfo& info) {
 void CaseObserver::on_step(const dem::World& w, const protocols::StepInfo& info) {
   const std::int64_t s = w.step_count();
   if (last_row_ < 0) {
+    for (double a : w.particles().area) solid_area_initial_ += a;
     // The sieve series covers the original sample down to the comminution limit (METHOD.md 4).
     sieves_ = analysis::default_sieves(w.particles().size, case_.breakage.min_fragment_size);
     initial_grading_ = analysis::grading_curve(
@@ -163,7 +268,7 @@ void CaseObserver::progress(const dem::World& w, bool force) {
     const double in_stage = std::chrono::duration<double>(now - stage_start_).count();
     const double frac = strain_ / case_.test.axial_strain_max;
     line += fmt::format("  strain {:.2f} %", 100.0 * strain_);
-    if (frac > 0.01) line += fmt::format("  ETA {:.0f} s", in_stage * (1.0 - frac) / frac);
+    if (frac > 0.01) line += fmt::format("  ETA {:.0f} s", std::max(0.0, in_stage * (1.0 - frac) / frac));
   }
   std::fprintf(stderr, tty_ ? "\r%-110s" : "%s\n", line.c_str());
 }

@@ -25,9 +25,35 @@ struct PeakFigures {
   double axial_rate = 0;
 };
 
+// What a checkpoint keeps of the observer, so that a resumed run writes the same files.
+struct ObserverState {
+  std::uint64_t history_bytes = 0;  // lengths of the unfinished history.csv and breaks.csv
+  std::uint64_t breaks_bytes = 0;
+  std::vector<double> vtk_times;
+  std::string stage;
+  double axial_rate = 0;
+  double inertial_number = -1;
+  bool has_reference = false;
+  analysis::SampleReference reference;
+  std::vector<double> sieves_m;
+  analysis::GradingCurve initial_grading;
+  PeakFigures peak;
+  double strain = 0;
+  std::int64_t last_row = -1;
+  std::int64_t n_events = 0;
+  std::int64_t last_vtk = -1;
+  double solid_area_initial = 0;
+  double wall_time_s = 0;  // of the run before it was interrupted
+};
+std::string encode_observer_state(const ObserverState& s);
+ObserverState decode_observer_state(const std::string& bytes);
+
 class CaseObserver : public protocols::Observer {
  public:
-  CaseObserver(const protocols::Case& c, const std::filesystem::path& out, bool quiet);
+  // A new run, or (with `resume`) the continuation of the run whose checkpoint held `resume`.
+  CaseObserver(const protocols::Case& c, const std::filesystem::path& out, bool quiet,
+               const ObserverState* resume = nullptr);
+  void on_checkpoint(const dem::World& w, const protocols::ProtocolState& st) override;
   void on_step(const dem::World& w, const protocols::StepInfo& info) override;
   void on_breaks(const dem::World& w, const std::vector<protocols::BreakEvent>& events) override;
   std::int64_t n_break_events() const { return n_events_; }
@@ -35,6 +61,9 @@ class CaseObserver : public protocols::Observer {
   // Writes the final history row, snapshot and grading curve and commits history.csv and breaks.csv.
   void finish(const dem::World& w);
   const PeakFigures& peak() const { return peak_; }
+  double solid_area_initial() const { return solid_area_initial_; }
+  // Wall-clock seconds of this run, including the part before an interruption it resumed.
+  double wall_time_s() const;
 
  private:
   void row(const dem::World& w, const protocols::StepInfo& info);
@@ -49,7 +78,10 @@ class CaseObserver : public protocols::Observer {
   bool quiet_;
   bool tty_;
   std::string stage_;
+  std::string last_stage_;  // the text last_info_.stage points into
   protocols::StepInfo last_info_;
+  double solid_area_initial_ = 0;
+  double wall_before_ = 0;
   std::optional<analysis::SampleReference> ref_;
   analysis::SieveSeries sieves_;
   analysis::GradingCurve initial_grading_;

@@ -13,6 +13,7 @@ struct ContactParams {
   double friction = 0.5;       // Coulomb coefficient mu
   double area_ref_length = 0;  // l_ref of the `area` law, m (0: mean particle size at set-up)
   double viscous_damping = 0;  // normal contact damping ratio beta (0: none); c_n = 2 beta sqrt(m_eff kn)
+  double wall_friction = -1;   // Coulomb coefficient of particle-wall contacts (< 0: `friction`)
 };
 
 struct DemParams {

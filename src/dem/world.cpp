@@ -80,6 +80,23 @@ World::World(DemParams params, Particles particles, std::vector<Wall> walls)
   update_time_step();
 }
 
+WorldRestart World::restart_data() const {
+  return {time_, step_, next_id_, dt_, field_, contacts_, wall_contacts_};
+}
+
+void World::restore(WorldRestart r) {
+  time_ = r.time;
+  step_ = r.step;
+  next_id_ = r.next_id;
+  dt_ = r.dt;
+  field_ = r.field;
+  contacts_ = std::move(r.contacts);
+  wall_contacts_ = std::move(r.wall_contacts);
+  previous_.clear();
+  previous_wall_.clear();
+  neighbours_ = {};
+}
+
 void World::update_time_step() {
   if (params_.target_dt > 0.0) {
     // Mass scaling: the lightest mass with dt >= target_dt is m = kn (target_dt / (2 c))^2.
@@ -156,7 +173,9 @@ void World::detect_wall_contacts() {
   std::swap(previous_wall_, wall_contacts_);
   wall_contacts_.clear();
   if (walls_.empty()) return;
-  const ContactParams& cp = params_.contact;
+  // Walls may have their own friction (lubricated platens of a biaxial test are frictionless).
+  ContactParams cp = params_.contact;
+  if (cp.wall_friction >= 0.0) cp.friction = cp.wall_friction;
   const double dt = dt_;
   parallel_collect(static_cast<std::ptrdiff_t>(p_.size_n()), wall_parts_, wall_contacts_,
                    [&](std::uint32_t i, std::vector<WallContact>& mine) {

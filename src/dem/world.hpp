@@ -70,6 +70,19 @@ struct StepStats {
   std::size_t n_wall_contacts = 0;
 };
 
+// What a checkpoint needs beyond the particles, walls and parameters (which rebuild a World through its
+// constructor): the clock, the time step, the boundary field and the last step's contacts, which hold
+// the tangential spring history. The neighbour list is a cache and is rebuilt.
+struct WorldRestart {
+  double time = 0;
+  std::int64_t step = 0;
+  std::int64_t next_id = 0;
+  double dt = 0;
+  AffineField field;
+  std::vector<Contact> contacts;
+  std::vector<WallContact> wall_contacts;
+};
+
 class World {
  public:
   World(DemParams params, Particles particles, std::vector<Wall> walls = {});
@@ -82,6 +95,8 @@ class World {
   // Contact friction can change between stages (a common way to prepare dense samples is to compact
   // them with reduced friction).
   void set_friction(double mu) { params_.contact.friction = mu; }
+  // Friction of particle-wall contacts (< 0: the contact friction).
+  void set_wall_friction(double mu) { params_.contact.wall_friction = mu; }
   Particles& particles() { return p_; }
   const Particles& particles() const { return p_; }
   std::vector<Wall>& walls() { return walls_; }
@@ -107,6 +122,10 @@ class World {
   void update_time_step();
   // Statistics of the state after the last step (computed on demand; cheap).
   StepStats stats() const;
+  // Checkpoint and restart: restore() on a World constructed from the saved particles, walls and
+  // params() continues exactly as the saved World would have.
+  WorldRestart restart_data() const;
+  void restore(WorldRestart r);
   // Hash of every state variable, for determinism tests.
   std::uint64_t state_hash() const;
 

@@ -81,14 +81,15 @@ void read_biaxial(TomlView& t, protocols::TestParams& p) {
   p.inertial_number = t.number("inertial_number", Dim::kNone, 1e-3, {0.0, 1.0, false, true});
   p.compaction_stress = t.number("compaction_stress", Dim::kPressure, 0.0, Range::non_negative());
   p.compaction_rate = t.number("compaction_rate", Dim::kStrainRate, 5.0, Range::positive());
-  p.servo_gain = t.number("servo_gain", Dim::kNone, 0.2, {0.0, 1.0, false, true});
-  p.servo_integral = t.number("servo_integral", Dim::kNone, 0.02, Range::closed(0.0, 1.0));
+  p.servo_gain = t.number("servo_gain", Dim::kNone, 0.3, {0.0, 1.0, false, true});
+  p.servo_integral = t.number("servo_integral", Dim::kNone, 0.1, Range::closed(0.0, 1.0));
   p.servo_max_rate = t.number("servo_max_rate", Dim::kStrainRate, 0.0, Range::non_negative());
   p.servo_tolerance = t.number("servo_tolerance", Dim::kFraction, 0.01, {0.0, 0.5, false, true});
   p.max_unbalanced = t.number("max_unbalanced", Dim::kNone, 0.01, {0.0, 1.0, false, true});
   p.hold_steps = t.integer("hold_steps", 500, 1);
   p.stage_max_steps = t.integer("stage_max_steps", 200000, 1);
   p.breakage_in_confining = t.boolean("breakage_in_confining", true);
+  p.wall_friction = t.number("wall_friction", Dim::kNone, 0.0, {-1.0, 10.0, true, true});
 }
 
 void read_test(TomlView t, protocols::TestParams& p) {
@@ -154,6 +155,7 @@ LoadedCase load(TomlDocument doc, const std::vector<std::string>& overrides) {
   TomlView output = root.table("output");
   c.output.every = output.integer("every", 1000, 1);
   c.output.vtk_every = output.integer("vtk_every", 0, 0);
+  c.output.checkpoint_every = output.integer("checkpoint_every", 0, 0);
   output.finish();
   TomlView run = root.table("run");
   c.threads = static_cast<int>(run.integer("threads", 1, 1, 1024));

@@ -30,6 +30,26 @@ AtomicStream::AtomicStream(fs::path path)
   if (!out_) throw RunError("cannot write " + tmp_.string());
 }
 
+AtomicStream::AtomicStream(fs::path path, std::uint64_t resume_at)
+    : path_(std::move(path)), tmp_(path_.parent_path() / ("." + path_.filename().string() + ".tmp")) {
+  std::error_code ec;
+  // An interrupted run commits what it had written; its continuation takes the file back.
+  if (!fs::exists(tmp_) && fs::exists(path_)) fs::rename(path_, tmp_, ec);
+  const auto size = fs::file_size(tmp_, ec);
+  if (ec || size < resume_at)
+    throw RunError("cannot resume " + tmp_.string() + ": missing or shorter than the checkpoint says");
+  fs::resize_file(tmp_, resume_at, ec);
+  if (ec) throw RunError("cannot resume " + tmp_.string() + ": " + ec.message());
+  out_.open(tmp_, std::ios::binary | std::ios::app);
+  if (!out_) throw RunError("cannot write " + tmp_.string());
+}
+
+std::uint64_t AtomicStream::offset() {
+  out_.flush();
+  if (!out_) throw RunError("write failed: " + tmp_.string());
+  return static_cast<std::uint64_t>(out_.tellp());
+}
+
 void AtomicStream::commit() {
   out_.flush();
   if (!out_) throw RunError("write failed: " + tmp_.string());

@@ -2,6 +2,7 @@
 // Safe output: results are written to a temporary name and renamed into place, so a run killed at any
 // moment leaves the old file or the new one, never a torn one; an output folder that already holds
 // results is refused unless the user asked to overwrite.
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -16,7 +17,12 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
 class AtomicStream {
  public:
   explicit AtomicStream(std::filesystem::path path);
+  // Continues the temporary file of an earlier, interrupted writer: it is cut back to `resume_at` bytes
+  // (where a checkpoint recorded it) and written on from there. Throws RunError if it is shorter.
+  AtomicStream(std::filesystem::path path, std::uint64_t resume_at);
   std::ofstream& stream() { return out_; }
+  // Flushes and returns the length written so far (what a checkpoint records).
+  std::uint64_t offset();
   void commit();
 
  private:

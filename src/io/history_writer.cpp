@@ -13,6 +13,9 @@ HistoryWriter::HistoryWriter(const std::filesystem::path& path) : file_(path) {
   out << '\n';
 }
 
+HistoryWriter::HistoryWriter(const std::filesystem::path& path, std::uint64_t resume_at)
+    : file_(path, resume_at) {}
+
 void HistoryWriter::write(const analysis::HistoryRow& row) {
   auto& out = file_.stream();
   for (int c = 0; c < static_cast<int>(Col::kCount); ++c) {

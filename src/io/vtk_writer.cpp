@@ -134,9 +134,27 @@ VtkSeries::VtkSeries(std::filesystem::path dir) : dir_(std::move(dir)) {
   std::filesystem::create_directories(dir_);
 }
 
+std::vector<double> VtkSeries::times() const {
+  std::vector<double> t;
+  for (const Entry& e : entries_) t.push_back(e.time);
+  return t;
+}
+
+namespace {
+std::string stamp(std::size_t k) {
+  return fmt::format("{:06d}", k);
+}
+}  // namespace
+
+void VtkSeries::restore(const std::vector<double>& times) {
+  entries_.clear();
+  for (std::size_t k = 0; k < times.size(); ++k)
+    entries_.push_back({times[k], "particles_" + stamp(k) + ".vtp", "contacts_" + stamp(k) + ".vtp"});
+}
+
 void VtkSeries::write(const dem::World& w) {
-  const std::string stamp = fmt::format("{:06d}", entries_.size());
-  Entry e{w.time(), "particles_" + stamp + ".vtp", "contacts_" + stamp + ".vtp"};
+  const std::size_t k = entries_.size();
+  Entry e{w.time(), "particles_" + stamp(k) + ".vtp", "contacts_" + stamp(k) + ".vtp"};
   write_file_atomic(dir_ / e.particles, particles_vtp(w));
   write_file_atomic(dir_ / e.contacts, contacts_vtp(w));
   entries_.push_back(e);

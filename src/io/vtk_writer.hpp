@@ -15,6 +15,9 @@ class VtkSeries {
   // Writes both snapshot files of the current state and rewrites series.pvd (atomically).
   void write(const dem::World& w);
   int count() const { return static_cast<int>(entries_.size()); }
+  // The times of the snapshots written so far, and the series continued from them (resume).
+  std::vector<double> times() const;
+  void restore(const std::vector<double>& times);
 
  private:
   struct Entry {

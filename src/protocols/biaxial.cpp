@@ -82,25 +82,23 @@ double Servo::rate(double measured, double target, double k, double gain, double
 
 namespace {
 
-// The state the stages share.
+// The stages, in order; ProtocolState::stage holds one of them.
+enum Stage : int { kCompaction = 0, kRelaxation, kConfining, kShear };
+
+// What the stages share.
 struct Run {
   const Case& c;
   dem::World& w;
   Observer& obs;
+  ProtocolState& st;
   Stepper stepper;
-  RunOutcome out;
-  double axial_strain = 0.0;  // since the start of shear
-  double max_rate = 0.0;      // the servo's cap on the boundary strain rate, 1/s
-  Servo servo_x;
-  Servo servo_y;
 };
 
 // Steps once, reports, and says whether the run may go on.
 bool advance(Run& r, const StepInfo& info) {
-  r.stepper.step(r.w, r.obs, r.axial_strain);
+  r.stepper.step(r.w, r.obs, r.st.axial_strain);
   if (r.w.walls().size() >= 4) update_box_lengths(r.w.walls());
-  r.obs.on_step(r.w, info);
-  return !r.obs.stop_requested();
+  return r.stepper.report(r.w, r.obs, info);
 }
 
 // 1. Compaction: the four walls close in, then servo to the compaction stress (frictionless if asked, to
@@ -114,26 +112,28 @@ bool compaction(Run& r) {
   k.tolerance = t.servo_tolerance;
   k.max_unbalanced = t.max_unbalanced;
   k.max_steps = t.stage_max_steps;
-  if (t.compaction_friction >= 0.0) r.w.set_friction(t.compaction_friction);
-  return compact_box(r.w, k, [&]() {
-           r.obs.on_step(r.w, {"compaction"});
-           return !r.obs.stop_requested();
-         }) >= 0;
+  if (!r.st.compaction.started) {
+    if (t.compaction_friction >= 0.0) r.w.set_friction(t.compaction_friction);
+    r.w.set_wall_friction(t.wall_friction);
+  }
+  return compact_box(r.w, k, r.st.compaction, [&]() { return r.stepper.report(r.w, r.obs, {"compaction"}); });
 }
 
 // 2. Relaxation: the walls stop and the particles settle until the assembly is in equilibrium.
 bool relaxation(Run& r) {
-  for (dem::Wall& wall : r.w.walls()) {
-    wall.control = dem::WallControl::kVelocity;
-    wall.velocity = 0.0;
+  if (r.st.stage_steps == 0) {
+    for (dem::Wall& wall : r.w.walls()) {
+      wall.control = dem::WallControl::kVelocity;
+      wall.velocity = 0.0;
+    }
+    r.st.relaxation_converged = false;
   }
-  r.out.relaxation_converged = false;
-  for (std::int64_t s = 0; s < r.c.test.stage_max_steps; ++s) {
-    if (!advance(r, {"relaxation"})) return false;
-    if (s >= 100 && r.w.stats().unbalanced_force_ratio <= r.c.test.max_unbalanced) {
-      r.out.relaxation_converged = true;
+  while (r.st.stage_steps < r.c.test.stage_max_steps) {
+    if (r.st.stage_steps >= 100 && r.w.stats().unbalanced_force_ratio <= r.c.test.max_unbalanced) {
+      r.st.relaxation_converged = true;
       break;
     }
+    if (!advance(r, {"relaxation"})) return false;
   }
   return true;
 }
@@ -142,16 +142,20 @@ bool relaxation(Run& r) {
 // confining pressure; axially it does too (confining) or the boundary shortens at `axial_rate` (shear,
 // engineering rate: the boundary's true rate grows as the sample shortens). Returns the boundary's
 // lateral and axial stresses.
-Vec2 control_boundary(Run& r, double axial_rate, double h0) {
+Vec2 control_boundary(Run& r, double axial_rate) {
   const TestParams& t = r.c.test;
   const double sc = t.confining_pressure;
   const double dt = r.w.dt();
   const analysis::SampleOutline o = analysis::sample_outline(r.w);
   const BoundaryLoad load = boundary_load(r.w, o);
-  const double exx = r.servo_x.rate(load.sxx, sc, load.kxx, t.servo_gain, t.servo_integral, dt, r.max_rate);
-  const double eyy = axial_rate > 0.0 ? -axial_rate * h0 / o.height
-                                      : r.servo_y.rate(load.syy, sc, load.kyy, t.servo_gain, t.servo_integral,
-                                                       dt, r.max_rate);
+  Servo sx{r.st.learned_x};
+  Servo sy{r.st.learned_y};
+  const double exx = sx.rate(load.sxx, sc, load.kxx, t.servo_gain, t.servo_integral, dt, r.st.max_rate);
+  const double eyy = axial_rate > 0.0
+                         ? -axial_rate * r.st.h0 / o.height
+                         : sy.rate(load.syy, sc, load.kyy, t.servo_gain, t.servo_integral, dt, r.st.max_rate);
+  r.st.learned_x = sx.learned_rate;
+  r.st.learned_y = sy.learned_rate;
   if (o.ring) {
     dem::AffineField& f = r.w.boundary_field();
     f.exx = exx;
@@ -166,29 +170,6 @@ Vec2 control_boundary(Run& r, double axial_rate, double h0) {
   return {load.sxx, load.syy};
 }
 
-// 3. Isotropic confining: the servo brings both boundary stresses to the confining pressure and holds
-// them there, within the tolerance and in equilibrium, for hold_steps steps.
-bool confining(Run& r) {
-  const TestParams& t = r.c.test;
-  r.w.set_friction(r.c.dem.contact.friction);
-  r.stepper.set_breakage(t.breakage_in_confining);
-  r.out.confining_converged = false;
-  std::int64_t held = 0;
-  for (std::int64_t s = 0; s < t.stage_max_steps; ++s) {
-    const Vec2 sigma = control_boundary(r, 0.0, 0.0);
-    const double gap = std::max(std::abs(sigma.x / t.confining_pressure - 1.0),
-                                std::abs(sigma.y / t.confining_pressure - 1.0));
-    const bool ok = gap <= t.servo_tolerance && r.w.stats().unbalanced_force_ratio <= t.max_unbalanced;
-    held = ok ? held + 1 : 0;
-    if (held >= t.hold_steps) {
-      r.out.confining_converged = true;
-      break;
-    }
-    if (!advance(r, {"confining"})) return false;
-  }
-  return true;
-}
-
 // Mean particle size (min Feret width), m: the d of the inertial number.
 double mean_size(const dem::World& w) {
   const auto& size = w.particles().size;
@@ -199,60 +180,98 @@ double mean_size(const dem::World& w) {
 
 // The axial strain rate of the shear stage: explicit, or that of the target inertial number
 // I = rate d sqrt(rho / p) at the confining pressure (rho the particle density, not a scaled one).
-double shear_rate(const Run& r) {
-  const TestParams& t = r.c.test;
+double shear_rate(const Case& c, const dem::World& w) {
+  const TestParams& t = c.test;
   if (t.strain_rate > 0.0) return t.strain_rate;
-  return t.inertial_number / (mean_size(r.w) * std::sqrt(r.c.dem.density / t.confining_pressure));
+  return t.inertial_number / (mean_size(w) * std::sqrt(c.dem.density / t.confining_pressure));
+}
+
+// 3. Isotropic confining: the boundary becomes the ring (or stays the walls) and the servo brings both
+// boundary stresses to the confining pressure and holds them there, within the tolerance and in
+// equilibrium, for hold_steps steps.
+bool confining(Run& r) {
+  const TestParams& t = r.c.test;
+  if (r.st.stage_steps == 0) {
+    if (t.boundary == Boundary::kParticles) switch_to_ring(r.w, select_ring(r.w));
+    r.w.set_friction(r.c.dem.contact.friction);
+    r.st.shear_rate = shear_rate(r.c, r.w);
+    r.st.inertial_number =
+        *analysis::inertial_number(r.st.shear_rate, mean_size(r.w), r.c.dem.density, t.confining_pressure);
+    // The lateral boundary must keep pace with the dilation of shear. A cap of k times the axial rate
+    // allows a dilatancy angle of atan((k - 1) / (k + 1)) (30 degrees for k = 3), which dense samples
+    // exceed in bursts (the servo then sat at its cap and the lateral stress rose by up to 9 %); ten
+    // times leaves room for 55 degrees, and the gain, not the cap, sets the servo's response.
+    r.st.max_rate = t.servo_max_rate > 0.0 ? t.servo_max_rate : 10.0 * r.st.shear_rate;
+    r.st.confining_converged = false;
+    r.st.held = 0;
+  }
+  r.stepper.set_breakage(t.breakage_in_confining);
+  while (r.st.stage_steps < t.stage_max_steps) {
+    const Vec2 sigma = control_boundary(r, 0.0);
+    const double gap = std::max(std::abs(sigma.x / t.confining_pressure - 1.0),
+                                std::abs(sigma.y / t.confining_pressure - 1.0));
+    const bool ok = gap <= t.servo_tolerance && r.w.stats().unbalanced_force_ratio <= t.max_unbalanced;
+    r.st.held = ok ? r.st.held + 1 : 0;
+    if (r.st.held >= t.hold_steps) {
+      r.st.confining_converged = true;
+      break;
+    }
+    if (!advance(r, {"confining"})) return false;
+  }
+  return true;
 }
 
 // 4. Shear: axial shortening at a constant rate to axial_strain_max, lateral stress held by the servo.
-void shear(Run& r) {
+// Returns the reason it stopped.
+std::string shear(Run& r) {
   const TestParams& t = r.c.test;
   r.stepper.set_breakage(true);
-  const double rate = shear_rate(r);
-  const double inertial =
-      *analysis::inertial_number(rate, mean_size(r.w), r.c.dem.density, t.confining_pressure);
-  const double h0 = analysis::sample_outline(r.w).height;
-  // The state strains are measured from, reported before the first shear step.
-  r.obs.on_step(r.w, {"shear", rate, inertial});
-  while (r.w.step_count() < t.max_steps) {
-    control_boundary(r, rate, h0);
-    if (!advance(r, {"shear", rate, inertial})) {
-      r.out = r.stepper.finish(r.w, "interrupted");
-      return;
-    }
-    r.axial_strain = (h0 - analysis::sample_outline(r.w).height) / h0;
-    if (r.axial_strain >= t.axial_strain_max) {
-      r.out = r.stepper.finish(r.w, "strain reached");
-      return;
-    }
+  const StepInfo info{"shear", r.st.shear_rate, r.st.inertial_number};
+  if (r.st.stage_steps == 0) {
+    r.st.h0 = analysis::sample_outline(r.w).height;
+    r.st.axial_strain = 0.0;
+    // The state strains are measured from, reported before the first shear step.
+    r.obs.on_step(r.w, info);
   }
-  r.out = r.stepper.finish(r.w, "max_steps");
+  while (r.w.step_count() < t.max_steps) {
+    if (r.st.axial_strain >= t.axial_strain_max) return "strain reached";
+    control_boundary(r, r.st.shear_rate);
+    r.stepper.step(r.w, r.obs, r.st.axial_strain);
+    if (r.w.walls().size() >= 4) update_box_lengths(r.w.walls());
+    // The strain of this step is part of the state a checkpoint of this step holds.
+    r.st.axial_strain = (r.st.h0 - analysis::sample_outline(r.w).height) / r.st.h0;
+    if (!r.stepper.report(r.w, r.obs, info)) return "interrupted";
+  }
+  return "max_steps";
 }
 
 }  // namespace
 
-RunOutcome run_biaxial(const Case& c, dem::World& world, Observer& obs) {
-  Run r{c, world, obs, Stepper(c), {}, 0.0, 0.0, {}, {}};
-  r.stepper.set_breakage(false);
-  if (!compaction(r) || !relaxation(r)) return r.stepper.finish(world, "interrupted");
-  if (c.test.boundary == Boundary::kParticles) {
-    const std::vector<std::uint32_t> ring = select_ring(world);
-    switch_to_ring(world, ring);
+RunOutcome run_biaxial(const Case& c, dem::World& world, Observer& obs, ProtocolState& st) {
+  Run r{c, world, obs, st, Stepper(c, st)};
+  // The stage functions return false when the run was interrupted; each continues from the state.
+  if (st.stage == kCompaction) {
+    r.stepper.set_breakage(false);
+    if (!compaction(r)) return r.stepper.finish(world, "interrupted");
+    r.stepper.next_stage();
   }
-  const bool relaxed = r.out.relaxation_converged;
-  // The lateral boundary must keep pace with the dilation of shear: a cap of three times the axial rate
-  // leaves the servo room (a sample dilating at the peak of a dense test widens about as fast as it
-  // shortens).
-  r.max_rate = c.test.servo_max_rate > 0.0 ? c.test.servo_max_rate : 3.0 * shear_rate(r);
-  if (!confining(r)) return r.stepper.finish(world, "interrupted");
-  const bool confined = r.out.confining_converged;
-  shear(r);
-  r.out.relaxation_converged = relaxed;
-  r.out.confining_converged = confined;
+  if (st.stage == kRelaxation) {
+    if (!relaxation(r)) return r.stepper.finish(world, "interrupted");
+    r.stepper.next_stage();
+  }
+  if (st.stage == kConfining) {
+    if (!confining(r)) return r.stepper.finish(world, "interrupted");
+    r.stepper.next_stage();
+  }
+  RunOutcome out = r.stepper.finish(world, shear(r));
   for (const dem::Motion m : world.particles().motion)
-    r.out.n_boundary_particles += m == dem::Motion::kKinematic;
-  return r.out;
+    out.n_boundary_particles += m == dem::Motion::kKinematic;
+  return out;
+}
+
+RunOutcome run_biaxial(const Case& c, dem::World& world, Observer& obs) {
+  ProtocolState st;
+  return run_biaxial(c, world, obs, st);
 }
 
 }  // namespace talus::protocols

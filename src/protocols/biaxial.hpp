@@ -9,6 +9,10 @@
 
 namespace talus::protocols {
 
+// Runs the test from `st` (fresh, or restored from a checkpoint); ProtocolState::stage counts the four
+// stages from 0.
+RunOutcome run_biaxial(const Case& c, dem::World& world, Observer& obs, ProtocolState& st);
+// From the start.
 RunOutcome run_biaxial(const Case& c, dem::World& world, Observer& obs);
 
 // The boundary ring of a walled sample: the particles that touch a wall or come within `gap_fraction`

@@ -33,40 +33,53 @@ void update_box_lengths(std::vector<dem::Wall>& walls) {
   walls[kBottom].length = walls[kTop].length = w;
 }
 
-std::int64_t compact_box(dem::World& w, const Compaction& c, const std::function<bool()>& after_step) {
+bool compact_box(dem::World& w, const Compaction& c, CompactionState& st,
+                 const std::function<bool()>& after_step) {
   auto& walls = w.walls();
   const double t = w.params().thickness;
-  for (auto& wall : walls) {
-    wall.control = dem::WallControl::kVelocity;
-    wall.velocity = c.wall_speed;
-    wall.target_stress = c.target_stress;
-    wall.max_speed = c.servo_max_speed;
-  }
-  bool servo = false;
-  // The switch to servo control looks at wall stresses smoothed over about 500 steps: single collisions
-  // of a loose sample with a fast wall give stress spikes that say nothing about the packing.
-  std::vector<double> smooth(walls.size(), 0.0);
-  const double keep = 1.0 - 1.0 / 500.0;
-  std::int64_t s = 0;
-  for (; s < c.max_steps; ++s) {
-    w.step();
-    update_box_lengths(walls);
-    if (after_step && !after_step()) return -1;
-    double lo = INFINITY;
-    double worst = 0.0;
-    for (std::size_t k = 0; k < walls.size(); ++k) {
-      const double sigma = dem::wall_stress(walls[k], t);
-      smooth[k] = keep * smooth[k] + (1.0 - keep) * sigma;
-      lo = std::min(lo, smooth[k]);
-      worst = std::max(worst, std::abs(sigma / c.target_stress - 1.0));
+  if (!st.started) {
+    for (auto& wall : walls) {
+      wall.control = dem::WallControl::kVelocity;
+      wall.velocity = c.wall_speed;
+      wall.target_stress = c.target_stress;
+      wall.max_speed = c.servo_max_speed;
     }
-    if (!servo && lo >= c.servo_from * c.target_stress) {
-      servo = true;
+    // The switch to servo control looks at wall stresses smoothed over about 500 steps: single
+    // collisions of a loose sample with a fast wall give stress spikes that say nothing about the packing.
+    st.smooth.assign(walls.size(), 0.0);
+    st.started = true;
+  }
+  const double keep = 1.0 - 1.0 / 500.0;
+  while (st.steps < c.max_steps) {
+    if (st.servo) {
+      double worst = 0.0;
+      for (const auto& wall : walls)
+        worst = std::max(worst, std::abs(dem::wall_stress(wall, t) / c.target_stress - 1.0));
+      if (worst <= c.tolerance && w.stats().unbalanced_force_ratio <= c.max_unbalanced) {
+        st.converged = true;
+        return true;
+      }
+    }
+    w.step();
+    ++st.steps;
+    update_box_lengths(walls);
+    double lo = INFINITY;
+    for (std::size_t k = 0; k < walls.size(); ++k) {
+      st.smooth[k] = keep * st.smooth[k] + (1.0 - keep) * dem::wall_stress(walls[k], t);
+      lo = std::min(lo, st.smooth[k]);
+    }
+    if (!st.servo && lo >= c.servo_from * c.target_stress) {
+      st.servo = true;
       for (auto& wall : walls) wall.control = dem::WallControl::kServo;
     }
-    if (servo && worst <= c.tolerance && w.stats().unbalanced_force_ratio <= c.max_unbalanced) break;
+    if (after_step && !after_step()) return false;
   }
-  return s;
+  return true;
+}
+
+std::int64_t compact_box(dem::World& w, const Compaction& c, const std::function<bool()>& after_step) {
+  CompactionState st;
+  return compact_box(w, c, st, after_step) ? st.steps : -1;
 }
 
 dem::Particles particles_from_sample(const dem::Sample& s, double density, double thickness) {

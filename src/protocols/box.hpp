@@ -5,6 +5,7 @@
 
 #include "dem/generation.hpp"
 #include "dem/world.hpp"
+#include "protocols/state.hpp"
 
 namespace talus::protocols {
 
@@ -32,9 +33,16 @@ struct Compaction {
   double servo_max_speed = 0.2;
   std::int64_t max_steps = 200000;
 };
-// `after_step`, if given, is called after every step (e.g. to write the history of the stage); when it
-// returns false the compaction stops there and compact_box returns -1 (an interrupted run).
+// `after_step`, if given, is called at the end of every step (e.g. to write the history of the stage);
+// when it returns false the compaction stops there and compact_box returns -1 (an interrupted run).
 std::int64_t compact_box(dem::World& w, const Compaction& c, const std::function<bool()>& after_step = {});
+
+// The same, resumable: `st` (fresh, or from a checkpoint taken in `after_step`) carries the stage from one
+// step to the next. Returns true when the compaction is complete (target or max_steps), false when
+// after_step asked to stop. Whether it is complete is decided before each step from the world and `st`
+// alone, so a resumed run decides as the uninterrupted one did.
+bool compact_box(dem::World& w, const Compaction& c, CompactionState& st,
+                 const std::function<bool()>& after_step);
 
 // The generated sample as free particles with ids 0..n-1.
 dem::Particles particles_from_sample(const dem::Sample& s, double density, double thickness);

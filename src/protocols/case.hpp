@@ -41,19 +41,24 @@ struct TestParams {
   double inertial_number = 1e-3;
   double compaction_stress = 0.0;  // Pa
   double compaction_rate = 5.0;    // 1/s: wall speed over the box size while the walls close in
-  double servo_gain = 0.2;         // fraction of the stress gap closed per step on the affine stiffness
-  double servo_integral = 0.02;    // fraction of the proportional rate the servo learns per step
-  double servo_max_rate = 0.0;     // 1/s: cap on the servo's boundary strain rate (0: 3 x shear rate)
+  double servo_gain = 0.3;         // fraction of the stress gap closed per step on the boundary stiffness
+  double servo_integral = 0.1;     // fraction of the proportional rate the servo learns per step
+  double servo_max_rate = 0.0;     // 1/s: cap on the servo's boundary strain rate (0: 10 x shear rate)
   double servo_tolerance = 0.01;   // relative: confining is reached when both stresses are this close
   double max_unbalanced = 0.01;    // relaxation and confining end below this unbalanced force ratio
   std::int64_t hold_steps = 500;   // confining: steps the target must hold before shear starts
   std::int64_t stage_max_steps = 200000;  // relaxation and confining: give up waiting after this
-  bool breakage_in_confining = true;      // the breakage check runs in the confining and shear stages
+  bool breakage_in_confining = true;
+  // Friction of the walls (compaction, relaxation, and the whole test with boundary = walls): 0, the
+  // lubricated platens of a laboratory biaxial test, so the lateral wall stress is the sample's sigma_3;
+  // < 0 the material friction.
+  double wall_friction = 0.0;  // the breakage check runs in the confining and shear stages
 };
 
 struct OutputParams {
-  std::int64_t every = 1000;   // steps between history rows
-  std::int64_t vtk_every = 0;  // steps between VTK snapshots (0: first and last only)
+  std::int64_t every = 1000;          // steps between history rows
+  std::int64_t vtk_every = 0;         // steps between VTK snapshots (0: first and last only)
+  std::int64_t checkpoint_every = 0;  // steps between checkpoints (0: none)
 };
 
 // Breakage inside the DEM (METHOD.md sections 5-9).

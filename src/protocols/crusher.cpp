@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -10,6 +11,24 @@
 namespace talus::protocols {
 
 Crusher::Crusher(const BreakageConfig& config) : config_(config) {}
+
+CrusherState Crusher::save() const {
+  CrusherState s;
+  s.n_vetoed = n_vetoed_;
+  s.n_mesh_failures = n_mesh_failures_;
+  s.vetoed_ids.assign(vetoed_ids_.begin(), vetoed_ids_.end());
+  std::sort(s.vetoed_ids.begin(), s.vetoed_ids.end());
+  s.unmeshable_ids.assign(unmeshable_.begin(), unmeshable_.end());
+  std::sort(s.unmeshable_ids.begin(), s.unmeshable_ids.end());
+  return s;
+}
+
+void Crusher::load(const CrusherState& s) {
+  n_vetoed_ = s.n_vetoed;
+  n_mesh_failures_ = s.n_mesh_failures;
+  vetoed_ids_ = {s.vetoed_ids.begin(), s.vetoed_ids.end()};
+  unmeshable_ = {s.unmeshable_ids.begin(), s.unmeshable_ids.end()};
+}
 
 std::vector<Crusher::Candidate> Crusher::gather(const dem::World& world) const {
   const dem::Particles& p = world.particles();

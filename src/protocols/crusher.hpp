@@ -13,6 +13,7 @@
 #include "dem/world.hpp"
 #include "fem/body_model.hpp"
 #include "protocols/case.hpp"
+#include "protocols/state.hpp"
 
 namespace talus::protocols {
 
@@ -55,6 +56,9 @@ class Crusher {
   std::int64_t n_vetoed() const { return n_vetoed_; }
   std::int64_t n_mesh_failures() const { return n_mesh_failures_; }
   std::size_t n_models() const { return models_.size(); }
+  // The bookkeeping a checkpoint keeps, and its restoration.
+  CrusherState save() const;
+  void load(const CrusherState& s);
 
  private:
   struct Candidate {

@@ -8,6 +8,7 @@
 #include "dem/world.hpp"
 #include "protocols/case.hpp"
 #include "protocols/crusher.hpp"
+#include "protocols/state.hpp"
 
 namespace talus::protocols {
 
@@ -26,18 +27,23 @@ class Observer {
   virtual void on_step(const dem::World& world, const StepInfo& info) = 0;
   // Called after a breakage check that split particles (before on_step of that step).
   virtual void on_breaks(const dem::World& /*world*/, const std::vector<BreakEvent>& /*events*/) {}
+  // Called at the end of a step when `output.checkpoint_every` makes one due, with the protocol's state:
+  // run_case(c, world restored, obs, &state) continues the run exactly from there.
+  virtual void on_checkpoint(const dem::World& /*world*/, const ProtocolState& /*state*/) {}
   // Polled every step: returning true stops the run (e.g. on a signal).
   virtual bool stop_requested() { return false; }
 };
 
 struct RunOutcome {
   bool completed = false;
+  bool failed = false;  // stopped by the numerical health check; stop_reason says why
   std::int64_t steps = 0;
   std::int64_t n_break_events = 0;
   std::int64_t n_vetoed_splits = 0;
   std::int64_t n_mesh_failures = 0;
   std::string stop_reason;  // "settled", "max_steps", "strain reached", "interrupted"
   // Protocol figures for summary.json (biaxial: whether the preparation stages met their targets).
+  bool compaction_converged = true;
   bool relaxation_converged = true;
   bool confining_converged = true;
   std::int64_t n_boundary_particles = 0;
@@ -46,6 +52,8 @@ struct RunOutcome {
 // Builds the world of a case: sample, walls and parameters. Exposed for tests and benchmarks.
 dem::World build_world(const Case& c);
 
-RunOutcome run_case(const Case& c, dem::World& world, Observer& obs);
+// Runs a case from its start, or, with `resume`, from the state of a checkpoint (the world restored to
+// the same step).
+RunOutcome run_case(const Case& c, dem::World& world, Observer& obs, const ProtocolState* resume = nullptr);
 
 }  // namespace talus::protocols

@@ -382,14 +382,11 @@ TEST(BiaxialRun, Walls) {
   check_run(run(Boundary::kWalls), Boundary::kWalls);
 }
 
-// Seed 6 fails the lateral-stress check with the default servo cap (max_rate = 3 x the shear rate, set
-// in run_biaxial): in dilation bursts the lateral boundary would have to widen faster than that, the
-// servo sits at its cap (5 % of the shear steps with the ring, 26 % with walls, at 0e80d45), and the
-// 200-step mean lateral stress reaches 8.5-9 % (ring) and 2.6-4.9 % (walls) above the confining pressure
-// (the spread: small code changes alter the trajectory). With a cap of 10 x the shear rate the same runs
-// stay within 2.2 % (ring, during a collapse of the axial stress) and 1.6 % (walls). Disabled until the
-// cap is revisited; run it with --gtest_also_run_disabled_tests.
-TEST(BiaxialRun, DISABLED_LateralServoKeepsPaceWithDilationSeed6) {
+// Seed 6 dilates in bursts: with a servo cap of 3 x the shear rate the servo sat at its cap and the
+// 200-step mean lateral stress rose 8.5-9 % (ring) and 2.6-4.9 % (walls) above the confining pressure.
+// With the cap at 10 x, gain 0.3 and integral 0.1 (the defaults since) it stays within 1.4 % (ring, during
+// a collapse of the axial stress) and 0.3 % (walls).
+TEST(BiaxialRun, LateralServoKeepsPaceWithDilationSeed6) {
   check_run(run(Boundary::kParticles, 6), Boundary::kParticles);
   check_run(run(Boundary::kWalls, 6), Boundary::kWalls);
 }

@@ -1,0 +1,17 @@
+#pragma once
+// Runs a case into its result folder and writes its final results (shared by `talus run` and
+// `talus resume`).
+#include <filesystem>
+
+#include "io/checkpoint.hpp"
+#include "protocols/case.hpp"
+
+namespace talus::app {
+
+// Runs `c` from its start, or from `resume` (a checkpoint of an earlier run into the same folder), writing
+// history.csv, breaks.csv, the grading files, vtk/, checkpoints, particles_final.csv and summary.json into
+// `out`. Returns the exit status: 0 completed, 1 interrupted.
+int run_case_into(const protocols::Case& c, const std::filesystem::path& out, bool quiet,
+                  io::Checkpoint* resume = nullptr);
+
+}  // namespace talus::app

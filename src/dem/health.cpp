@@ -1,0 +1,63 @@
+#include "dem/health.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace talus::dem {
+namespace {
+
+bool finite(Vec2 v) {
+  return std::isfinite(v.x) && std::isfinite(v.y);
+}
+
+// The likely cause named in every message: the time step against the stiffness and the masses.
+std::string cause(const World& w) {
+  return fmt::format(
+      "time step {:.3g} s too large for kn = {:.3g} N/m and the lightest particle "
+      "(lower dem.dt_safety, raise dem.target_dt mass scaling, or lower material.kn)",
+      w.dt(), w.params().contact.kn);
+}
+
+}  // namespace
+
+std::optional<HealthIssue> check_health(const World& w) {
+  const Particles& p = w.particles();
+  const std::int64_t step = w.step_count();
+  for (std::size_t i = 0; i < p.size_n(); ++i) {
+    if (!finite(p.position[i]) || !finite(p.velocity[i]) || !std::isfinite(p.omega[i]) ||
+        !finite(p.force[i])) {
+      return HealthIssue{step, fmt::format("particle {} has a non-finite position, velocity or force; likely "
+                                           "cause: {}",
+                                           p.id[i], cause(w))};
+    }
+    const double travel =
+        (std::hypot(p.velocity[i].x, p.velocity[i].y) + std::abs(p.omega[i]) * p.radius[i]) * w.dt();
+    if (travel > 0.25 * p.size[i]) {
+      return HealthIssue{step, fmt::format("particle {} moves {:.3g} m in one step, more than a quarter of "
+                                           "its size {:.3g} m (runaway kinetic energy); likely cause: {}",
+                                           p.id[i], travel, p.size[i], cause(w))};
+    }
+  }
+  for (const Contact& c : w.contacts()) {
+    const double ratio = c.geom.depth / std::min(p.size[c.i], p.size[c.j]);
+    if (ratio > 0.5) {
+      return HealthIssue{step,
+                         fmt::format("particles {} and {} overlap by {:.0f} % of the smaller one's size; "
+                                     "likely cause: {}",
+                                     c.id_i, c.id_j, 100.0 * ratio, cause(w))};
+    }
+  }
+  for (const WallContact& c : w.wall_contacts()) {
+    const double ratio = c.geom.depth / p.size[c.i];
+    if (ratio > 0.5) {
+      return HealthIssue{step,
+                         fmt::format("particle {} overlaps wall {} by {:.0f} % of its size; likely cause: "
+                                     "{} (or a wall or servo speed too high)",
+                                     c.id, c.wall, 100.0 * ratio, cause(w))};
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace talus::dem

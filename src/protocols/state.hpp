@@ -1,0 +1,50 @@
+#pragma once
+// Everything a protocol carries from one step to the next besides the DEM world: with it and the world
+// saved at the end of a step, a run continues exactly where it stopped (checkpoint and resume).
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace talus::protocols {
+
+// The breakage bookkeeping of a Crusher that outlives a check (its FE models are a cache: rebuilt from
+// the particles' shapes, they come out the same).
+struct CrusherState {
+  std::int64_t n_vetoed = 0;
+  std::int64_t n_mesh_failures = 0;
+  std::vector<std::int64_t> vetoed_ids;                      // ascending
+  std::vector<std::pair<std::int64_t, int>> unmeshable_ids;  // (id, failures), ascending by id
+};
+
+// compact_box's own state.
+struct CompactionState {
+  bool started = false;
+  bool servo = false;          // the walls are servo-controlled (after the approach at constant speed)
+  std::vector<double> smooth;  // wall stresses smoothed over ~500 steps, Pa
+  std::int64_t steps = 0;
+  bool converged = false;  // reached the target (rather than max_steps)
+};
+
+struct ProtocolState {
+  int stage = 0;                 // the protocol's stage index (see each protocol)
+  std::int64_t stage_steps = 0;  // steps taken in the current stage
+  CompactionState compaction;
+  double peak_kinetic_energy = 0;  // deposition
+  // Biaxial test.
+  std::int64_t held = 0;  // confining: consecutive steps on target
+  double learned_x = 0;   // the PI servos' learned boundary strain rates, 1/s
+  double learned_y = 0;
+  double h0 = 0;          // height at the start of the loading stage, m
+  double shear_rate = 0;  // 1/s
+  double inertial_number = -1;
+  double max_rate = 0;      // servo cap, 1/s
+  double axial_strain = 0;  // of the last step
+  bool relaxation_converged = true;
+  bool confining_converged = true;
+  // The Stepper.
+  bool breakage_on = true;
+  std::int64_t n_break_events = 0;
+  CrusherState crusher;
+};
+
+}  // namespace talus::protocols
