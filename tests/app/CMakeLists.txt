@@ -21,3 +21,9 @@ talus_add_test(test_cli_biaxial SOURCES test_cli_biaxial.cpp LIBS talus_core nlo
 target_compile_definitions(test_cli_biaxial PRIVATE TALUS_BIN="$<TARGET_FILE:talus>"
                                                     TALUS_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
 add_dependencies(test_cli_biaxial talus)
+
+# Checkpoint, resume, signals and the numerical health stop end to end.
+talus_add_test(test_cli_resume SOURCES test_cli_resume.cpp LIBS talus_core nlohmann_json::nlohmann_json LABEL integration WHOLE)
+target_compile_definitions(test_cli_resume PRIVATE TALUS_BIN="$<TARGET_FILE:talus>"
+                                                   TALUS_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+add_dependencies(test_cli_resume talus)
