@@ -1,5 +1,5 @@
-// `talus plot DIR`: figures of a result folder, drawn by the Python scripts in python/ with Debian's
-// python3 (numpy + matplotlib), into DIR/figures/.
+// `talus plot DIR`: figures of a result folder (or of a sweep's folder, which holds sweep.csv), drawn by
+// the Python scripts in python/ with Debian's python3 (numpy + matplotlib), into DIR/figures/.
 #include <unistd.h>
 
 #include <cstdlib>
@@ -29,15 +29,18 @@ std::string quote(const std::string& s) {
 
 int plot(const std::string& dir, const std::string& format) {
   if (!fs::is_directory(dir))
-    throw talus::InputError({dir, 0, {}}, "not a folder", "a result folder of talus run/fea/calibrate");
+    throw talus::InputError({dir, 0, {}}, "not a folder", "a result folder of talus run/fea/calibrate/sweep");
   std::string script;
-  if (fs::exists(fs::path(dir) / "result.json")) {
+  if (fs::exists(fs::path(dir) / "sweep.csv")) {
+    script = "plot_sweep.py";
+  } else if (fs::exists(fs::path(dir) / "result.json")) {
     script = "plot_fea.py";
   } else if (fs::exists(fs::path(dir) / "history.csv")) {
     script = "plot_case.py";
   } else {
-    throw talus::InputError({dir, 0, {}}, "holds no result that talus plot knows",
-                            "a folder with history.csv (talus run) or result.json (talus fea)");
+    throw talus::InputError(
+        {dir, 0, {}}, "holds no result that talus plot knows",
+        "a folder with history.csv (talus run), result.json (talus fea) or sweep.csv (talus sweep)");
   }
   const char* py = std::getenv("TALUS_PYTHON");
   const std::string interpreter = py ? py : "/usr/bin/python3";

@@ -8,3 +8,4 @@ void register_bench_command(CLI::App& app);
 void register_plot_command(CLI::App& app);
 void register_fea_command(CLI::App& app);
 void register_calibrate_command(CLI::App& app);
+void register_sweep_command(CLI::App& app);

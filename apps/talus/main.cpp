@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   register_resume_command(app);
   register_bench_command(app);
   register_plot_command(app);
+  register_sweep_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

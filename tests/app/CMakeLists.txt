@@ -22,6 +22,11 @@ target_compile_definitions(test_cli_biaxial PRIVATE TALUS_BIN="$<TARGET_FILE:tal
                                                     TALUS_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
 add_dependencies(test_cli_biaxial talus)
 
+# `talus sweep` end to end: --jobs, mpirun, a failed case, a killed sweep run again, bad sweep files.
+talus_add_test(test_cli_sweep SOURCES test_cli_sweep.cpp LIBS talus_core LABEL integration WHOLE)
+target_compile_definitions(test_cli_sweep PRIVATE TALUS_BIN="$<TARGET_FILE:talus>")
+add_dependencies(test_cli_sweep talus)
+
 # Checkpoint, resume, signals and the numerical health stop end to end.
 talus_add_test(test_cli_resume SOURCES test_cli_resume.cpp LIBS talus_core nlohmann_json::nlohmann_json LABEL integration WHOLE)
 target_compile_definitions(test_cli_resume PRIVATE TALUS_BIN="$<TARGET_FILE:talus>"

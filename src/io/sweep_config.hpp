@@ -1,0 +1,45 @@
+#pragma once
+// Sweep files (INTERFACE.md "Sweep file"): a base case, [set] overrides for every case, [vary] lists whose
+// cartesian product gives cases, and explicit [[case]] entries. load_sweep() turns the file into the list
+// of cases, each with the `--set KEY=VALUE` overrides `talus run` takes, and validates every case's
+// configuration before anything runs: a bad value is reported at its line of the sweep file.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace talus::io {
+
+// One override as the sweep file gives it.
+struct SweepOverride {
+  std::string key;    // dotted config key, e.g. "test.confining_pressure"
+  std::string value;  // TOML text of the value, e.g. "\"0.5 MPa\"", "true", "0.2"
+  int line = 0;       // line of the value in the sweep file
+  std::string assignment() const { return key + "=" + value; }  // as `talus run --set` takes it
+};
+
+struct SweepCase {
+  std::string name;                        // folder name under the sweep's output folder
+  int line = 0;                            // where the case is defined (first varied value or [[case]])
+  std::vector<SweepOverride> overrides;    // [set], then the varied values or the case's own set table
+  std::vector<std::string> column_values;  // effective value (SI) of every SweepPlan::columns key
+  std::string resolved_toml;               // the case's effective configuration (as config.resolved.toml)
+  // The `--set` arguments of `talus run` for this case, the case name included.
+  std::vector<std::string> run_overrides() const;
+};
+
+struct SweepPlan {
+  std::string file;                  // the sweep file, as given
+  std::filesystem::path base;        // the base case file (absolute)
+  std::vector<std::string> columns;  // every set or varied key, in the order the sweep file first names it
+  std::vector<SweepCase> cases;      // the cartesian product of [vary] (first key slowest), then [[case]]
+};
+
+// Reads and validates a sweep file; throws InputError naming FILE:LINE: KEY.
+SweepPlan load_sweep(const std::string& path);
+// Same, from text; `base` is taken relative to `dir` (for tests).
+SweepPlan load_sweep_text(const std::string& text, const std::string& name, const std::filesystem::path& dir);
+
+// DIR/sweep.resolved.toml: the base and every case with all its overrides; itself a valid sweep file.
+std::string sweep_resolved_toml(const SweepPlan& plan);
+
+}  // namespace talus::io

@@ -1,0 +1,269 @@
+// `talus sweep` end to end on a four-case sweep of a tiny biaxial test: the same sweep.csv (wall times
+// aside) with --jobs 1, --jobs 2, under `mpirun -np 2` and in parts; a failed case is recorded while the
+// others finish; a sweep killed mid-way and run again completes with the same sweep.csv as an uninterrupted
+// one; bad sweep files exit 2 with one line and write nothing; `talus plot` draws the study figures.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli_helpers.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace fs = std::filesystem;
+using talus_test::count_lines;
+using talus_test::slurp;
+using talus_test::talus;
+
+namespace {
+
+const fs::path kRoot = fs::temp_directory_path() / "talus_cli_sweep";
+
+// Under a second a case: a loose 24-particle sample, short stages, 1 % axial strain; a checkpoint every
+// 2000 steps, so a killed sweep has something to resume.
+const char* const kBase = R"(name = "tiny"
+[sample]
+n_particles = 24
+seed = 3
+[test]
+kind = "biaxial"
+confining_pressure = "1 MPa"
+axial_strain_max = 0.01
+inertial_number = 0.01
+stage_max_steps = 20000
+[breakage]
+check_every = 5
+[output]
+every = 500
+checkpoint_every = 2000
+)";
+
+const char* const kSweep = R"(base = "tiny.toml"
+[set]
+"output.every" = 1000
+[vary]
+"test.confining_pressure" = ["2 MPa", "8 MPa"]
+"breakage.enabled" = [true, false]
+)";
+
+const std::vector<std::string> kCases = {
+    "confining_pressure=2MPa_enabled=true", "confining_pressure=2MPa_enabled=false",
+    "confining_pressure=8MPa_enabled=true", "confining_pressure=8MPa_enabled=false"};
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+
+std::string sweep_args(const std::string& out, const std::string& extra = "") {
+  return "sweep " + (kRoot / "sweep.toml").string() + " --out " + (kRoot / out).string() + " --quiet " +
+         extra;
+}
+
+// sweep.csv without its last column, wall_time_s, the one figure that varies between identical runs.
+std::string without_wall_time(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line;
+  std::string out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+bool completed(const fs::path& case_dir) {
+  return slurp(case_dir / "summary.json").find("\"status\": \"completed\"") != std::string::npos;
+}
+
+class CliSweep : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    fs::remove_all(kRoot);
+    fs::create_directories(kRoot);
+    write(kRoot / "tiny.toml", kBase);
+    write(kRoot / "sweep.toml", kSweep);
+    ASSERT_EQ(talus(sweep_args("j1"), kRoot / "j1.log"), 0) << slurp(kRoot / "j1.log");
+  }
+  static std::string reference() { return without_wall_time(slurp(kRoot / "j1" / "sweep.csv")); }
+};
+
+}  // namespace
+
+TEST_F(CliSweep, EveryCaseInItsFolderAndSweepCsvInCaseOrder) {
+  const std::vector<std::string> rows = lines_of(slurp(kRoot / "j1" / "sweep.csv"));
+  ASSERT_EQ(rows.size(), 5U);
+  EXPECT_EQ(rows[0],
+            "case,status,output.every,test.confining_pressure,breakage.enabled,phi_max_deg,q_max_pa,"
+            "breakage_percent_final,marsal_bg_final,n_break_events,wall_time_s");
+  for (std::size_t k = 0; k < kCases.size(); ++k) {
+    EXPECT_EQ(rows[k + 1].rfind(kCases[k] + ",completed,1000,", 0), 0U) << rows[k + 1];
+    for (const char* f : {"config.resolved.toml", "history.csv", "summary.json", "breaks.csv"})
+      EXPECT_TRUE(fs::exists(kRoot / "j1" / kCases[k] / f)) << kCases[k] << "/" << f;
+  }
+  EXPECT_NE(rows[1].find(",2000000,true,"), std::string::npos) << rows[1];
+  // Each case is named after its values in its own summary, and ran with one thread.
+  EXPECT_NE(slurp(kRoot / "j1" / kCases[3] / "summary.json").find("\"case\": \"" + kCases[3] + "\""),
+            std::string::npos);
+  EXPECT_NE(slurp(kRoot / "j1" / kCases[3] / "config.resolved.toml").find("threads = 1"), std::string::npos);
+  EXPECT_NE(slurp(kRoot / "j1" / "sweep.resolved.toml").find("name = \"" + kCases[2] + "\""),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(kRoot / "j1" / "logs"));  // nothing to say: no log kept
+}
+
+TEST_F(CliSweep, TwoJobsGiveTheSameResults) {
+  ASSERT_EQ(talus(sweep_args("j2", "--jobs 2"), kRoot / "j2.log"), 0) << slurp(kRoot / "j2.log");
+  EXPECT_EQ(without_wall_time(slurp(kRoot / "j2" / "sweep.csv")), reference());
+  for (const std::string& c : kCases)
+    EXPECT_EQ(slurp(kRoot / "j2" / c / "history.csv"), slurp(kRoot / "j1" / c / "history.csv")) << c;
+}
+
+TEST_F(CliSweep, MpiRanksGiveTheSameResults) {
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun is not on PATH";
+  const std::string cmd = std::string("mpirun ") + (getuid() == 0 ? "--allow-run-as-root " : "") +
+                          "-np 2 --oversubscribe " + TALUS_BIN + " " + sweep_args("mpi") + " >" +
+                          (kRoot / "mpi.log").string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << slurp(kRoot / "mpi.log");
+  EXPECT_EQ(without_wall_time(slurp(kRoot / "mpi" / "sweep.csv")), reference());
+  EXPECT_FALSE(fs::exists(kRoot / "mpi" / ".sweep" / "rank-1.json"));  // rank 0 consumed it
+}
+
+TEST_F(CliSweep, PartsOfAJobArrayThenOneSweepGiveTheSameResults) {
+  EXPECT_EQ(talus(sweep_args("parts", "--part 1/2"), kRoot / "part1.log"), 0) << slurp(kRoot / "part1.log");
+  EXPECT_EQ(talus(sweep_args("parts", "--part 0/2 --jobs 2"), kRoot / "part0.log"), 0);
+  EXPECT_FALSE(fs::exists(kRoot / "parts" / "sweep.csv"));  // a part leaves the table to the last sweep
+  const std::string second = slurp(kRoot / "parts" / kCases[1] / "summary.json");
+  EXPECT_EQ(talus(sweep_args("parts"), kRoot / "parts.log"), 0) << slurp(kRoot / "parts.log");
+  EXPECT_EQ(slurp(kRoot / "parts" / kCases[1] / "summary.json"), second);  // nothing ran again
+  EXPECT_EQ(without_wall_time(slurp(kRoot / "parts" / "sweep.csv")), reference());
+  EXPECT_EQ(talus(sweep_args("parts", "--part 2/2"), kRoot / "part2.log"), 2);
+}
+
+TEST_F(CliSweep, FailedCasesAreRecordedAndTheOthersFinish) {
+  // One case that fails while running (the time step is too large: the numerical health check stops
+  // it), and a file where another case's folder should be, so that it cannot start at all.
+  write(kRoot / "fail.toml",
+        std::string(kSweep) + "[[case]]\nname = \"unstable\"\nset = { \"dem.dt_safety\" = 1.0 }\n");
+  fs::create_directories(kRoot / "fail");
+  write(kRoot / "fail" / kCases[1], "in the way\n");
+  const std::string args =
+      "sweep " + (kRoot / "fail.toml").string() + " --out " + (kRoot / "fail").string() + " --quiet";
+  EXPECT_EQ(talus(args, kRoot / "fail.log"), 1);
+  const std::string log = slurp(kRoot / "fail.log");
+  EXPECT_NE(log.find(kCases[1] + " failed (exit status 2): talus: error:"), std::string::npos) << log;
+  EXPECT_NE(log.find("unstable failed (exit status 1): talus: error: the run failed at step"),
+            std::string::npos)
+      << log;
+  const std::vector<std::string> rows = lines_of(without_wall_time(slurp(kRoot / "fail" / "sweep.csv")));
+  const std::vector<std::string> ref = lines_of(reference());
+  ASSERT_EQ(rows.size(), 6U);
+  EXPECT_NE(rows[0].find(",breakage.enabled,dem.dt_safety,phi_max_deg,"), std::string::npos) << rows[0];
+  EXPECT_EQ(rows[2], kCases[1] + ",failed,1000,2000000,false,0.1,,,,,");
+  EXPECT_EQ(rows[5], "unstable,failed,1000,1000000,false,1,,,,,");
+  // The others completed with the results of the reference sweep: the same five figures.
+  const auto figures = [](const std::string& row) {
+    std::size_t at = row.size();
+    for (int k = 0; k < 5; ++k) at = row.rfind(',', at - 1);
+    return row.substr(at);
+  };
+  for (std::size_t k : {1U, 3U, 4U}) {
+    EXPECT_EQ(rows[k].rfind(kCases[k - 1] + ",completed,", 0), 0U) << rows[k];
+    EXPECT_EQ(figures(rows[k]), figures(ref[k]));
+  }
+  // Out of the way, the sweep run again runs that case and the failed one, and only those.
+  fs::remove(kRoot / "fail" / kCases[1]);
+  const std::string before = slurp(kRoot / "fail" / kCases[0] / "summary.json");
+  EXPECT_EQ(talus(args, kRoot / "fail2.log"), 1);
+  EXPECT_EQ(slurp(kRoot / "fail" / kCases[0] / "summary.json"), before);
+  const std::vector<std::string> again = lines_of(without_wall_time(slurp(kRoot / "fail" / "sweep.csv")));
+  ASSERT_EQ(again.size(), 6U);
+  EXPECT_EQ(figures(again[2]), figures(ref[2]));
+  EXPECT_EQ(again[5], rows[5]);
+}
+
+TEST_F(CliSweep, AKilledSweepRunAgainGivesTheSameResults) {
+  const fs::path out = kRoot / "killed";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string log = (kRoot / "killed.log").string();
+    if (!std::freopen(log.c_str(), "w", stderr)) _exit(127);
+    const std::string sweep = (kRoot / "sweep.toml").string();
+    execl(TALUS_BIN, "talus", "sweep", sweep.c_str(), "--out", out.c_str(), "--quiet",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Killed once the first case has completed and a later one has written a checkpoint.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  const auto midway = [&out] {
+    if (!completed(out / kCases[0])) return false;
+    for (const std::string& c : kCases) {
+      if (!completed(out / c) && fs::exists(out / c / "checkpoint" / "state.bin")) return true;
+    }
+    return false;
+  };
+  while (!midway() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(completed(out / kCases[0]));
+  EXPECT_FALSE(completed(out / kCases[3])) << "the sweep was not killed mid-way";
+  EXPECT_FALSE(fs::exists(out / "sweep.csv"));
+  const std::string first = slurp(out / kCases[0] / "summary.json");
+  // Run again at once: it waits for the killed sweep's running case to stop, then resumes it from its
+  // checkpoint and runs the cases that never started.
+  const std::string again = "sweep " + (kRoot / "sweep.toml").string() + " --out " + out.string();
+  ASSERT_EQ(talus(again, kRoot / "killed2.log"), 0) << slurp(kRoot / "killed2.log");
+  EXPECT_NE(slurp(kRoot / "killed2.log").find("from its checkpoint"), std::string::npos)
+      << slurp(kRoot / "killed2.log");
+  EXPECT_EQ(slurp(out / kCases[0] / "summary.json"), first);  // completed cases are not run again
+  EXPECT_EQ(without_wall_time(slurp(out / "sweep.csv")), reference());
+  for (const std::string& c : kCases)
+    EXPECT_EQ(slurp(out / c / "history.csv"), slurp(kRoot / "j1" / c / "history.csv")) << c;
+}
+
+TEST_F(CliSweep, BadSweepFilesExitTwoWithOneLineAndWriteNothing) {
+  const struct {
+    const char* name;
+    const char* text;
+    const char* message;
+  } bad[] = {
+      {"unknown_key", "base = \"tiny.toml\"\n[set]\n\"sample.n_partcles\" = 20\n",
+       ":3: sample.n_partcles: unknown key; did you mean 'sample.n_particles'?"},
+      {"wrong_type", "base = \"tiny.toml\"\n[vary]\n\"breakage.enabled\" = [true, \"no\"]\n",
+       ":3: breakage.enabled: found a string (expected true or false)"},
+      {"no_base", "base = \"missing.toml\"\n[vary]\n\"sample.seed\" = [1, 2]\n", ":1: base: case file "},
+      {"same_names", "base = \"tiny.toml\"\n[[case]]\nname = \"a\"\n[[case]]\nname = \"a\"\n",
+       ":4: case: two cases are named 'a' (the other at line 2)"},
+  };
+  for (const auto& b : bad) {
+    const fs::path file = kRoot / (std::string(b.name) + ".toml");
+    write(file, b.text);
+    const fs::path out = kRoot / (std::string(b.name) + "_out");
+    const fs::path log = kRoot / (std::string(b.name) + ".log");
+    EXPECT_EQ(talus("sweep " + file.string() + " --out " + out.string(), log), 2) << b.name;
+    const std::string msg = slurp(log);
+    EXPECT_EQ(msg.rfind("talus: error: " + file.string() + b.message, 0), 0U) << msg;
+    EXPECT_EQ(count_lines(msg), 1U) << msg;
+    EXPECT_FALSE(fs::exists(out)) << b.name;
+  }
+}
+
+TEST_F(CliSweep, PlotDrawsTheStudyFigures) {
+  ASSERT_EQ(talus("plot " + (kRoot / "j1").string(), kRoot / "plot.log"), 0) << slurp(kRoot / "plot.log");
+  for (const char* f : {"sweep_curves.png", "sweep_paths.png", "sweep_phi_max.png", "sweep_breakage.png",
+                        "sweep_bg_ratio.png"})
+    EXPECT_TRUE(fs::exists(kRoot / "j1" / "figures" / f)) << f;
+}
