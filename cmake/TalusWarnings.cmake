@@ -3,7 +3,7 @@ add_library(talus_options INTERFACE)
 target_compile_options(talus_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   # -Wno-restrict: GCC 12 false positives on std::string concatenation at -O3 (GCC bug 105329).
-  -Wno-restrict
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
   -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
 if(TALUS_WERROR)
@@ -13,7 +13,12 @@ if(TALUS_SANITIZE)
   # -Wno-maybe-uninitialized: with the sanitizers' instrumentation GCC 12 reports false positives inside
   # libstdc++ (std::regex's std::function members); the release tree keeps the warning as an error.
   target_compile_options(talus_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
-                                                 -fno-sanitize-recover=undefined -Wno-maybe-uninitialized)
+                                                 -fno-sanitize-recover=undefined
+                                                 $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   target_link_options(talus_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(TALUS_FUZZ)
+  # libFuzzer's coverage feedback in every Talus library; the fuzz targets link with -fsanitize=fuzzer.
+  target_compile_options(talus_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 # Debug-only internal invariants (TALUS_ASSERT) are on unless NDEBUG.

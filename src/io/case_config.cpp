@@ -76,9 +76,14 @@ void read_biaxial(TomlView& t, protocols::TestParams& p) {
                                                                                         : Boundary::kWalls;
   if (t.has("strain_rate") && t.has("inertial_number"))
     t.fail("inertial_number", "both strain_rate and inertial_number are given", "one of the two");
-  p.strain_rate =
-      t.has("strain_rate") ? t.number("strain_rate", Dim::kStrainRate, {}, Range::positive()) : 0.0;
-  p.inertial_number = t.number("inertial_number", Dim::kNone, 1e-3, {0.0, 1.0, false, true});
+  // Only the one that sets the shear rate is read (and so echoed into config.resolved.toml): with both
+  // there, `talus resume` would refuse the resolved file of a run given strain_rate.
+  if (t.has("strain_rate")) {
+    p.strain_rate = t.number("strain_rate", Dim::kStrainRate, {}, Range::positive());
+  } else {
+    p.strain_rate = 0.0;
+    p.inertial_number = t.number("inertial_number", Dim::kNone, 1e-3, {0.0, 1.0, false, true});
+  }
   p.compaction_stress = t.number("compaction_stress", Dim::kPressure, 0.0, Range::non_negative());
   p.compaction_rate = t.number("compaction_rate", Dim::kStrainRate, 5.0, Range::positive());
   p.servo_gain = t.number("servo_gain", Dim::kNone, 0.3, {0.0, 1.0, false, true});

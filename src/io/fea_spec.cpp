@@ -1,6 +1,10 @@
 #include "io/fea_spec.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "io/toml_reader.hpp"
@@ -33,23 +37,49 @@ Polygon read_body(TomlView& body, double& thickness) {
   }
   const std::string shape = body.choice("shape", {"disc", "rectangle"});
   const Vec2 c = body.point("center", Dim::kLength, Vec2{});
+  const char* size_key = shape == "disc" ? "diameter" : "width";
   if (shape == "disc") {
     const double d = body.number("diameter", Dim::kLength, std::nullopt, Range::positive());
     const long n = body.integer("segments", 48, 8, 4096);
     // A vertex at the top and the bottom, so diametral loads sit on corners of the outline.
-    return regular_polygon(static_cast<int>(n), 0.5 * d, c, 0.5 * std::numbers::pi);
+    p = regular_polygon(static_cast<int>(n), 0.5 * d, c, 0.5 * std::numbers::pi);
+  } else {
+    const double w = body.number("width", Dim::kLength, std::nullopt, Range::positive());
+    const double h = body.number("height", Dim::kLength, std::nullopt, Range::positive());
+    p = rectangle(w, h, c);
   }
-  const double w = body.number("width", Dim::kLength, std::nullopt, Range::positive());
-  const double h = body.number("height", Dim::kLength, std::nullopt, Range::positive());
-  return rectangle(w, h, c);
+  // Sizes near the ends of the double range (1e-160 m, 1e200 m), or tiny against the centre's distance
+  // from the origin, give an outline whose area under- or overflows or whose vertices coincide: refused
+  // here, at the key, instead of in the mesher.
+  if (const PolygonIssue issue = check_convex(p); issue != PolygonIssue::kNone)
+    body.fail(size_key, std::string("the outline of this size and centre is degenerate: ") + describe(issue),
+              "a size whose outline has a finite, non-zero area in double precision");
+  return p;
 }
+
+// The most elements a spec may ask for, by count or by size.
+constexpr long kMaxElements = 2000000;
 
 void read_fem(TomlView fem, FeaSpec& spec) {
   auto& m = spec.model;
-  if (fem.has("element_size"))
+  if (fem.has("element_size")) {
     m.mesh.element_size = fem.number("element_size", Dim::kLength, std::nullopt, Range::positive());
-  else
-    m.mesh.target_elements = static_cast<int>(fem.integer("elements", 200, 2, 2000000));
+    // Refused here rather than left to the mesher, which would run out of memory on a size meant in
+    // other units (1 um for 1 mm). Counted as equilateral triangles of that edge, fewer than the mesher
+    // makes (the size bounds its longest edges).
+    const double h = m.mesh.element_size;
+    const double count = area(spec.body) / (0.25 * std::sqrt(3.0) * h * h);
+    if (count > static_cast<double>(kMaxElements)) {
+      const double h_min =
+          std::sqrt(area(spec.body) / (0.25 * std::sqrt(3.0) * static_cast<double>(kMaxElements)));
+      fem.fail(
+          "element_size",
+          fmt::format("element size {:g} m makes more than {:.3g} elements on this body", h, count),
+          fmt::format("an element size of at least {:.3g} m, for {} elements at most", h_min, kMaxElements));
+    }
+  } else {
+    m.mesh.target_elements = static_cast<int>(fem.integer("elements", 200, 2, kMaxElements));
+  }
   m.elastic.plane = fem.choice("plane", {"strain", "stress"}, "strain") == "stress" ? fem::Plane::kStress
                                                                                     : fem::Plane::kStrain;
   const std::string sup = fem.choice("support", {"given", "equilibrium", "paper"}, "given");
@@ -60,7 +90,7 @@ void read_fem(TomlView fem, FeaSpec& spec) {
 }
 
 double distance_to_outline(const Polygon& p, Vec2 x) {
-  double best = INFINITY;
+  double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec2 a = p[i], e = p[(i + 1) % p.size()] - a;
     const double t = std::clamp(dot(x - a, e) / length_squared(e), 0.0, 1.0);
@@ -84,7 +114,7 @@ void read_rock(TomlView rock, FeaSpec& spec) {
   hb.s = rock.number("s", Dim::kNone, 1.0, Range::positive());
   hb.a = rock.number("a", Dim::kNone, 0.5, {0.0, 1.0, false, true});
   spec.model.elastic.youngs = rock.number("E", Dim::kPressure, 7e10, Range::positive());
-  spec.model.elastic.poisson = rock.number("nu", Dim::kNone, 0.17, {-1.0, 0.5, false, false});
+  spec.model.elastic.poisson = rock.number("nu", Dim::kNone, 0.17, Range::half_open(0.0, 0.5));
   rock.finish();
 }
 
@@ -94,7 +124,8 @@ void read_breakage(TomlView b, FeaSpec& spec) {
   p.criterion = c == "ind"    ? breakage::Criterion::kInd
                 : c == "both" ? breakage::Criterion::kBoth
                               : breakage::Criterion::kRat;
-  p.rat_f = b.number("rat_f", Dim::kFraction, 0.4, Range::closed(0.0, 1.0));
+  // Rat_F = 0 would make the criterion Rat >= Rat_F hold for every particle, plastic or not.
+  p.rat_f = b.number("rat_f", Dim::kFraction, 0.4, {0.0, 1.0, false, true});
   p.ind_f = b.number("ind_f", Dim::kNone, 1.0, Range::non_negative());
   p.count_by_area = b.boolean("count_by_area", false);
   p.friction_stress = b.choice("friction_sigma3", {"element", "zero"}, "element") == "zero"
@@ -103,11 +134,12 @@ void read_breakage(TomlView b, FeaSpec& spec) {
   b.finish();
 }
 
-FeaSpec read_fea_spec(const std::string& path) {
-  TomlDocument doc = TomlDocument::load(path);
+namespace {
+
+FeaSpec read_spec(TomlDocument doc) {
   TomlView root = doc.root();
   FeaSpec spec;
-  spec.file = path;
+  spec.file = doc.file();
   double thickness = 0.01;
   TomlView body = root.table("body");
   spec.body = read_body(body, thickness);
@@ -155,6 +187,16 @@ FeaSpec read_fea_spec(const std::string& path) {
     root.fail("load", "fem.support = \"paper\" needs at least two loads (contacts)", "two or more [[load]]");
   root.finish();
   return spec;
+}
+
+}  // namespace
+
+FeaSpec read_fea_spec(const std::string& path) {
+  return read_spec(TomlDocument::load(path));
+}
+
+FeaSpec read_fea_spec_text(const std::string& text, const std::string& name) {
+  return read_spec(TomlDocument::parse(text, name));
 }
 
 }  // namespace talus::io

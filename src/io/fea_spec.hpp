@@ -39,6 +39,8 @@ struct FeaSpec {
 
 // Reads and validates a spec file; throws talus::InputError (FILE:LINE: KEY: ...) on any problem.
 FeaSpec read_fea_spec(const std::string& path);
+// Same, from text (tests and the fuzz target); `name` stands for the file in messages.
+FeaSpec read_fea_spec_text(const std::string& text, const std::string& name);
 
 class TomlView;
 // The [rock], [fem] and [breakage] tables, shared with the lab-test file.

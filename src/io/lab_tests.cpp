@@ -92,6 +92,11 @@ std::vector<LabTest> read_lab_tests(const std::string& path) {
                                                             : 0.0;
       build_specimen(t);
     }
+    // As for an FE-spec body: sizes at the ends of the double range give a degenerate outline.
+    if (const PolygonIssue issue = check_convex(t.spec.body); issue != PolygonIssue::kNone)
+      v.fail(t.type == LabTestType::kBrazilian ? "diameter" : "width",
+             std::string("the specimen outline of this size is degenerate: ") + describe(issue),
+             "a size whose outline has a finite, non-zero area in double precision");
     v.finish();
     tests.push_back(std::move(t));
   }

@@ -365,9 +365,17 @@ TomlDocument TomlDocument::load(const std::string& path) {
   if (fs::is_directory(path, ec)) throw InputError({path, 0, {}}, "is a directory", "a TOML file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0, {}}, "cannot be read", "a readable TOML file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), path);
+  // Read in bounded chunks: a device such as /dev/zero or /dev/urandom given by mistake never ends, and
+  // no input file of Talus comes near this size.
+  constexpr std::size_t kMaxBytes = std::size_t{64} << 20;
+  std::string text;
+  std::vector<char> chunk(std::size_t{1} << 16);
+  while (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0) {
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxBytes)
+      throw InputError({path, 0, {}}, "is larger than 64 MiB, not an input file", "a TOML file");
+  }
+  return parse(text, path);
 }
 
 TomlDocument TomlDocument::parse(std::string_view text_view, const std::string& name) {
@@ -435,20 +443,25 @@ std::string nearest(std::string_view word, const std::set<std::string>& candidat
   std::string best;
   std::size_t best_d = std::max<std::size_t>(2, word.size() / 3) + 1;
   for (const std::string& c : candidates) {
-    // Levenshtein distance with one rolling row.
-    std::vector<std::size_t> row(c.size() + 1);
-    for (std::size_t j = 0; j <= c.size(); ++j) row[j] = j;
+    // Edit distance in which swapping two neighbouring letters counts as one edit (optimal string
+    // alignment): the commonest typo, and with plain Levenshtein "d_mni" is as far from d_max as from
+    // d_min. Three rolling rows: the one two back is needed for the swap.
+    const std::size_t m = c.size();
+    std::vector<std::size_t> two_back(m + 1), prev(m + 1), row(m + 1);
+    for (std::size_t j = 0; j <= m; ++j) prev[j] = j;
     for (std::size_t i = 1; i <= word.size(); ++i) {
-      std::size_t diag = row[0];
       row[0] = i;
-      for (std::size_t j = 1; j <= c.size(); ++j) {
-        const std::size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (word[i - 1] == c[j - 1] ? 0U : 1U)});
-        diag = up;
+      for (std::size_t j = 1; j <= m; ++j) {
+        const std::size_t cost = word[i - 1] == c[j - 1] ? 0U : 1U;
+        row[j] = std::min({prev[j] + 1, row[j - 1] + 1, prev[j - 1] + cost});
+        if (i > 1 && j > 1 && word[i - 1] == c[j - 2] && word[i - 2] == c[j - 1])
+          row[j] = std::min(row[j], two_back[j - 2] + 1);
       }
+      std::swap(two_back, prev);
+      std::swap(prev, row);
     }
-    if (row[c.size()] < best_d) {
-      best_d = row[c.size()];
+    if (prev[m] < best_d) {
+      best_d = prev[m];
       best = c;
     }
   }
