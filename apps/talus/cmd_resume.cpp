@@ -24,12 +24,17 @@ struct ResumeOptions {
   bool quiet = false;
 };
 
-// A folder whose summary.json says the run completed has nothing to resume.
+// A folder whose summary.json says the run completed has nothing to resume; a summary.json that is not
+// one of talus run is refused (the folder is not what the user thinks it is).
 bool completed(const fs::path& dir) {
-  std::ifstream in(dir / "summary.json");
+  const fs::path path = dir / "summary.json";
+  std::ifstream in(path);
   if (!in) return false;
   const auto s = nlohmann::json::parse(in, nullptr, false);
-  return !s.is_discarded() && s.value("status", "") == "completed";
+  if (s.is_discarded() || !s.is_object() || !s.contains("status") || !s["status"].is_string())
+    throw talus::InputError({path.string(), 0, {}}, "not a summary of talus run",
+                            "a JSON object with a \"status\" text");
+  return s["status"].get<std::string>() == "completed";
 }
 
 int resume(const ResumeOptions& o) {
@@ -45,6 +50,10 @@ int resume(const ResumeOptions& o) {
   std::vector<std::string> overrides;
   if (o.threads > 0) overrides.push_back("run.threads=" + std::to_string(o.threads));
   const io::LoadedCase loaded = io::load_case(config.string(), overrides);
+  if (!fs::exists(dir / "checkpoint"))
+    throw InputError({(dir / "checkpoint").string(), 0, {}},
+                     "no checkpoint folder: the run wrote no checkpoint",
+                     "a run with output.checkpoint_every > 0, or one stopped by SIGINT or SIGTERM");
   std::string note;
   io::Checkpoint cp = io::read_checkpoint(dir, &note);
   if (!note.empty() && !o.quiet)

@@ -12,12 +12,12 @@
 namespace talus::analysis {
 
 struct SampleOutline {
-  bool ring = false;   // false: the four walls of the world
-  double width = 0;    // m: box width, or the x extent of the ring centroids
-  double height = 0;   // m
-  double area = 0;     // m^2: box area, or the area of the hull of the ring centroids
-  Vec2 centre;         // m: box centre, or the centre of the ring's extent
-  Polygon hull;        // ring only: the hull of the ring centroids, counter-clockwise
+  bool ring = false;  // false: the four walls of the world
+  double width = 0;   // m: box width, or the x extent of the ring centroids
+  double height = 0;  // m
+  double area = 0;    // m^2: box area, or the area of the hull of the ring centroids
+  Vec2 centre;        // m: box centre, or the centre of the ring's extent
+  Polygon hull;       // ring only: the hull of the ring centroids, counter-clockwise
 };
 
 // The outline of a world's sample: its walls if it has four, else its ring of kinematic particles (empty,

@@ -618,10 +618,13 @@ std::vector<Row> rows() {
        .input = Input::kFolder,
        .files = {{"config.resolved.toml", "name = \"x\"\n"}, {"summary.json", "[1, 2]\n"}},
        .expect = {"summary.json"},
-       .file = "summary.json",
-       .known_bug =
-           "apps/talus/cmd_resume.cpp completed() calls nlohmann::json::value() on a summary.json that "
-           "is not an object: the json type_error escapes as exit 1 without FILE"},
+       .file = "summary.json"},
+      {.name = "resume_without_checkpoint",
+       .command = "resume",
+       .input = Input::kFolder,
+       .files = {{"config.resolved.toml", "name = \"x\"\n"}},
+       .expect = {"no checkpoint folder"},
+       .file = "checkpoint"},
   };
 }
 #pragma GCC diagnostic pop
