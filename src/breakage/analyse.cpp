@@ -19,7 +19,7 @@ int contact_patch(const fem::BodyModel& model, const ContactLoad& c, fem::LoadCa
   }
   const double sa = model.arc_position(c.zone_a);
   const double sb = model.arc_position(c.zone_b);
-  double forward = std::fmod(sb - sa + p, p);  // arc from a to b, counter-clockwise
+  double forward = fem::fmod_positive(sb - sa + p, p);  // arc from a to b, counter-clockwise
   const Vec2 mid_ab = model.boundary_point(sa + 0.5 * forward);
   const Vec2 mid_ba = model.boundary_point(sb + 0.5 * (p - forward));
   if (length_squared(mid_ab - c.point) <= length_squared(mid_ba - c.point))
@@ -45,11 +45,15 @@ void build_paper(const fem::BodyModel& model, std::span<const ContactLoad> conta
   lc.clear();
   const int n = static_cast<int>(contacts.size());
   order.resize(n);
-  std::iota(order.begin(), order.end(), 0);
-  // The weakest contacts are pinned: pinning the strongest would delete the body's main load path.
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return length_squared(contacts[a].force) < length_squared(contacts[b].force);
-  });
+  // The weakest contacts are pinned: pinning the strongest would delete the body's main load path. A
+  // stable sort by force (ties keep the contact order); insertion sort, as there are only a few contacts
+  // and std::stable_sort would allocate its buffer at every check.
+  for (int i = 0; i < n; ++i) {
+    const double key = length_squared(contacts[i].force);
+    int j = i;
+    for (; j > 0 && key < length_squared(contacts[order[j - 1]].force); --j) order[j] = order[j - 1];
+    order[j] = i;
+  }
   if (n == 2) {
     const ContactLoad& pin = contacts[order[0]];
     const ContactLoad& roller = contacts[order[1]];
@@ -89,29 +93,47 @@ bool crosses(const fem::BodyModel& model, int element, const Line& line) {
   return lo < 0.0 && hi > 0.0;
 }
 
-BreakageDecision analyse(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                         const BreakageParams& params, Scratch& scratch) {
-  BreakageDecision none;
-  none.n_elements = model.n_elements();
-  double total = 0.0;
-  for (const ContactLoad& c : contacts) total += length(c.force);
-  if (contacts.empty() || total == 0.0) return none;
-  fem::SolveStatus status = fem::SolveStatus::kOk;
-  bool fallback = false;
+bool build_load_case(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                     const BreakageParams& params, Scratch& scratch) {
+  // Nothing to analyse when every force is zero (a sum of force magnitudes that is 0; NaN forces go on).
+  bool loaded = false;
+  for (const ContactLoad& c : contacts) loaded = loaded || !(c.force.x == 0.0 && c.force.y == 0.0);
+  if (!loaded) return false;
   if (params.support == Support::kPaper) {
-    if (contacts.size() < 2) return none;
+    if (contacts.size() < 2) return false;
     build_paper(model, contacts, scratch.order, scratch.load_case);
-    status = model.solve(scratch.load_case, scratch.ws);
-    fallback = status != fem::SolveStatus::kOk;  // e.g. both pinned contacts at the same place
+  } else {
+    build_equilibrium(model, contacts, scratch.load_case);
   }
-  if (params.support == Support::kEquilibrium || fallback) {
+  return true;
+}
+
+BreakageDecision solve_and_decide(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                                  const BreakageParams& params, Scratch& scratch) {
+  fem::SolveStatus status = model.solve(scratch.load_case, scratch.ws);
+  const bool fallback = params.support == Support::kPaper && status != fem::SolveStatus::kOk;
+  if (fallback) {  // e.g. both pinned contacts at the same place
     build_equilibrium(model, contacts, scratch.load_case);
     status = model.solve(scratch.load_case, scratch.ws);
   }
-  if (status != fem::SolveStatus::kOk) return none;
+  if (status != fem::SolveStatus::kOk) {
+    BreakageDecision none;
+    none.n_elements = model.n_elements();
+    return none;
+  }
   BreakageDecision d = decide(model, params, scratch);
   d.support_fallback = fallback;
   return d;
+}
+
+BreakageDecision analyse(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                         const BreakageParams& params, Scratch& scratch) {
+  if (!build_load_case(model, contacts, params, scratch)) {
+    BreakageDecision none;
+    none.n_elements = model.n_elements();
+    return none;
+  }
+  return solve_and_decide(model, contacts, params, scratch);
 }
 
 }  // namespace talus::breakage

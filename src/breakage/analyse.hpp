@@ -59,6 +59,13 @@ struct Scratch {
   std::vector<double> weights;  // 1 / SF
   std::vector<int> plastic;     // their element indices
   std::vector<int> order;
+  // The breakage screen's (breakage/screen.hpp): per boundary node |f - f_ref| (N) and the nodes where it
+  // is not zero; the same summed per segment of nodes; per element the segments' bound of its change.
+  std::vector<double> change;
+  std::vector<int> changed;
+  std::vector<double> segment_change;
+  std::vector<int> changed_segments;
+  std::vector<float> coarse;
 };
 
 struct FirstPlastic {
@@ -76,6 +83,9 @@ struct BreakageDecision {
   bool analysed = false;  // false: no loads, or fewer than two contacts with `paper` support
   bool breaks = false;
   bool support_fallback = false;  // paper supports were singular: analysed with equilibrium instead
+  // The breakage screen proved that the body cannot break (breakage/screen.hpp); only `analysed`,
+  // `breaks` (false) and `n_elements` are then filled in.
+  bool screened = false;
   int n_elements = 0;
   int n_plastic = 0;  // elements with SF < 1
   int n_crossed = 0;  // elements the breakage line passes through
@@ -87,9 +97,19 @@ struct BreakageDecision {
   Vec2 load_sum;  // sum of every load, reaction and body force on the FE body, N (~0)
 };
 
-// Full analysis of a body under contact loads.
+// Full analysis of a body under contact loads: build_load_case(), then solve_and_decide().
 BreakageDecision analyse(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
                          const BreakageParams& params, Scratch& scratch);
+
+// The two halves of analyse(). build_load_case() puts the contacts' loads and supports into
+// scratch.load_case (paper: the two weakest contacts pinned, or pin + roller; equilibrium: all loads and
+// the body's inertia) and returns false when there is nothing to analyse (no contact, no force, or fewer
+// than two contacts with paper support). solve_and_decide() solves that load case - paper falls back to
+// equilibrium when its supports are singular - and decides.
+bool build_load_case(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                     const BreakageParams& params, Scratch& scratch);
+BreakageDecision solve_and_decide(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                                  const BreakageParams& params, Scratch& scratch);
 
 // The breakage part alone, on stresses already in scratch.ws (from BodyModel::solve): element safety,
 // Rat, the line, Ind and the decision. Used by `talus fea` with its own supports.

@@ -4,7 +4,7 @@
 find_package(CGAL REQUIRED)
 add_library(talus_fem_mesh STATIC mesh.cpp)
 target_link_libraries(talus_fem_mesh PUBLIC talus_geometry PRIVATE CGAL::CGAL)
-add_library(talus_fem STATIC body_model.cpp body_model_solve.cpp)
+add_library(talus_fem STATIC body_model.cpp body_model_solve.cpp body_model_screen.cpp)
 target_link_libraries(talus_fem PUBLIC talus_fem_mesh talus_geometry Eigen3::Eigen)
 # errno and floating-point exception flags are never read: without them sqrt is one instruction and the
 # branch-free element loops (which divide before selecting) vectorise. Results are unchanged.

@@ -246,6 +246,7 @@ void BodyModel::build_influence() {
         dbody_[static_cast<std::size_t>(col - 2 * nb) * 2 * nb + i] = ui;
     }
   }
+  if (options_.screen_bounds) build_screen_bounds();
   if (options_.influence_displacement) {
     std::vector<double>().swap(s_);
     std::vector<double>().swap(s_body_);
@@ -278,6 +279,7 @@ std::size_t BodyModel::memory_bytes() const {
   b += (s_.size() + s_body_.size() + dbb_.size() + dbody_.size()) * sizeof(double);
   b += (s_float_.size() + u_float_.size()) * sizeof(float) + (u_.size() + u_body_.size()) * sizeof(double);
   b += 3 * patterns_[0].size() * sizeof(double);
+  b += (bound_.size() + bound_segment_.size()) * sizeof(float) + bound_node_.size() * sizeof(double);
   b += static_cast<std::size_t>(factor_->ldlt.matrixL().nestedExpression().nonZeros()) * 12;
   b += static_cast<std::size_t>(stiffness_->nonZeros()) * 12;
   return b;

@@ -15,6 +15,7 @@
 #include <Eigen/LU>
 #include <Eigen/SparseCore>
 #include <array>
+#include <cmath>
 #include <memory>
 #include <span>
 #include <vector>
@@ -24,6 +25,16 @@
 #include "fem/mesh.hpp"
 
 namespace talus::fem {
+
+// std::fmod(s, p) for p > 0, bit for bit, without the library call in the cases an arc position meets:
+// s in [0, p) is itself; s in [p, 2p) gives s - p, which is exact (Sterbenz) as fmod's result is; s in
+// (-p, 0) keeps its sign and value, as fmod does. Anything else (and NaN) goes to std::fmod.
+inline double fmod_positive(double s, double p) {
+  if (s >= 0.0 && s < p) return s;
+  if (s >= p && s < 2.0 * p) return s - p;
+  if (s < 0.0 && s > -p) return s;
+  return std::fmod(s, p);
+}
 
 struct BodyModelOptions {
   MeshOptions mesh;
@@ -46,6 +57,11 @@ struct BodyModelOptions {
   // ~25 % less memory per particle, for a relative stress error of ~1e-7 (S) or ~1e-6 (U, whose stresses
   // are differences of displacements) - far below any modelling error. Accumulation is always in double.
   bool influence_float = true;
+  // Cache the breakage screen's bounds (needs stress_influence): for every element and boundary node, an
+  // upper bound on the stress a unit force at that node can cause in that element (~4 n_e n_b bytes,
+  // ~40 kB for 200 elements). They let a DEM check prove that a particle cannot break without analysing
+  // it (breakage/screen.hpp).
+  bool screen_bounds = true;
 };
 
 // A unit force spread over boundary nodes: weights sum to 1. As a load it carries force F as w_i F at
@@ -108,7 +124,9 @@ struct Workspace {
   Eigen::MatrixXd sys;
   Eigen::VectorXd rhs, sol, tmp;
   std::vector<Eigen::VectorXd> cols;
-  std::vector<int> loaded;
+  std::vector<int> loaded;          // the loaded DOFs (gb != 0), ascending
+  std::vector<unsigned char> rows;  // constraint_block_influence: the rows of D v_k it forms (flags, list)
+  std::vector<int> row_list;
   std::vector<double> wk;
   std::vector<double> uacc;
   Eigen::FullPivLU<Eigen::MatrixXd> lu;
@@ -151,6 +169,34 @@ class BodyModel {
   // Element stresses from ws.gb and ws.body via S (requires has_influence()).
   void stresses_from_influence(Workspace& ws) const;
 
+  // The breakage screen's data (fem/body_model_screen.cpp). For element e and boundary node k,
+  // b_ek = stress_bound_row(e)[k] >= max over unit vectors d of |sigma_e(d at node k)|_2: the spectral
+  // norm of the stress that a unit force at node k causes in element e when the body's inertia balances
+  // that force (inertia relief). Any load set whose forces and body forces are in equilibrium - loads
+  // plus support reactions, or loads plus the d'Alembert body force - produces the stress
+  // sum_k sigma(f_k at node k) of its boundary nodal forces f_k alone, so |sigma_e|_2 <= sum_k |f_k| b_ek.
+  // Coarser bounds for a quick first pass: node_stress_bounds()[k] = max_e b_ek, and
+  // segment_stress_bound(s)[e] = max of b_ek over the boundary nodes k of segment s = k / kBoundSegment.
+  // All rounded up (single precision).
+  static constexpr int kBoundSegment = 4;
+  bool has_screen_bounds() const { return !bound_.empty(); }
+  std::span<const float> stress_bound_row(int e) const {
+    return {&bound_[static_cast<std::size_t>(e) * mesh_.boundary.size()], mesh_.boundary.size()};
+  }
+  std::span<const double> node_stress_bounds() const { return bound_node_; }
+  int n_bound_segments() const { return (n_boundary() + kBoundSegment - 1) / kBoundSegment; }
+  std::span<const float> segment_stress_bound(int s) const {
+    return {&bound_segment_[static_cast<std::size_t>(s) * mesh_.elements.size()], mesh_.elements.size()};
+  }
+  // The boundary nodal forces ws.gb (loads + support reactions) of a load case, like solve_forces() but
+  // by a cheaper route: the reactions from the saddle-point system assembled from the few Dbb entries it
+  // needs and solved at fixed size. The result equals solve_forces()'s to round-off, not bit for bit, so
+  // it serves bounds only. With `inertia` the loads alone (the body force that balances them is implied
+  // by the inertia-relief bounds). Returns false - and the caller must take the full route - when it does
+  // not apply: no influence data, no supports and no inertia, supports with the inertia, more than four
+  // constraints, or supports that come anywhere near a mechanism (where solve() might fall back).
+  bool estimate_boundary_forces(const LoadCase& lc, Workspace& ws) const;
+
   // Resultant of the body forces of the solved case (the inertia balance), N.
   Vec2 body_force(const Workspace& ws) const;
   // Full nodal force vector of the solved case (loads, reactions and body forces), N, 2 n_nodes.
@@ -163,6 +209,14 @@ class BodyModel {
   void build_matrices();
   void build_patterns();
   void build_influence();
+  void build_screen_bounds();
+  struct SupportBlocks {
+    int n = 0;                  // supported patches
+    int slot[4] = {};           // per constraint: its patch among them
+    double w[4][4][2][2] = {};  // W(P_a, P_b) for a <= b
+    double h[4][2] = {};
+  };
+  void support_blocks(const LoadCase& lc, const Workspace& ws, SupportBlocks& out) const;
   Eigen::VectorXd full_load(const Workspace& ws) const;
   void solve_reduced(const Eigen::VectorXd& g, Eigen::VectorXd& u) const;  // K0 u = g, u_fixed = 0
   SolveStatus balance(const LoadCase& lc, Workspace& ws, bool use_influence) const;
@@ -202,9 +256,12 @@ class BodyModel {
   // or (influence_displacement) nodal displacements: column j = u(2 n_nodes) for boundary DOF j
   std::vector<double> u_;
   std::vector<float> u_float_;
-  std::vector<double> u_body_;  // 2 n_nodes x 3
-  std::vector<double> dbb_;     // 2 n_b x 2 n_b
-  std::vector<double> dbody_;   // 2 n_b x 3: boundary displacements per body pattern
+  std::vector<double> u_body_;        // 2 n_nodes x 3
+  std::vector<double> dbb_;           // 2 n_b x 2 n_b
+  std::vector<double> dbody_;         // 2 n_b x 3: boundary displacements per body pattern
+  std::vector<float> bound_;          // n_e x n_b: screen bounds b_ek, element-major
+  std::vector<double> bound_node_;    // n_b: max over the elements
+  std::vector<float> bound_segment_;  // n_segments x n_e: max over each segment's nodes, segment-major
 };
 
 }  // namespace talus::fem

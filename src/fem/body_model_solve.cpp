@@ -11,7 +11,7 @@ namespace talus::fem {
 
 int BodyModel::edge_at(double s) const {
   const double p = perimeter();
-  s = std::fmod(s, p);
+  s = fmod_positive(s, p);
   if (s < 0.0) s += p;
   const auto it = std::upper_bound(arc_.begin(), arc_.end(), s);
   const int k = static_cast<int>(it - arc_.begin()) - 1;
@@ -20,20 +20,20 @@ int BodyModel::edge_at(double s) const {
 
 double BodyModel::arc_position(Vec2 p) const {
   const std::size_t nc = corners_.size();
-  double best = INFINITY, s_best = 0.0;
+  double best = INFINITY, t_best = 0.0;
+  std::size_t k_best = nc;  // none yet
   for (std::size_t k = 0; k < nc; ++k) {
     const Vec2 a = corners_[k];
-    const Vec2 e = corners_[(k + 1) % nc] - a;
+    const Vec2 e = (k + 1 < nc ? corners_[k + 1] : corners_[0]) - a;
     const double t = std::clamp(dot(p - a, e) / length_squared(e), 0.0, 1.0);
     const double d = length_squared(a + t * e - p);
-    if (d < best) {
-      best = d;
-      const double s_end = k + 1 < nc ? corner_arc_[k + 1] : corner_arc_[0] + perimeter();
-      const double run = s_end - corner_arc_[k];
-      s_best = std::fmod(corner_arc_[k] + t * run, perimeter());
-    }
+    if (d < best) best = d, t_best = t, k_best = k;
   }
-  return s_best;
+  if (k_best == nc) return 0.0;
+  // The arc position of the nearest point, once, for the run it lies on.
+  const double s_end = k_best + 1 < nc ? corner_arc_[k_best + 1] : corner_arc_[0] + perimeter();
+  const double run = s_end - corner_arc_[k_best];
+  return fmod_positive(corner_arc_[k_best] + t_best * run, perimeter());
 }
 
 Vec2 BodyModel::body_force(const Workspace& ws) const {
@@ -45,7 +45,7 @@ Vec2 BodyModel::body_force(const Workspace& ws) const {
 Vec2 BodyModel::boundary_point(double s) const {
   const int k = edge_at(s);
   const double p = perimeter();
-  double local = std::fmod(s, p);
+  double local = fmod_positive(s, p);
   if (local < 0.0) local += p;
   const double xi = std::clamp((local - arc_[k]) / (arc_[k + 1] - arc_[k]), 0.0, 1.0);
   const Vec2 a = mesh_.nodes[mesh_.boundary[k]];
@@ -152,9 +152,22 @@ double constraint_dot(const LoadCase& lc, int k, const Field& field) {
 
 void BodyModel::constraint_block_influence(const LoadCase& lc, Workspace& ws, double kappa) const {
   // D is symmetric, so v_k^T D x = (D v_k)^T x: form w_k = D v_k from a few contiguous columns of Dbb,
-  // then every entry of A and of the right-hand side is a short dot product.
+  // then every entry of A and of the right-hand side is a short dot product. Only the rows of w_k that
+  // those products read are formed: the constraints' patch DOFs (for A) and the loaded DOFs (for
+  // w_k . g, whose other terms are exact zeros). Each formed row gets the same operations in the same
+  // order as a full w_k would, so the result does not change.
   const int n = static_cast<int>(lc.constraints.size());
   const std::size_t m = 2 * static_cast<std::size_t>(n_boundary());
+  ws.loaded.clear();
+  ws.rows.assign(m, 0);
+  for (std::size_t j = 0; j < m; ++j)
+    if (ws.gb[j] != 0.0) ws.loaded.push_back(static_cast<int>(j)), ws.rows[j] = 1;
+  for (const auto& c : lc.constraints)
+    for (int q = lc.patches[c.patch].begin; q < lc.patches[c.patch].end; ++q)
+      ws.rows[2 * lc.entries[q].bnode] = ws.rows[2 * lc.entries[q].bnode + 1] = 1;
+  ws.row_list.clear();
+  for (std::size_t i = 0; i < m; ++i)
+    if (ws.rows[i]) ws.row_list.push_back(static_cast<int>(i));
   ws.wk.assign(n * m, 0.0);
   for (int k = 0; k < n; ++k) {
     const auto& ck = lc.constraints[k];
@@ -165,14 +178,14 @@ void BodyModel::constraint_block_influence(const LoadCase& lc, Workspace& ws, do
       const double wx = lc.entries[q].weight * ck.direction.x, wy = lc.entries[q].weight * ck.direction.y;
       const double* cx = &dbb_[static_cast<std::size_t>(2 * b) * m];
       const double* cy = &dbb_[static_cast<std::size_t>(2 * b + 1) * m];
-      for (std::size_t i = 0; i < m; ++i) w[i] += wx * cx[i] + wy * cy[i];
+      for (int i : ws.row_list) w[i] += wx * cx[i] + wy * cy[i];
     }
   }
   for (int k = 0; k < n; ++k) {
     const double* w = &ws.wk[k * m];
     for (int l = 0; l < n; ++l) ws.sys(l, k) = kappa * constraint_dot(lc, l, [&](int i) { return w[i]; });
     double r = 0.0;
-    for (std::size_t j = 0; j < m; ++j) r += w[j] * ws.gb[j];
+    for (int j : ws.loaded) r += w[j] * ws.gb[j];
     for (int p = 0; p < 3; ++p)  // body patterns: v_k^T D_body c
       if (ws.body[p] != 0.0)
         r += constraint_dot(lc, k, [&](int i) { return dbody_[static_cast<std::size_t>(p) * m + i]; }) *

@@ -30,44 +30,53 @@ void Crusher::load(const CrusherState& s) {
   unmeshable_ = {s.unmeshable_ids.begin(), s.unmeshable_ids.end()};
 }
 
-std::vector<Crusher::Candidate> Crusher::gather(const dem::World& world) const {
+void Crusher::gather(const dem::World& world) {
   const dem::Particles& p = world.particles();
-  std::vector<std::vector<breakage::ContactLoad>> loads(p.size_n());
+  const std::size_t n = p.size_n();
+  // Counts, offsets, then the loads in the order the contacts come: each particle's loads are its
+  // particle contacts in list order, then its wall contacts (the order build_load_case's stable sort
+  // sees).
+  start_.assign(n + 1, 0);
+  for (const dem::Contact& c : world.contacts()) ++start_[c.j + 1], ++start_[c.i + 1];
+  for (const dem::WallContact& c : world.wall_contacts()) ++start_[c.i + 1];
+  for (std::size_t i = 0; i < n; ++i) start_[i + 1] += start_[i];
+  loads_.resize(start_[n]);
+  fill_.assign(start_.begin(), start_.end() - 1);
   // Contact data into particle i's body frame: x_body = R(-theta) (x - x_i).
   auto add = [&](std::uint32_t i, const dem::ContactGeometry& g, Vec2 force) {
     const double c = std::cos(p.angle[i]);
     const double s = -std::sin(p.angle[i]);
     auto local = [&](Vec2 x) { return rotate(x - p.position[i], c, s); };
-    loads[i].push_back({local(g.point), rotate(force, c, s), local(g.zone_a), local(g.zone_b)});
+    loads_[fill_[i]++] = {local(g.point), rotate(force, c, s), local(g.zone_a), local(g.zone_b)};
   };
   for (const dem::Contact& c : world.contacts()) {
     add(c.j, c.geom, c.force);
     add(c.i, c.geom, -c.force);
   }
   for (const dem::WallContact& c : world.wall_contacts()) add(c.i, c.geom, c.force);
-  std::vector<Candidate> out;
-  for (std::uint32_t i = 0; i < p.size_n(); ++i) {
+  candidates_.clear();
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t count = start_[i + 1] - start_[i];
     if (p.motion[i] != dem::Motion::kFree) continue;
-    if (static_cast<int>(loads[i].size()) < config_.min_contacts) continue;
+    if (static_cast<int>(count) < config_.min_contacts) continue;
     if (unmeshable_.count(p.id[i])) continue;
-    out.push_back({i, std::move(loads[i])});
+    candidates_.push_back({i, start_[i], count});
   }
-  return out;
 }
 
-void Crusher::build_missing_models(const dem::World& world, const std::vector<Candidate>& candidates) {
+void Crusher::build_missing_models(const dem::World& world) {
   const dem::Particles& p = world.particles();
   std::vector<std::uint32_t> missing;
-  for (const Candidate& c : candidates) {
+  for (const Candidate& c : candidates_) {
     if (!models_.count(p.id[c.index])) missing.push_back(c.index);
   }
-  std::vector<std::unique_ptr<fem::BodyModel>> built(missing.size());
+  std::vector<std::unique_ptr<Body>> built(missing.size());
   const auto n = static_cast<std::ptrdiff_t>(missing.size());
   // Meshing and factorising are independent per particle; each result goes to its own slot.
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     try {
-      built[k] = std::make_unique<fem::BodyModel>(p.local(missing[k]), config_.model);
+      built[k] = std::make_unique<Body>(p.local(missing[k]), config_.model);
     } catch (const std::exception&) {
       built[k].reset();  // a sliver CGAL cannot mesh well: left whole, counted below
     }
@@ -82,34 +91,43 @@ void Crusher::build_missing_models(const dem::World& world, const std::vector<Ca
       ++last_.mesh_failures;
     }
   }
+  bodies_.resize(candidates_.size());
+  for (std::size_t k = 0; k < candidates_.size(); ++k) {
+    const auto it = models_.find(p.id[candidates_[k].index]);
+    bodies_[k] = it == models_.end() ? nullptr : it->second.get();
+  }
 }
 
 std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
   last_ = CheckStats{};
   // 1. Contact loads of every candidate, in its body frame; FE models for the newcomers.
-  std::vector<Candidate> candidates = gather(world);
-  build_missing_models(world, candidates);
+  gather(world);
+  build_missing_models(world);
   const dem::Particles& p = world.particles();
-  // 2. Evaluation pass (parallel; every decision depends only on its own particle).
-  std::vector<breakage::BreakageDecision> decisions(candidates.size());
+  // 2. Evaluation pass (parallel; every decision depends only on its own particle and its own history).
+  decisions_.assign(candidates_.size(), breakage::BreakageDecision{});
   scratch_.resize(static_cast<std::size_t>(omp_get_max_threads()));
-  const auto n = static_cast<std::ptrdiff_t>(candidates.size());
+  const auto n = static_cast<std::ptrdiff_t>(candidates_.size());
 #pragma omp parallel for schedule(dynamic, 4)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
-    const auto it = models_.find(p.id[candidates[k].index]);
-    if (it == models_.end()) continue;
-    decisions[k] = breakage::analyse(*it->second, candidates[k].loads, config_.params,
-                                     scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
+    Body* body = bodies_[k];
+    if (!body) continue;
+    breakage::Scratch& scratch = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
+    const auto loads = loads_of(candidates_[k]);
+    decisions_[k] =
+        screening_ ? breakage::analyse_screened(body->model, loads, config_.params, scratch, body->reference)
+                   : breakage::analyse(body->model, loads, config_.params, scratch);
   }
   // 3. Cuts of the particles that break, in index order; vetoes counted.
   std::vector<dem::Split> splits;
   std::vector<BreakEvent> events;
-  for (std::size_t k = 0; k < candidates.size(); ++k) {
-    const breakage::BreakageDecision& d = decisions[k];
+  for (std::size_t k = 0; k < candidates_.size(); ++k) {
+    const breakage::BreakageDecision& d = decisions_[k];
     last_.analysed += d.analysed ? 1 : 0;
+    last_.screened += d.screened ? 1 : 0;
     if (!d.breaks || !d.line) continue;
     ++last_.breaking;
-    const std::uint32_t i = candidates[k].index;
+    const std::uint32_t i = candidates_[k].index;
     const double c = std::cos(p.angle[i]);
     const double s = std::sin(p.angle[i]);
     const Vec2 point = rotate(d.line->point, c, s) + p.position[i];
@@ -142,6 +160,8 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
     events.push_back(e);
     splits.push_back({i, std::move(cut->left), std::move(cut->right)});
   }
+  n_analysed_ += last_.analysed;
+  n_screened_ += last_.screened;
   // 4. Topology change after the loop that found it.
   const std::vector<dem::SplitIds> ids = world.apply_splits(splits);
   for (std::size_t k = 0; k < ids.size(); ++k) {

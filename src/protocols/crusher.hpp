@@ -4,12 +4,14 @@
 // evaluation pass (METHOD.md sections 5-9).
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
 
 #include "breakage/analyse.hpp"
+#include "breakage/screen.hpp"
 #include "dem/world.hpp"
 #include "fem/body_model.hpp"
 #include "protocols/case.hpp"
@@ -37,7 +39,8 @@ struct BreakEvent {
 };
 
 struct CheckStats {
-  int analysed = 0;       // particles analysed in the last check
+  int analysed = 0;       // particles analysed in the last check (including the screened ones)
+  int screened = 0;       // of which the breakage screen proved that they cannot break
   int breaking = 0;       // that met the criterion
   int vetoed = 0;         // whose split was vetoed (comminution limit, sliver, vertex cap, no cut)
   int mesh_failures = 0;  // that could not be meshed (counted, left whole)
@@ -52,6 +55,12 @@ class Crusher {
   std::vector<BreakEvent> check(dem::World& world, double axial_strain);
 
   const CheckStats& last() const { return last_; }
+  // The breakage screen (breakage/screen.hpp) is on by default; it never changes a decision, so turning
+  // it off only serves comparisons.
+  void set_screening(bool on) { screening_ = on; }
+  // Totals over every check: particles analysed, and of those screened.
+  std::int64_t n_analysed() const { return n_analysed_; }
+  std::int64_t n_screened() const { return n_screened_; }
   // Particles whose split was vetoed at least once (each counted once, however often it is re-analysed).
   std::int64_t n_vetoed() const { return n_vetoed_; }
   std::int64_t n_mesh_failures() const { return n_mesh_failures_; }
@@ -61,21 +70,41 @@ class Crusher {
   void load(const CrusherState& s);
 
  private:
+  // A particle's cached FE model and what the screen keeps of its last full analysis.
+  struct Body {
+    Body(std::span<const Vec2> polygon, const fem::BodyModelOptions& options) : model(polygon, options) {}
+    fem::BodyModel model;
+    breakage::ScreenReference reference;
+  };
   struct Candidate {
     std::uint32_t index;
-    std::vector<breakage::ContactLoad> loads;  // body frame
+    std::uint32_t begin;  // its loads: loads_[begin, begin + count), body frame
+    std::uint32_t count;
   };
-  std::vector<Candidate> gather(const dem::World& world) const;
-  void build_missing_models(const dem::World& world, const std::vector<Candidate>& candidates);
+  void gather(const dem::World& world);
+  void build_missing_models(const dem::World& world);
+  std::span<const breakage::ContactLoad> loads_of(const Candidate& c) const {
+    return {loads_.data() + c.begin, c.count};
+  }
 
   BreakageConfig config_;
-  std::unordered_map<std::int64_t, std::unique_ptr<fem::BodyModel>> models_;  // by particle id
-  std::unordered_map<std::int64_t, int> unmeshable_;                          // ids that failed to mesh
+  std::unordered_map<std::int64_t, std::unique_ptr<Body>> models_;  // by particle id
+  std::unordered_map<std::int64_t, int> unmeshable_;                // ids that failed to mesh
   std::unordered_set<std::int64_t> vetoed_ids_;
   std::vector<breakage::Scratch> scratch_;  // one per thread
+  // The last check's contact loads by particle (kept between checks so their storage is reused).
+  std::vector<std::uint32_t> start_;
+  std::vector<std::uint32_t> fill_;
+  std::vector<breakage::ContactLoad> loads_;
+  std::vector<Candidate> candidates_;
+  std::vector<Body*> bodies_;  // per candidate (null: no model)
+  std::vector<breakage::BreakageDecision> decisions_;
   CheckStats last_;
+  bool screening_ = true;
   std::int64_t n_vetoed_ = 0;
   std::int64_t n_mesh_failures_ = 0;
+  std::int64_t n_analysed_ = 0;
+  std::int64_t n_screened_ = 0;
 };
 
 }  // namespace talus::protocols

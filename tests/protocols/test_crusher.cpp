@@ -85,3 +85,46 @@ TEST(Crusher, ParticleSqueezedBetweenWallsSplitsAlongTheLoadingAxis) {
   EXPECT_LE(ke_max, energy_before);
   EXPECT_LT(ratio_max, 0.01);
 }
+
+TEST(Crusher, ScreeningChangesNoDecision) {
+  // Three hexagons side by side squeezed between a floor and a descending platen, run twice in lockstep:
+  // with the breakage screen and without it. The worlds must stay bit-identical through every split,
+  // while the screen skips most analyses.
+  dem::Particles p;
+  for (int k = 0; k < 3; ++k) {
+    dem::NewParticle np;
+    const double r = 0.0015 * (1.0 - 0.04 * k);
+    np.shape_world = regular_polygon(6, r, {0.0035 * (k - 1), r - 0.0015}, 0.5 * std::numbers::pi + 0.05 * k);
+    np.id = k;
+    dem::append_particle(p, np, 2500.0, 0.01);
+  }
+  std::vector<dem::Wall> walls = make_box_walls(-0.006, 0.006, -0.0015, 0.0015);
+  walls[kTop].velocity = 0.04;  // m/s down: faster than the test above, to keep this one short
+  dem::DemParams params;
+  params.local_damping = 0.7;
+  dem::World a(params, p, walls), b(params, std::move(p), std::move(walls));
+  Crusher screened(reference_breakage()), exact(reference_breakage());
+  exact.set_screening(false);
+  std::size_t events = 0;
+  for (int s = 0; s < 100000 && events < 3; ++s) {
+    a.step();
+    b.step();
+    const std::vector<BreakEvent> ea = screened.check(a, 0.0), eb = exact.check(b, 0.0);
+    ASSERT_EQ(ea.size(), eb.size()) << "step " << s;
+    for (std::size_t k = 0; k < ea.size(); ++k) {
+      EXPECT_EQ(ea[k].parent_id, eb[k].parent_id);
+      EXPECT_EQ(ea[k].rat, eb[k].rat);
+      EXPECT_EQ(ea[k].line_point.x, eb[k].line_point.x);
+      EXPECT_EQ(ea[k].line_direction.y, eb[k].line_direction.y);
+    }
+    events += ea.size();
+    if (s % 500 == 0 || !ea.empty()) {
+      ASSERT_EQ(a.state_hash(), b.state_hash()) << "step " << s;
+    }
+  }
+  EXPECT_GE(events, 2U) << "too few breaks: the test would prove little";
+  EXPECT_EQ(a.state_hash(), b.state_hash());
+  EXPECT_EQ(screened.n_analysed(), exact.n_analysed());
+  EXPECT_EQ(exact.n_screened(), 0);
+  EXPECT_GT(screened.n_screened(), screened.n_analysed() / 2);
+}

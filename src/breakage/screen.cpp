@@ -1,0 +1,185 @@
+// The breakage screen (the proof is in screen.hpp).
+#include "breakage/screen.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "fem/simd.hpp"
+
+namespace talus::breakage {
+namespace {
+
+// Rounding margins of point 6 (screen.hpp): relative to the stress scale of the loads, and to sigma_c.
+constexpr double kRelativeMargin = 1e-4;
+constexpr double kStrengthMargin = 1e-6;
+
+// Allowance for the rounding of a short single-precision sum of non-negative terms.
+constexpr double kSingleSum = 1.0 + 1e-5;
+
+// The nearest float at or below v, and at or above.
+float round_down(double v) {
+  float f = static_cast<float>(v);
+  if (static_cast<double>(f) > v) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  return f;
+}
+float round_up(double v) {
+  float f = static_cast<float>(v);
+  if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
+// How much possible plasticity the criterion tolerates: the screen gives up once the elements that may be
+// plastic weigh `limit` (each 1, or its area with count_by_area).
+struct Budget {
+  bool by_area = false;
+  double limit = 0.0;
+};
+
+Budget plastic_budget(const fem::BodyModel& model, const BreakageParams& params) {
+  Budget b;
+  b.by_area = params.count_by_area;
+  if (params.criterion == Criterion::kInd) {
+    // Ind needs a line, and a line needs a plastic element.
+    b.limit = b.by_area ? std::numeric_limits<double>::min() : 1.0;
+    return b;
+  }
+  if (b.by_area) {
+    // Rat = plastic area / area: below rat_f while the possible area is (with room for the summation
+    // order) below rat_f A.
+    b.limit = params.rat_f * model.area() * (1.0 - 1e-9);
+    return b;
+  }
+  // The smallest count with n / n_e >= rat_f, as decide() evaluates it; a break also needs n >= 1. No
+  // count below rat_f n_e - 1 qualifies, so the search starts there (n_e + 1: none does).
+  const int ne = model.n_elements();
+  const double guess = std::floor(params.rat_f * ne) - 1.0;
+  int k = guess < 1.0 ? 1 : guess < ne ? static_cast<int>(guess) : ne + 1;
+  while (k <= ne && !(static_cast<double>(k) / ne >= params.rat_f)) ++k;
+  b.limit = k;
+  return b;
+}
+
+// How far the boundary nodal forces moved from the reference's: per node |f_k - f_ref,k| and per
+// segment of nodes their sum, into the scratch. Returns an upper bound on the stress scale of both
+// states, sum_k (|f_k| + |f_ref,k|) max_e b_ek, and sets b_max = sum_k |f_k - f_ref,k| max_e b_ek, which
+// bounds every element's stress change.
+double force_changes(const fem::BodyModel& model, const ScreenReference& ref, Scratch& scratch,
+                     double& b_max) {
+  const std::vector<double>& g = scratch.ws.gb;
+  const auto top = model.node_stress_bounds();
+  const int nb = model.n_boundary();
+  scratch.change.resize(nb);
+  scratch.changed.clear();
+  scratch.segment_change.assign(model.n_bound_segments(), 0.0);
+  scratch.changed_segments.clear();
+  b_max = 0.0;
+  double scale = 0.0;
+  for (int k = 0; k < nb; ++k) {
+    const double fx = g[2 * k], fy = g[2 * k + 1], rx = ref.gb[2 * k], ry = ref.gb[2 * k + 1];
+    if (fx == 0.0 && fy == 0.0 && rx == 0.0 && ry == 0.0) continue;
+    // |f| <= |f_x| + |f_y|: the margin's scale need not be tight.
+    scale += (std::abs(fx) + std::abs(fy) + std::abs(rx) + std::abs(ry)) * top[k];
+    const double d = std::sqrt((fx - rx) * (fx - rx) + (fy - ry) * (fy - ry));
+    if (!(d > 0.0)) continue;
+    scratch.change[k] = d;
+    scratch.changed.push_back(k);
+    scratch.segment_change[k / fem::BodyModel::kBoundSegment] += d;
+    b_max += d * top[k];
+  }
+  for (int s = 0; s < model.n_bound_segments(); ++s)
+    if (scratch.segment_change[s] > 0.0) scratch.changed_segments.push_back(s);
+  return scale;
+}
+
+// acc[e] += f * col[e] over the elements, in single precision (vectorised; rounding allowed for by the
+// caller).
+TALUS_SIMD_CLONES void add_scaled(int n, const float* __restrict col, float f, float* __restrict acc) {
+  for (int e = 0; e < n; ++e) acc[e] += f * col[e];
+}
+
+// Points 1-6 of screen.hpp: true when the current loads (scratch.load_case) provably leave fewer plastic
+// elements than a break needs. An element's B_e is bounded from the cheapest end, as far as needed to
+// show that its slack covers it: b_max (every node at its worst element); each segment of nodes at its
+// worst node for e (for every element at once, in single precision: n + 1 rounded non-negative terms
+// carry a relative error below (n + 1) 2^-24, far inside kSingleSum); node by node.
+bool cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
+                  const ScreenReference& ref) {
+  if (!model.estimate_boundary_forces(scratch.load_case, scratch.ws)) return false;
+  double b_max = 0.0;
+  const double scale = force_changes(model, ref, scratch, b_max);
+  if (!std::isfinite(scale)) return false;
+  const int ne = model.n_elements();
+  std::vector<float>& coarse = scratch.coarse;
+  coarse.assign(ne, 0.0F);
+  for (int s : scratch.changed_segments)
+    add_scaled(ne, model.segment_stress_bound(s).data(), round_up(scratch.segment_change[s]), coarse.data());
+  const double margin = kRelativeMargin * scale;
+  const Budget budget = plastic_budget(model, params);
+  const auto areas = model.areas();
+  double possible = 0.0;
+  for (int e = 0; e < ne; ++e) {
+    const double slack = static_cast<double>(ref.slack[e]) - margin;
+    if (slack >= b_max || slack >= kSingleSum * static_cast<double>(coarse[e])) continue;
+    const auto row = model.stress_bound_row(e);
+    double b = 0.0;
+    for (int k : scratch.changed) b += scratch.change[k] * static_cast<double>(row[k]);
+    if (slack >= b) continue;
+    possible += budget.by_area ? areas[e] : 1.0;
+    if (possible >= budget.limit) return false;
+  }
+  return true;
+}
+
+void remember(const fem::BodyModel& model, const BreakageParams& params, const Scratch& scratch,
+              const BreakageDecision& d, ScreenReference& ref) {
+  ref.valid = d.analysed;
+  if (!d.analysed) return;
+  ref.gb = scratch.ws.gb;
+  const int ne = model.n_elements();
+  ref.slack.resize(ne);
+  const auto fac = model.strength_factors();
+  // The criterion's share of the rounding margin (point 6) is taken off here, once.
+  const double strength_margin = kStrengthMargin * params.rock.sigma_c;
+  for (int e = 0; e < ne; ++e) {
+    const double slack =
+        element_slack(params.rock, fac[e], scratch.elements.sigma1[e], scratch.elements.sigma3[e]);
+    ref.slack[e] = round_down(slack - strength_margin * fac[e]);
+  }
+}
+
+}  // namespace
+
+double element_slack(const HoekBrown& rock, double strength_factor, double sigma1, double sigma3) {
+  const double sc = rock.sigma_c * strength_factor;
+  const double st = -rock.s * sc / rock.m_b;
+  const double d = sigma1 - sigma3;
+  // 4 B^2 + bq B + cq <= 0: the larger root in the form that does not cancel (bq > 0).
+  const double bq = 4.0 * d + rock.m_b * sc;
+  const double cq = d * d - rock.s * sc * sc - rock.m_b * sc * sigma3;
+  const double disc = bq * bq - 16.0 * cq;
+  const double shear_root =
+      disc >= 0.0 ? -2.0 * cq / (bq + std::sqrt(disc)) : -std::numeric_limits<double>::infinity();
+  return std::min(sigma3 - st, std::max(shear_root, -sigma1));
+}
+
+bool screen_applies(const fem::BodyModel& model, const BreakageParams& params) {
+  return model.has_screen_bounds() && params.rock.a == 0.5;
+}
+
+BreakageDecision analyse_screened(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                                  const BreakageParams& params, Scratch& scratch, ScreenReference& ref) {
+  BreakageDecision d;
+  d.n_elements = model.n_elements();
+  if (!build_load_case(model, contacts, params, scratch)) return d;
+  const bool applies = screen_applies(model, params);
+  if (applies && ref.valid && cannot_break(model, params, scratch, ref)) {
+    d.analysed = true;
+    d.screened = true;
+    return d;
+  }
+  d = solve_and_decide(model, contacts, params, scratch);
+  if (applies) remember(model, params, scratch, d, ref);
+  return d;
+}
+
+}  // namespace talus::breakage

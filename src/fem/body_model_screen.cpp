@@ -1,0 +1,212 @@
+// BodyModel: the breakage screen's data (bounds of the stress a unit boundary force can cause) and its
+// cheap estimate of the boundary forces of a load case (breakage/screen.hpp uses both).
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include "fem/body_model.hpp"
+
+namespace talus::fem {
+namespace {
+
+// Upper bound on max over unit vectors u of |u_x A + u_y B|_2, for two symmetric 2x2 tensors given as
+// (xx, yy, xy). T(u) = u_x A + u_y B has the eigenvalues p(u) +- r(u), so |T(u)|_2 = |p(u)| + r(u), with
+// the mean p(u) = c . u, c = (tr A, tr B) / 2, and the radius r(u) = |H u|, H = [[(A_xx - A_yy) / 2,
+// (B_xx - B_yy) / 2], [A_xy, B_xy]]. Hence max_u |T(u)|_2 <= |c| + |H|_2, where |H|_2^2 is the larger
+// eigenvalue of H^T H, (F + sqrt(F^2 - 4 det(H)^2)) / 2 with F = |H|_F^2.
+double pair_norm_bound(const double a[3], const double b[3]) {
+  const double ca = 0.5 * (a[0] + a[1]), cb = 0.5 * (b[0] + b[1]);
+  const double h11 = 0.5 * (a[0] - a[1]), h12 = 0.5 * (b[0] - b[1]), h21 = a[2], h22 = b[2];
+  const double f = h11 * h11 + h12 * h12 + h21 * h21 + h22 * h22;
+  const double det = h11 * h22 - h12 * h21;
+  const double h = std::sqrt(0.5 * (f + std::sqrt(std::max(f * f - 4.0 * det * det, 0.0))));
+  return std::hypot(ca, cb) + h;
+}
+
+// The nearest float at or above v.
+float round_up(double v) {
+  float f = static_cast<float>(v);
+  if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
+void spread_force(const LoadCase& lc, int patch, Vec2 f, std::vector<double>& gb) {
+  const Patch& pa = lc.patches[patch];
+  for (int i = pa.begin; i < pa.end; ++i) {
+    gb[2 * lc.entries[i].bnode] += lc.entries[i].weight * f.x;
+    gb[2 * lc.entries[i].bnode + 1] += lc.entries[i].weight * f.y;
+  }
+}
+
+// The rigid motions the supports hold: rows E_k = (d_x, d_y, (x_k x d) / size) of the saddle-point
+// system. The system is regular when E has full column rank (the flexibility block A is positive definite
+// on independent constraints); demand a smallest eigenvalue of E^T E of at least 1e-3 (E's entries are
+// O(1)), far from the 1e-10 rank threshold at which solve() declares a mechanism and falls back. As
+// lambda_min >= det / (lambda_max lambda_mid) >= det / trace^2, det >= 1e-3 trace^2 suffices.
+bool supports_well_posed(const LoadCase& lc, double size) {
+  Eigen::Matrix3d g = Eigen::Matrix3d::Zero();
+  for (const auto& c : lc.constraints) {
+    const Eigen::Vector3d row(c.direction.x, c.direction.y,
+                              cross(lc.patches[c.patch].mean, c.direction) / size);
+    g += row * row.transpose();
+  }
+  const double tr = g.trace();
+  return g.determinant() >= 1e-3 * tr * tr;
+}
+
+// Gaussian elimination with partial pivoting of the augmented dim x (dim + 1) system (dim <= 7; the
+// caller has made sure it is regular).
+void solve_small(double (&a)[7][8], int dim, double (&x)[7]) {
+  for (int c = 0; c < dim; ++c) {
+    int piv = c;
+    for (int r = c + 1; r < dim; ++r)
+      if (std::abs(a[r][c]) > std::abs(a[piv][c])) piv = r;
+    if (piv != c)
+      for (int j = c; j <= dim; ++j) std::swap(a[c][j], a[piv][j]);
+    for (int r = c + 1; r < dim; ++r) {
+      const double f = a[r][c] / a[c][c];
+      for (int j = c; j <= dim; ++j) a[r][j] -= f * a[c][j];
+    }
+  }
+  for (int r = dim - 1; r >= 0; --r) {
+    double v = a[r][dim];
+    for (int j = r + 1; j < dim; ++j) v -= a[r][j] * x[j];
+    x[r] = v / a[r][r];
+  }
+}
+
+}  // namespace
+
+// The supported patches of a load case (a pin holds two directions on one patch) and, for each, the
+// pieces of balance()'s constraint block: W(P, Q) = sum_{i in P, j in Q} w_i w_j D_ij (2x2 blocks of the
+// boundary flexibility D) and h(P) = sum_{i in P} w_i (D g)_i over the loaded DOFs only, so that
+// A_kl = d_k^T W(P_k, P_l) d_l and v_k^T D g = d_k . h(P_k). D is symmetric: row 2i of D is column 2i
+// of dbb_, contiguous.
+void BodyModel::support_blocks(const LoadCase& lc, const Workspace& ws, SupportBlocks& out) const {
+  const std::size_t m = 2 * static_cast<std::size_t>(n_boundary());
+  const int n = static_cast<int>(lc.constraints.size());
+  int patch[4];
+  out.n = 0;
+  for (int k = 0; k < n; ++k) {
+    const int pk = lc.constraints[k].patch;
+    int slot = 0;
+    while (slot < out.n && patch[slot] != pk) ++slot;
+    if (slot == out.n) patch[out.n++] = pk;
+    out.slot[k] = slot;
+  }
+  for (int a = 0; a < out.n; ++a) {
+    const Patch& pa = lc.patches[patch[a]];
+    for (int q = pa.begin; q < pa.end; ++q) {
+      const double wq = lc.entries[q].weight;
+      const double* dx = &dbb_[static_cast<std::size_t>(2 * lc.entries[q].bnode) * m];
+      const double* dy = dx + m;
+      double rx = 0.0, ry = 0.0;
+      for (int j : ws.loaded) rx += dx[j] * ws.gb[j], ry += dy[j] * ws.gb[j];
+      out.h[a][0] += wq * rx;
+      out.h[a][1] += wq * ry;
+      for (int b = a; b < out.n; ++b) {
+        const Patch& pb = lc.patches[patch[b]];
+        auto& w = out.w[a][b];
+        for (int q2 = pb.begin; q2 < pb.end; ++q2) {
+          const int j = 2 * lc.entries[q2].bnode;
+          const double ww = wq * lc.entries[q2].weight;
+          w[0][0] += ww * dx[j];
+          w[0][1] += ww * dx[j + 1];
+          w[1][0] += ww * dy[j];
+          w[1][1] += ww * dy[j + 1];
+        }
+      }
+    }
+  }
+}
+
+void BodyModel::build_screen_bounds() {
+  // Inertia relief: a unit force at boundary DOF j plus the body-force patterns whose coefficients cancel
+  // its net force and moment, as balance() computes them for a load case with inertia. Called while the
+  // double-precision stress influence s_ (with the three held DOFs) and s_body_ are still there.
+  const int nb = n_boundary(), ne = n_elements();
+  const std::size_t len = 3 * static_cast<std::size_t>(ne);
+  Eigen::Matrix3d m;
+  for (int p = 0; p < 3; ++p)
+    for (int c = 0; c < 3; ++c) m(c, p) = pattern_totals_[p][c];
+  const Eigen::PartialPivLU<Eigen::Matrix3d> lu = m.partialPivLu();
+  std::vector<double> col(2 * len);
+  const std::size_t nbs = static_cast<std::size_t>(nb);
+  bound_.assign(nbs * ne, 0.0F);
+  bound_node_.assign(nb, 0.0);
+  bound_segment_.assign(static_cast<std::size_t>(n_bound_segments()) * ne, 0.0F);
+  for (int k = 0; k < nb; ++k) {
+    const Vec2 x = mesh_.nodes[mesh_.boundary[k]];
+    for (int d = 0; d < 2; ++d) {
+      const Vec2 f = d == 0 ? Vec2{1.0, 0.0} : Vec2{0.0, 1.0};
+      const Eigen::Vector3d c = lu.solve(-Eigen::Vector3d(f.x, f.y, cross(x, f)));
+      const double* s = &s_[static_cast<std::size_t>(2 * k + d) * len];
+      for (std::size_t i = 0; i < len; ++i)
+        col[d * len + i] = s[i] + c[0] * s_body_[i] + c[1] * s_body_[len + i] + c[2] * s_body_[2 * len + i];
+    }
+    float* segment = &bound_segment_[static_cast<std::size_t>(k / kBoundSegment) * ne];
+    for (int e = 0; e < ne; ++e) {
+      const double a[3] = {col[e], col[ne + e], col[2 * ne + e]};
+      const double b[3] = {col[len + e], col[len + ne + e], col[len + 2 * ne + e]};
+      // The relative margin covers the rounding of the bound itself.
+      const float v = round_up(pair_norm_bound(a, b) * (1.0 + 1e-9));
+      bound_[static_cast<std::size_t>(e) * nbs + k] = v;
+      bound_node_[k] = std::max(bound_node_[k], static_cast<double>(v));
+      segment[e] = std::max(segment[e], v);
+    }
+  }
+}
+
+bool BodyModel::estimate_boundary_forces(const LoadCase& lc, Workspace& ws) const {
+  if (dbb_.empty()) return false;
+  const std::size_t m = 2 * static_cast<std::size_t>(n_boundary());
+  ws.gb.assign(m, 0.0);
+  double tot[3] = {0.0, 0.0, 0.0};
+  for (const auto& ld : lc.loads) {
+    spread_force(lc, ld.patch, ld.force, ws.gb);
+    tot[0] += ld.force.x;
+    tot[1] += ld.force.y;
+    tot[2] += cross(lc.patches[ld.patch].mean, ld.force);
+  }
+  const int n = static_cast<int>(lc.constraints.size());
+  if (lc.inertia) return n == 0;  // the loads alone: the balancing body force is implied by the bounds
+  const double size = std::sqrt(total_area_);
+  if (n == 0 || n > 4 || !supports_well_posed(lc, size)) return false;
+  ws.loaded.clear();
+  for (std::size_t j = 0; j < m; ++j)
+    if (ws.gb[j] != 0.0) ws.loaded.push_back(static_cast<int>(j));
+  SupportBlocks blocks;
+  support_blocks(lc, ws, blocks);
+  // The saddle-point system of balance(), scaled the same way: rows k < n say that constraint k holds,
+  // the last three that loads and reactions are in equilibrium.
+  const double kappa = options_.elastic.youngs * options_.elastic.thickness;
+  const int dim = n + 3;
+  double sys[7][8] = {};  // augmented with the right-hand side in column dim
+  for (int k = 0; k < n; ++k) {
+    const Vec2 dk = lc.constraints[k].direction;
+    const int a = blocks.slot[k];
+    sys[k][dim] = -kappa * (dk.x * blocks.h[a][0] + dk.y * blocks.h[a][1]);
+    for (int l = 0; l < n; ++l) {
+      const Vec2 dl = lc.constraints[l].direction;
+      const int b = blocks.slot[l];
+      // W(P_b, P_a) = W(P_a, P_b)^T: only a <= b is formed.
+      const auto& w = blocks.w[std::min(a, b)][std::max(a, b)];
+      const Vec2 x = a <= b ? dk : dl, y = a <= b ? dl : dk;
+      sys[k][l] = kappa * (x.x * (w[0][0] * y.x + w[0][1] * y.y) + x.y * (w[1][0] * y.x + w[1][1] * y.y));
+    }
+    const double row[3] = {dk.x, dk.y, cross(lc.patches[lc.constraints[k].patch].mean, dk) / size};
+    for (int c = 0; c < 3; ++c) sys[k][n + c] = sys[n + c][k] = row[c];
+  }
+  sys[n][dim] = -tot[0];
+  sys[n + 1][dim] = -tot[1];
+  sys[n + 2][dim] = -tot[2] / size;
+  double sol[7];
+  solve_small(sys, dim, sol);
+  for (int k = 0; k < n; ++k)
+    spread_force(lc, lc.constraints[k].patch, sol[k] * lc.constraints[k].direction, ws.gb);
+  return true;
+}
+
+}  // namespace talus::fem

@@ -1,0 +1,199 @@
+// The breakage screen: the slack of an element is the largest safe stress change, and a screened body
+// never breaks under the full analysis, over many random bodies, load histories and criteria.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "breakage/screen.hpp"
+#include "core/rng.hpp"
+#include "fem/stress.hpp"
+#include "geometry/polygon.hpp"
+
+using namespace talus;
+using namespace talus::breakage;
+
+namespace {
+
+bool plastic(const HoekBrown& rock, double fac, double sigma1, double sigma3) {
+  HoekBrown hb = rock;
+  hb.sigma_c *= fac;
+  return safety(hb, sigma1, sigma3).sf < 1.0;
+}
+
+// Principal stresses (compression positive) of a tensor given by them and its direction, plus a change.
+fem::Principal perturbed(double s1, double s3, double theta, double dxx, double dyy, double dxy) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  // Tension-positive components of the compression-positive principal state, then the change.
+  const double sxx = -(s1 * c * c + s3 * s * s), syy = -(s1 * s * s + s3 * c * c), sxy = -(s1 - s3) * c * s;
+  return fem::principal_compression_positive(sxx + dxx, syy + dyy, sxy + dxy);
+}
+
+Polygon random_body(Rng& rng) {
+  const int n = rng.uniform_int(5, 8);
+  const double aspect = rng.uniform(0.5, 1.0);
+  Polygon p;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * std::numbers::pi * (i + rng.uniform(-0.3, 0.3)) / n;
+    p.push_back({0.005 * std::cos(a), 0.005 * aspect * std::sin(a)});
+  }
+  return make_ccw(p);
+}
+
+// Contacts as the DEM gives them: a zone around a boundary point, the force pressing inward.
+struct Contact {
+  double s, half;  // arc position and half-width of the zone, m
+  Vec2 force;      // N
+};
+
+std::vector<ContactLoad> loads_of(const fem::BodyModel& m, const std::vector<Contact>& cs) {
+  std::vector<ContactLoad> out;
+  for (const Contact& c : cs) {
+    const Vec2 a = m.boundary_point(c.s - c.half), b = m.boundary_point(c.s + c.half);
+    const Vec2 inward = c.half > 0.0 ? perp(normalized(b - a)) : perp(m.boundary_tangent(c.s));
+    out.push_back({0.5 * (a + b) + 1e-6 * inward, c.force, a, b});
+  }
+  return out;
+}
+
+std::vector<Contact> random_contacts(const fem::BodyModel& m, Rng& rng, double force) {
+  const int n = rng.uniform_int(2, 6);
+  std::vector<Contact> cs;
+  for (int k = 0; k < n; ++k) {
+    const double s = m.perimeter() * (k + rng.uniform(0.1, 0.9)) / n;
+    const double half = rng.uniform() < 0.3 ? 0.0 : rng.uniform(0.001, 0.06) * m.perimeter();
+    const Vec2 a = m.boundary_point(s - 0.01 * m.perimeter()), b = m.boundary_point(s + 0.01 * m.perimeter());
+    const Vec2 in = perp(normalized(b - a)), t = normalized(b - a);
+    cs.push_back({s, half, rng.uniform(0.2, 1.0) * force * normalized(in + rng.uniform(-0.5, 0.5) * t)});
+  }
+  return cs;
+}
+
+// The next state of a load history: small drifts of every force and zone, now and then a jump.
+void drift(const fem::BodyModel& m, Rng& rng, std::vector<Contact>& cs, double force) {
+  for (Contact& c : cs) {
+    c.force += 0.01 * force * Vec2{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)};
+    c.s += 1e-3 * m.perimeter() * rng.uniform(-1.0, 1.0);
+    if (c.half > 0.0) c.half = std::max(1e-6, c.half * (1.0 + 0.02 * rng.uniform(-1.0, 1.0)));
+  }
+  if (rng.uniform() < 0.05) cs[rng.uniform_int(0, static_cast<int>(cs.size()) - 1)].force *= 1.8;
+  if (rng.uniform() < 0.03) cs = random_contacts(m, rng, force);
+}
+
+bool same(const BreakageDecision& a, const BreakageDecision& b) {
+  return a.analysed == b.analysed && a.breaks == b.breaks && a.n_plastic == b.n_plastic && a.rat == b.rat &&
+         a.ind == b.ind && a.first.sf == b.first.sf && a.first.element == b.first.element &&
+         a.line.has_value() == b.line.has_value() && (!a.line || a.line->b == b.line->b) &&
+         a.support_fallback == b.support_fallback;
+}
+
+}  // namespace
+
+TEST(Screen, SlackIsTheLargestSafeChange) {
+  const HoekBrown rock;
+  Rng rng(17);
+  int tight = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const double scale = std::pow(10.0, rng.uniform(5.0, 8.7));
+    double s1 = scale * rng.uniform(-0.3, 1.0), s3 = scale * rng.uniform(-0.3, 1.0);
+    if (s1 < s3) std::swap(s1, s3);
+    const double fac = trial % 3 == 0 ? 0.2 : 1.0;
+    const double slack = element_slack(rock, fac, s1, s3);
+    EXPECT_EQ(slack < 0.0, plastic(rock, fac, s1, s3)) << s1 << " " << s3;
+    if (!(slack > 0.0)) continue;
+    // The worst corner just inside the slack, and random changes of that norm, are not plastic.
+    const double b = slack * (1.0 - 1e-9);
+    EXPECT_FALSE(plastic(rock, fac, s1 + b, s3 - b)) << s1 << " " << s3 << " " << b;
+    for (int k = 0; k < 8; ++k) {
+      const double theta = rng.uniform(0.0, std::numbers::pi);
+      double dxx = rng.uniform(-1.0, 1.0), dyy = rng.uniform(-1.0, 1.0), dxy = rng.uniform(-1.0, 1.0);
+      const double norm = std::abs(0.5 * (dxx + dyy)) + std::hypot(0.5 * (dxx - dyy), dxy);
+      dxx *= b / norm, dyy *= b / norm, dxy *= b / norm;
+      const fem::Principal p = perturbed(s1, s3, theta, dxx, dyy, dxy);
+      EXPECT_FALSE(plastic(rock, fac, p.sigma1, p.sigma3)) << s1 << " " << s3 << " " << b;
+    }
+    // And it is tight: just beyond it the corner fails (unless sigma1 + B <= 0 keeps shear away).
+    const double over = slack * (1.0 + 1e-6) + 1.0;
+    if (plastic(rock, fac, s1 + over, s3 - over)) ++tight;
+  }
+  EXPECT_GT(tight, 5000);
+}
+
+TEST(Screen, ScreenedBodiesNeverBreakAndTheRestAreAnalysedExactly) {
+  // Random bodies under random load histories, with every criterion: whenever the screen skips, the full
+  // analysis agrees that the body does not break; otherwise the decision is the full analysis's.
+  Rng rng(23);
+  long checks = 0, screened = 0, breaks = 0;
+  for (int body = 0; body < 24; ++body) {
+    fem::BodyModelOptions o;
+    o.mesh.target_elements = 150 + 25 * (body % 3);
+    o.elastic.thickness = 0.01;
+    if (body % 4 == 1) o.mesh.zones.push_back({rectangle(0.003, 0.02), 0.25});
+    const fem::BodyModel model(random_body(rng), o);
+    BreakageParams params;
+    params.support = body % 3 == 2 ? Support::kEquilibrium : Support::kPaper;
+    params.criterion = body % 5 == 3 ? Criterion::kInd : body % 5 == 4 ? Criterion::kBoth : Criterion::kRat;
+    params.count_by_area = body % 2 == 1;
+    params.rat_f = body % 6 == 0 ? 0.1 : 0.4;
+    // Forces around the level at which such a body starts to break (a few kN per contact).
+    const double force = rng.uniform(100.0, 6000.0);
+    std::vector<Contact> cs = random_contacts(model, rng, force);
+    ScreenReference ref;
+    Scratch a, b;
+    for (int step = 0; step < 300; ++step) {
+      drift(model, rng, cs, force);
+      const std::vector<ContactLoad> loads = loads_of(model, cs);
+      const BreakageDecision screened_d = analyse_screened(model, loads, params, a, ref);
+      const BreakageDecision full = analyse(model, loads, params, b);
+      ++checks;
+      breaks += full.breaks;
+      if (screened_d.screened) {
+        ++screened;
+        ASSERT_FALSE(full.breaks) << body << " " << step;
+        ASSERT_TRUE(full.analysed);
+        ASSERT_TRUE(screened_d.analysed && !screened_d.breaks);
+      } else {
+        ASSERT_TRUE(same(screened_d, full)) << body << " " << step;
+      }
+    }
+  }
+  EXPECT_GT(breaks, 100) << "too few breaks: the test would prove little";
+  EXPECT_GT(screened, checks / 4) << "the screen hardly ever works";
+  RecordProperty("screened_fraction",
+                 std::to_string(static_cast<double>(screened) / static_cast<double>(checks)));
+}
+
+TEST(Screen, OnlyForTheSquareRootCriterion) {
+  Rng rng(29);
+  const fem::BodyModel model(random_body(rng), {});
+  BreakageParams params;
+  EXPECT_TRUE(screen_applies(model, params));
+  params.rock.a = 0.55;  // the slack's closed form is for a = 0.5
+  EXPECT_FALSE(screen_applies(model, params));
+  std::vector<Contact> cs = random_contacts(model, rng, 100.0);
+  ScreenReference ref;
+  Scratch s;
+  for (int step = 0; step < 5; ++step) {
+    drift(model, rng, cs, 100.0);
+    EXPECT_FALSE(analyse_screened(model, loads_of(model, cs), params, s, ref).screened);
+  }
+  EXPECT_FALSE(ref.valid);
+}
+
+TEST(Screen, ReferenceIsPerBodyAndSurvivesAnyLoadChange) {
+  // A reference stays a valid certificate however far the loads move from it: after a jump to loads
+  // that break the body, the screen gives up and the full analysis decides.
+  Rng rng(31);
+  const fem::BodyModel model(random_body(rng), {});
+  const BreakageParams params;
+  std::vector<Contact> cs = random_contacts(model, rng, 100.0);
+  ScreenReference ref;
+  Scratch s, t;
+  (void)analyse_screened(model, loads_of(model, cs), params, s, ref);
+  ASSERT_TRUE(ref.valid);
+  EXPECT_TRUE(analyse_screened(model, loads_of(model, cs), params, s, ref).screened);
+  for (Contact& c : cs) c.force *= 200.0;
+  const BreakageDecision d = analyse_screened(model, loads_of(model, cs), params, s, ref);
+  EXPECT_FALSE(d.screened);
+  EXPECT_TRUE(same(d, analyse(model, loads_of(model, cs), params, t)));
+}

@@ -1,0 +1,201 @@
+// The breakage screen's data in the body model: the stress bounds b_ek hold for any equilibrated load,
+// the cheap estimate of the boundary forces equals solve_forces(), and the single-precision influence
+// data stays inside the screen's rounding margin.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "core/rng.hpp"
+#include "fem/body_model.hpp"
+#include "geometry/polygon.hpp"
+
+using namespace talus;
+using namespace talus::fem;
+
+namespace {
+
+// A convex particle like the DEM's: 5-8 vertices at jittered angles on an ellipse, ~1 cm across.
+Polygon random_body(Rng& rng) {
+  const int n = rng.uniform_int(5, 8);
+  const double aspect = rng.uniform(0.5, 1.0);
+  Polygon p;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * std::numbers::pi * (i + rng.uniform(-0.3, 0.3)) / n;
+    p.push_back({0.005 * std::cos(a), 0.005 * aspect * std::sin(a)});
+  }
+  return make_ccw(p);
+}
+
+BodyModelOptions options(Rng& rng, int variant) {
+  BodyModelOptions o;
+  o.mesh.target_elements = 120 + 40 * (variant % 3);
+  o.elastic.thickness = 0.01;
+  o.edge_smoothing = variant % 4 == 3;
+  if (variant % 2 == 1)
+    o.mesh.zones.push_back({rectangle(0.003, 0.02, {rng.uniform(-0.002, 0.002), 0.0}), 0.3});
+  return o;
+}
+
+// Spectral norm of a symmetric 2x2 tensor.
+double spectral(double sxx, double syy, double sxy) {
+  return std::abs(0.5 * (sxx + syy)) + std::hypot(0.5 * (sxx - syy), sxy);
+}
+
+// A random contact-like patch load on an arc of the boundary.
+void add_random_load(const BodyModel& m, Rng& rng, LoadCase& lc, double force) {
+  const double s = rng.uniform(0.0, m.perimeter()), len = rng.uniform(0.0, 0.1) * m.perimeter();
+  const Vec2 f = force * Vec2{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)};
+  lc.loads.push_back({m.add_arc_patch(lc, s, s + len), f});
+}
+
+// Random load cases of the kinds the breakage analysis builds: loads balanced by the body's inertia, two
+// pins (each held in x and y), and pin + roller.
+LoadCase random_case(const BodyModel& m, Rng& rng, int kind) {
+  LoadCase lc;
+  const int n = rng.uniform_int(1, 4);
+  for (int k = 0; k < n; ++k) add_random_load(m, rng, lc, rng.uniform(10.0, 2000.0));
+  if (kind == 0) {
+    lc.inertia = true;
+    return lc;
+  }
+  const double p = m.perimeter(), s1 = rng.uniform(0.0, p), s2 = s1 + rng.uniform(0.25, 0.75) * p;
+  const int a = m.add_arc_patch(lc, s1, s1 + rng.uniform(0.0, 0.05) * p);
+  const int b = m.add_arc_patch(lc, s2, s2 + rng.uniform(0.0, 0.05) * p);
+  lc.constraints.push_back({a, {1.0, 0.0}});
+  lc.constraints.push_back({a, {0.0, 1.0}});
+  if (kind == 1) {
+    lc.constraints.push_back({b, {1.0, 0.0}});
+    lc.constraints.push_back({b, {0.0, 1.0}});
+  } else {
+    lc.constraints.push_back({b, m.boundary_tangent(s2)});
+  }
+  return lc;
+}
+
+// sum_k |f_k| b_ek for the boundary nodal forces gb.
+double bound_of(const BodyModel& m, const std::vector<double>& gb, int e) {
+  double b = 0.0;
+  const auto row = m.stress_bound_row(e);
+  for (int k = 0; k < m.n_boundary(); ++k)
+    b += std::hypot(gb[2 * k], gb[2 * k + 1]) * static_cast<double>(row[k]);
+  return b;
+}
+
+}  // namespace
+
+TEST(ScreenData, BoundsCoverTheStressOfEveryEquilibratedLoad) {
+  Rng rng(3);
+  for (int body = 0; body < 8; ++body) {
+    const BodyModel model(random_body(rng), options(rng, body));
+    ASSERT_TRUE(model.has_screen_bounds());
+    const auto top = model.node_stress_bounds();
+    int tight = 0;
+    for (int trial = 0; trial < 30; ++trial) {
+      const LoadCase lc = random_case(model, rng, trial % 3);
+      Workspace ws;
+      ASSERT_EQ(model.solve(lc, ws, SolvePath::kDirect), SolveStatus::kOk);
+      for (int e = 0; e < model.n_elements(); ++e) {
+        const double s = spectral(ws.sxx[e], ws.syy[e], ws.sxy[e]);
+        const double b = bound_of(model, ws.gb, e);
+        ASSERT_LE(s, b * (1.0 + 1e-9)) << body << " " << trial << " " << e;
+        if (s > 0.5 * b) ++tight;
+        // The coarser bounds are above the element's own.
+        for (int k = 0; k < model.n_boundary(); ++k) {
+          const float bek = model.stress_bound_row(e)[k];
+          ASSERT_LE(static_cast<double>(bek), top[k]);
+          ASSERT_LE(bek, model.segment_stress_bound(k / BodyModel::kBoundSegment)[e]);
+        }
+      }
+    }
+    EXPECT_GT(tight, 0) << "the bound is never within a factor 2 of the stress";
+  }
+}
+
+TEST(ScreenData, UnitForceAtOneNodeReachesItsBound) {
+  // A single unit force balanced by the inertia: its stress at each element is within the bound, and at
+  // the element where the bound is largest it is not far below (the bound is a maximum over directions).
+  Rng rng(5);
+  const BodyModel model(random_body(rng), options(rng, 0));
+  for (int k = 0; k < model.n_boundary(); k += 3) {
+    double best = 0.0;
+    for (double angle = 0.0; angle < std::numbers::pi; angle += std::numbers::pi / 32) {
+      LoadCase lc;
+      lc.loads.push_back({model.add_node_patch(lc, k), {std::cos(angle), std::sin(angle)}});
+      lc.inertia = true;
+      Workspace ws;
+      ASSERT_EQ(model.solve(lc, ws, SolvePath::kDirect), SolveStatus::kOk);
+      for (int e = 0; e < model.n_elements(); ++e) {
+        const double s = spectral(ws.sxx[e], ws.syy[e], ws.sxy[e]);
+        ASSERT_LE(s, static_cast<double>(model.stress_bound_row(e)[k]) * (1.0 + 1e-9));
+        best = std::max(best, s);
+      }
+    }
+    EXPECT_GT(best, 0.6 * model.node_stress_bounds()[k]) << k;
+  }
+}
+
+TEST(ScreenData, EstimatedBoundaryForcesEqualSolveForces) {
+  Rng rng(7);
+  for (int body = 0; body < 6; ++body) {
+    const BodyModel model(random_body(rng), options(rng, body));
+    for (int trial = 0; trial < 30; ++trial) {
+      const LoadCase lc = random_case(model, rng, trial % 3);
+      Workspace a, b;
+      ASSERT_TRUE(model.estimate_boundary_forces(lc, a)) << body << " " << trial;
+      ASSERT_EQ(model.solve_forces(lc, b), SolveStatus::kOk);
+      double top = 0.0, diff = 0.0;
+      for (std::size_t j = 0; j < b.gb.size(); ++j) {
+        top = std::max(top, std::abs(b.gb[j]));
+        diff = std::max(diff, std::abs(a.gb[j] - b.gb[j]));
+      }
+      EXPECT_LE(diff, 1e-10 * top) << body << " " << trial;
+    }
+  }
+}
+
+TEST(ScreenData, EstimateDeclinesNearMechanisms) {
+  Rng rng(9);
+  const BodyModel model(random_body(rng), options(rng, 0));
+  LoadCase lc;
+  add_random_load(model, rng, lc, 100.0);
+  const int a = model.add_arc_patch(lc, 0.001, 0.0012);
+  const int b = model.add_arc_patch(lc, 0.001, 0.0012);  // the same place: rotation about it is free
+  lc.constraints = {{a, {1.0, 0.0}}, {a, {0.0, 1.0}}, {b, {1.0, 0.0}}, {b, {0.0, 1.0}}};
+  Workspace ws;
+  EXPECT_FALSE(model.estimate_boundary_forces(lc, ws));
+  lc.constraints.clear();  // loads without supports or inertia: nothing to estimate
+  EXPECT_FALSE(model.estimate_boundary_forces(lc, ws));
+  BodyModelOptions o = options(rng, 0);
+  o.stress_influence = false;  // no influence data, no bounds
+  const BodyModel direct(random_body(rng), o);
+  EXPECT_FALSE(direct.has_screen_bounds());
+}
+
+TEST(ScreenData, SinglePrecisionStressesStayInsideTheScreenMargin) {
+  // The screen allows 1e-4 of the stress scale sum_k |f_k| max_e b_ek for the rounding of the analysis's
+  // stresses; the single-precision influence data must stay well inside it.
+  Rng rng(13);
+  for (int body = 0; body < 6; ++body) {
+    BodyModelOptions o = options(rng, body);
+    const Polygon poly = random_body(rng);
+    const BodyModel fast(poly, o);
+    o.stress_influence = false;
+    const BodyModel exact(poly, o);
+    const auto top = fast.node_stress_bounds();
+    for (int trial = 0; trial < 20; ++trial) {
+      Rng copy = rng;
+      const LoadCase lc = random_case(fast, rng, trial % 3);
+      const LoadCase same = random_case(exact, copy, trial % 3);
+      Workspace a, b;
+      ASSERT_EQ(fast.solve(lc, a), SolveStatus::kOk);
+      ASSERT_EQ(exact.solve(same, b), SolveStatus::kOk);
+      double scale = 0.0, err = 0.0;
+      for (int k = 0; k < fast.n_boundary(); ++k) scale += std::hypot(a.gb[2 * k], a.gb[2 * k + 1]) * top[k];
+      for (int e = 0; e < fast.n_elements(); ++e)
+        err = std::max(err, spectral(a.sxx[e] - b.sxx[e], a.syy[e] - b.syy[e], a.sxy[e] - b.sxy[e]));
+      EXPECT_LT(err, 1e-5 * scale) << body << " " << trial;
+    }
+  }
+}
