@@ -2,6 +2,7 @@
 
 #include <time.h>
 
+#include <algorithm>
 #include <chrono>
 #include <string>
 
@@ -101,6 +102,37 @@ nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int ste
   return j;
 }
 
+namespace {
+
+struct CheckedSteps {
+  double wall_s = 0.0;
+  double cpu_s = 0.0;
+  std::int64_t analysed = 0;
+  std::int64_t screened = 0;
+  std::int64_t events = 0;
+  std::uint64_t hash = 0;
+};
+
+// `steps` DEM steps of `world`, each followed by a breakage check.
+CheckedSteps checked_steps(dem::World world, protocols::Crusher& crusher, int steps) {
+  CheckedSteps out;
+  const std::int64_t analysed0 = crusher.n_analysed(), screened0 = crusher.n_screened();
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = process_cpu_s();
+  for (int s = 0; s < steps; ++s) {
+    world.step();
+    out.events += static_cast<std::int64_t>(crusher.check(world, 0.0).size());
+  }
+  out.wall_s = seconds_since(t0);
+  out.cpu_s = process_cpu_s() - c0;
+  out.analysed = crusher.n_analysed() - analysed0;
+  out.screened = crusher.n_screened() - screened0;
+  out.hash = world.state_hash();
+  return out;
+}
+
+}  // namespace
+
 nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int steps) {
   omp_set_num_threads(threads);
   std::int64_t prep_steps = 0;
@@ -111,34 +143,36 @@ nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int step
   protocols::Crusher crusher(b);
   crusher.check(world, 0.0);  // builds every loaded particle's FE model (not timed)
   const std::size_t models = crusher.n_models();
-  // The same number of steps without and with checks, both from this state.
+  // The same number of steps without checks, with checks (the breakage screen on, as in a run) and with
+  // every check a full analysis (the screen off), all from this state and with the same FE models.
   dem::World without = world;
-  auto t0 = std::chrono::steady_clock::now();
-  double c0 = process_cpu_s();
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = process_cpu_s();
   for (int s = 0; s < steps; ++s) without.step();
   const double dem_s = seconds_since(t0);
   const double dem_cpu_s = process_cpu_s() - c0;
-  std::int64_t analysed = 0;
-  std::int64_t events = 0;
-  t0 = std::chrono::steady_clock::now();
-  c0 = process_cpu_s();
-  for (int s = 0; s < steps; ++s) {
-    world.step();
-    events += static_cast<std::int64_t>(crusher.check(world, 0.0).size());
-    analysed += crusher.last().analysed;
-  }
-  const double wb_s = seconds_since(t0);
-  const double wb_cpu_s = process_cpu_s() - c0;
-  nlohmann::ordered_json j =
-      bench_record("biaxial-wb-" + std::to_string(n_particles), n_particles, steps, threads, wb_s, wb_cpu_s);
-  j["checks_per_s"] = static_cast<double>(analysed) / wb_s;
+  const CheckedSteps wb = checked_steps(world, crusher, steps);
+  dem::World again = world;
+  crusher.check(again, 0.0);  // models of any particle that split in the screened run (not timed)
+  crusher.set_screening(false);
+  const CheckedSteps exact = checked_steps(world, crusher, steps);
+  nlohmann::ordered_json j = bench_record("biaxial-wb-" + std::to_string(n_particles), n_particles, steps,
+                                          threads, wb.wall_s, wb.cpu_s);
+  j["checks_per_s"] = static_cast<double>(wb.analysed) / wb.wall_s;
   j["dem_only_wall_s"] = dem_s;
-  j["step_cost_ratio"] = wb_s / dem_s;
+  j["step_cost_ratio"] = wb.wall_s / dem_s;
   j["dem_only_cpu_s"] = dem_cpu_s;
-  j["step_cost_ratio_cpu"] = wb_cpu_s / dem_cpu_s;
-  j["analysed_per_step"] = static_cast<double>(analysed) / steps;
+  j["step_cost_ratio_cpu"] = wb.cpu_s / dem_cpu_s;
+  j["analysed_per_step"] = static_cast<double>(wb.analysed) / steps;
+  j["screened_fraction"] =
+      static_cast<double>(wb.screened) / static_cast<double>(std::max<std::int64_t>(1, wb.analysed));
+  j["exact_wall_s"] = exact.wall_s;
+  j["step_cost_ratio_exact"] = exact.wall_s / dem_s;
+  j["step_cost_ratio_exact_cpu"] = exact.cpu_s / dem_cpu_s;
+  j["screen_speedup_cpu"] = exact.cpu_s / wb.cpu_s;
+  j["same_result_with_and_without_screen"] = wb.hash == exact.hash && wb.events == exact.events;
   j["fe_models"] = models;
-  j["break_events"] = events;
+  j["break_events"] = wb.events;
   j["preparation_steps"] = prep_steps;
   return j;
 }

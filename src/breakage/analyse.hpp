@@ -66,6 +66,7 @@ struct Scratch {
   std::vector<double> segment_change;
   std::vector<int> changed_segments;
   std::vector<float> coarse;
+  std::vector<unsigned char> doubt;  // per element: whether the coarse bounds leave it in doubt
 };
 
 struct FirstPlastic {

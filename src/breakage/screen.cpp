@@ -97,6 +97,16 @@ TALUS_SIMD_CLONES void add_scaled(int n, const float* __restrict col, float f, f
   for (int e = 0; e < n; ++e) acc[e] += f * col[e];
 }
 
+// doubt[e] = 1 where neither coarse bound of B_e - b_max, or the segments' sum acc[e] allowed kSingleSum
+// for its rounding - is covered by slack[e] - margin (vectorised).
+TALUS_SIMD_CLONES void in_doubt(int n, const float* __restrict slack, const float* __restrict acc,
+                                double margin, double b_max, unsigned char* __restrict doubt) {
+  for (int e = 0; e < n; ++e) {
+    const double s = static_cast<double>(slack[e]) - margin;
+    doubt[e] = s >= b_max || s >= kSingleSum * static_cast<double>(acc[e]) ? 0 : 1;  // NaN: in doubt
+  }
+}
+
 // Points 1-6 of screen.hpp: true when the current loads (scratch.load_case) provably leave fewer plastic
 // elements than a break needs. An element's B_e is bounded from the cheapest end, as far as needed to
 // show that its slack covers it: b_max (every node at its worst element); each segment of nodes at its
@@ -114,12 +124,14 @@ bool cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scr
   for (int s : scratch.changed_segments)
     add_scaled(ne, model.segment_stress_bound(s).data(), round_up(scratch.segment_change[s]), coarse.data());
   const double margin = kRelativeMargin * scale;
+  scratch.doubt.resize(ne);
+  in_doubt(ne, ref.slack.data(), coarse.data(), margin, b_max, scratch.doubt.data());
   const Budget budget = plastic_budget(model, params);
   const auto areas = model.areas();
   double possible = 0.0;
   for (int e = 0; e < ne; ++e) {
+    if (!scratch.doubt[e]) continue;
     const double slack = static_cast<double>(ref.slack[e]) - margin;
-    if (slack >= b_max || slack >= kSingleSum * static_cast<double>(coarse[e])) continue;
     const auto row = model.stress_bound_row(e);
     double b = 0.0;
     for (int k : scratch.changed) b += scratch.change[k] * static_cast<double>(row[k]);

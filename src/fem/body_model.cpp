@@ -51,6 +51,10 @@ BodyModel::BodyModel(std::span<const Vec2> polygon, const BodyModelOptions& opti
         break;
       }
   if (corners_.size() != ccw.size()) throw std::runtime_error("mesh lost a corner of the body");
+  for (std::size_t k = 0; k < corners_.size(); ++k) {
+    corner_edge_.push_back(corners_[(k + 1) % corners_.size()] - corners_[k]);
+    corner_length2_.push_back(length_squared(corner_edge_.back()));
+  }
   build_matrices();
   if (options.stress_influence) build_influence();
 }

@@ -127,6 +127,7 @@ struct Workspace {
   std::vector<int> loaded;          // the loaded DOFs (gb != 0), ascending
   std::vector<unsigned char> rows;  // constraint_block_influence: the rows of D v_k it forms (flags, list)
   std::vector<int> row_list;
+  std::vector<PatchEntry> support_nodes;  // estimate_boundary_forces: the supported patches, node by node
   std::vector<double> wk;
   std::vector<double> uacc;
   Eigen::FullPivLU<Eigen::MatrixXd> lu;
@@ -216,7 +217,7 @@ class BodyModel {
     double w[4][4][2][2] = {};  // W(P_a, P_b) for a <= b
     double h[4][2] = {};
   };
-  void support_blocks(const LoadCase& lc, const Workspace& ws, SupportBlocks& out) const;
+  void support_blocks(const LoadCase& lc, Workspace& ws, SupportBlocks& out) const;
   Eigen::VectorXd full_load(const Workspace& ws) const;
   void solve_reduced(const Eigen::VectorXd& g, Eigen::VectorXd& u) const;  // K0 u = g, u_fixed = 0
   SolveStatus balance(const LoadCase& lc, Workspace& ws, bool use_influence) const;
@@ -239,12 +240,14 @@ class BodyModel {
   std::vector<int> dof_;
   double d11_ = 0.0, d12_ = 0.0, d33_ = 0.0;
   double total_area_ = 0.0;
-  std::vector<double> arc_;          // arc length at boundary node k (size n_b + 1; last = perimeter)
-  std::vector<Vec2> corners_;        // the body's vertices (ccw), for O(n_vertices) projections
-  std::vector<double> corner_arc_;   // arc length of each corner
-  std::vector<int> bnode_of_node_;   // boundary index of each node, -1 if interior
-  std::array<int, 3> fixed_dofs_{};  // the three rigid-body DOFs held at zero in K0
-  std::vector<int> reduced_;         // full DOF -> reduced index, -1 for fixed DOFs
+  std::vector<double> arc_;             // arc length at boundary node k (size n_b + 1; last = perimeter)
+  std::vector<Vec2> corners_;           // the body's vertices (ccw), for O(n_vertices) projections
+  std::vector<double> corner_arc_;      // arc length of each corner
+  std::vector<Vec2> corner_edge_;       // corner k to corner k + 1
+  std::vector<double> corner_length2_;  // its squared length
+  std::vector<int> bnode_of_node_;      // boundary index of each node, -1 if interior
+  std::array<int, 3> fixed_dofs_{};     // the three rigid-body DOFs held at zero in K0
+  std::vector<int> reduced_;            // full DOF -> reduced index, -1 for fixed DOFs
   std::array<std::vector<double>, 3> patterns_;  // body-force patterns, nodal forces per unit coefficient
   std::array<std::array<double, 3>, 3> pattern_totals_{};  // [pattern][fx, fy, moment about origin]
   std::shared_ptr<const Factor> factor_;

@@ -83,8 +83,9 @@ void solve_small(double (&a)[7][8], int dim, double (&x)[7]) {
 // pieces of balance()'s constraint block: W(P, Q) = sum_{i in P, j in Q} w_i w_j D_ij (2x2 blocks of the
 // boundary flexibility D) and h(P) = sum_{i in P} w_i (D g)_i over the loaded DOFs only, so that
 // A_kl = d_k^T W(P_k, P_l) d_l and v_k^T D g = d_k . h(P_k). D is symmetric: row 2i of D is column 2i
-// of dbb_, contiguous.
-void BodyModel::support_blocks(const LoadCase& lc, const Workspace& ws, SupportBlocks& out) const {
+// of dbb_, contiguous. A patch lists an inner node once per edge it touches, next to each other; those
+// entries are merged first.
+void BodyModel::support_blocks(const LoadCase& lc, Workspace& ws, SupportBlocks& out) const {
   const std::size_t m = 2 * static_cast<std::size_t>(n_boundary());
   const int n = static_cast<int>(lc.constraints.size());
   int patch[4];
@@ -96,22 +97,33 @@ void BodyModel::support_blocks(const LoadCase& lc, const Workspace& ws, SupportB
     if (slot == out.n) patch[out.n++] = pk;
     out.slot[k] = slot;
   }
+  std::vector<PatchEntry>& nodes = ws.support_nodes;  // patch a: nodes[begin[a], begin[a + 1])
+  nodes.clear();
+  int begin[5] = {};
   for (int a = 0; a < out.n; ++a) {
     const Patch& pa = lc.patches[patch[a]];
     for (int q = pa.begin; q < pa.end; ++q) {
-      const double wq = lc.entries[q].weight;
-      const double* dx = &dbb_[static_cast<std::size_t>(2 * lc.entries[q].bnode) * m];
+      if (static_cast<int>(nodes.size()) > begin[a] && nodes.back().bnode == lc.entries[q].bnode)
+        nodes.back().weight += lc.entries[q].weight;
+      else
+        nodes.push_back(lc.entries[q]);
+    }
+    begin[a + 1] = static_cast<int>(nodes.size());
+  }
+  for (int a = 0; a < out.n; ++a) {
+    for (int qa = begin[a]; qa < begin[a + 1]; ++qa) {
+      const PatchEntry ea = nodes[qa];
+      const double* dx = &dbb_[static_cast<std::size_t>(2 * ea.bnode) * m];
       const double* dy = dx + m;
       double rx = 0.0, ry = 0.0;
       for (int j : ws.loaded) rx += dx[j] * ws.gb[j], ry += dy[j] * ws.gb[j];
-      out.h[a][0] += wq * rx;
-      out.h[a][1] += wq * ry;
+      out.h[a][0] += ea.weight * rx;
+      out.h[a][1] += ea.weight * ry;
       for (int b = a; b < out.n; ++b) {
-        const Patch& pb = lc.patches[patch[b]];
         auto& w = out.w[a][b];
-        for (int q2 = pb.begin; q2 < pb.end; ++q2) {
-          const int j = 2 * lc.entries[q2].bnode;
-          const double ww = wq * lc.entries[q2].weight;
+        for (int qb = begin[b]; qb < begin[b + 1]; ++qb) {
+          const int j = 2 * nodes[qb].bnode;
+          const double ww = ea.weight * nodes[qb].weight;
           w[0][0] += ww * dx[j];
           w[0][1] += ww * dx[j + 1];
           w[1][0] += ww * dy[j];

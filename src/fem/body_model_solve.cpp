@@ -24,8 +24,8 @@ double BodyModel::arc_position(Vec2 p) const {
   std::size_t k_best = nc;  // none yet
   for (std::size_t k = 0; k < nc; ++k) {
     const Vec2 a = corners_[k];
-    const Vec2 e = (k + 1 < nc ? corners_[k + 1] : corners_[0]) - a;
-    const double t = std::clamp(dot(p - a, e) / length_squared(e), 0.0, 1.0);
+    const Vec2 e = corner_edge_[k];
+    const double t = std::clamp(dot(p - a, e) / corner_length2_[k], 0.0, 1.0);
     const double d = length_squared(a + t * e - p);
     if (d < best) best = d, t_best = t, k_best = k;
   }
