@@ -13,19 +13,31 @@ int BodyModel::edge_at(double s) const {
   const double p = perimeter();
   s = fmod_positive(s, p);
   if (s < 0.0) s += p;
-  const auto it = std::upper_bound(arc_.begin(), arc_.end(), s);
-  const int k = static_cast<int>(it - arc_.begin()) - 1;
-  return std::clamp(k, 0, n_boundary() - 1);
+  const int nb = n_boundary();
+  if (!(s >= 0.0 && s < p)) {
+    const auto it = std::upper_bound(arc_.begin(), arc_.end(), s);
+    return std::clamp(static_cast<int>(it - arc_.begin()) - 1, 0, nb - 1);
+  }
+  // The last k with arc_[k] <= s, which std::upper_bound - 1 would find (arc_[0] = 0 <= s < arc_[nb]):
+  // boundary nodes are nearly evenly spaced, so a proportional guess is a step or two away from it.
+  const double* arc = arc_.data();
+  int k = std::min(static_cast<int>(s / p * nb), nb - 1);
+  while (k > 0 && arc[k] > s) --k;
+  while (k + 1 < nb && arc[k + 1] <= s) ++k;
+  return k;
 }
 
 double BodyModel::arc_position(Vec2 p) const {
   const std::size_t nc = corners_.size();
+  const Vec2* corners = corners_.data();
+  const Vec2* edges = corner_edge_.data();
+  const double* length2 = corner_length2_.data();
   double best = INFINITY, t_best = 0.0;
   std::size_t k_best = nc;  // none yet
   for (std::size_t k = 0; k < nc; ++k) {
-    const Vec2 a = corners_[k];
-    const Vec2 e = corner_edge_[k];
-    const double t = std::clamp(dot(p - a, e) / corner_length2_[k], 0.0, 1.0);
+    const Vec2 a = corners[k];
+    const Vec2 e = edges[k];
+    const double t = std::clamp(dot(p - a, e) / length2[k], 0.0, 1.0);
     const double d = length_squared(a + t * e - p);
     if (d < best) best = d, t_best = t, k_best = k;
   }

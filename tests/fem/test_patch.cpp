@@ -1,6 +1,7 @@
 // Patch test, elastic displacements and equilibrium of loads and reactions (METHOD.md section 11).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "fem/body_model.hpp"
@@ -209,5 +210,37 @@ TEST(Patches, WeightsSumToOneAndMeanIsArcCentre) {
       EXPECT_NEAR(lc.patches[p].mean.x, mid.x, 1e-14);
       EXPECT_NEAR(lc.patches[p].mean.y, mid.y, 1e-14);
     }
+  }
+}
+
+TEST(Patches, BoundaryLookupMatchesABinarySearchBitForBit) {
+  // boundary_point() finds the edge of an arc position from a proportional guess; it must land on the
+  // edge std::upper_bound finds, for positions on nodes, next to them, around the loop and beyond it.
+  const Polygon body{{-0.011, -0.009}, {0.012, -0.01}, {0.016, 0.004}, {0.003, 0.013}, {-0.013, 0.006}};
+  const BodyModel model(body, options(180));
+  const auto& nodes = model.mesh().nodes;
+  const auto& loop = model.mesh().boundary;
+  const int nb = model.n_boundary();
+  std::vector<double> arc(nb + 1, 0.0);
+  for (int k = 0; k < nb; ++k) arc[k + 1] = arc[k] + length(nodes[loop[(k + 1) % nb]] - nodes[loop[k]]);
+  const double p = model.perimeter();
+  ASSERT_EQ(arc[nb], p);
+  auto reference = [&](double s) {
+    double local = std::fmod(s, p);
+    if (local < 0.0) local += p;
+    const int k = std::clamp(
+        static_cast<int>(std::upper_bound(arc.begin(), arc.end(), local) - arc.begin()) - 1, 0, nb - 1);
+    const double xi = std::clamp((local - arc[k]) / (arc[k + 1] - arc[k]), 0.0, 1.0);
+    const Vec2 a = nodes[loop[k]], b = nodes[loop[(k + 1) % nb]];
+    return a + xi * (b - a);
+  };
+  std::vector<double> probes;
+  for (int k = 0; k <= nb; ++k)
+    for (double d : {-1e-12, 0.0, 1e-12}) probes.push_back(arc[k] + d * p);
+  for (int i = 0; i < 2000; ++i) probes.push_back((-1.0 + 3.0 * i / 2000.0) * p);
+  for (double s : probes) {
+    const Vec2 got = model.boundary_point(s), want = reference(s);
+    EXPECT_EQ(got.x, want.x) << s;
+    EXPECT_EQ(got.y, want.y) << s;
   }
 }
