@@ -126,6 +126,14 @@ bool cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scr
   const double margin = kRelativeMargin * scale;
   scratch.doubt.resize(ne);
   in_doubt(ne, ref.slack.data(), coarse.data(), margin, b_max, scratch.doubt.data());
+  // The elements in doubt read their rows of b_ek from memory: ask for all of them before the first is
+  // needed, so that the cache misses overlap instead of queueing one after the other.
+  const std::size_t row_bytes = model.stress_bound_row(0).size_bytes();
+  for (int e = 0; e < ne; ++e)
+    if (scratch.doubt[e]) {
+      const char* row = reinterpret_cast<const char*>(model.stress_bound_row(e).data());
+      for (std::size_t b = 0; b < row_bytes; b += 64) __builtin_prefetch(row + b);
+    }
   const Budget budget = plastic_budget(model, params);
   const auto areas = model.areas();
   double possible = 0.0;
