@@ -1,8 +1,9 @@
 // `talus sweep SWEEP.toml`: a parameter study. Every case of the sweep file runs as its own `talus run`
 // into DIR/CASE_NAME/, side by side on the local cores (--jobs) or spread over MPI ranks (rank r takes
-// cases r, r + size, ...); rank 0 then gathers every case's figures into DIR/sweep.csv, in the order the
-// cases are defined, so the results do not depend on how the cases were spread. Run again into the same
-// DIR, a sweep skips the cases that completed and reruns the others.
+// cases r, r + size, ... of those that do not repeat an earlier case's configuration); rank 0 then gathers
+// every case's figures into DIR/sweep.csv, in the order the cases are defined, so the results do not depend
+// on how the cases were spread. Run again into the same DIR, a sweep skips the cases that completed and
+// reruns the others.
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
@@ -208,13 +209,21 @@ int sweep(const SweepOptions& o) {
   fs::create_directories(s.out);
   if (r.rank == 0)
     talus::io::write_file_atomic(s.out / "sweep.resolved.toml", talus::io::sweep_resolved_toml(plan));
-  // 2. This rank's cases: r, r + size, ...
+  // 2. This rank's cases: of the cases that do not repeat an earlier one's configuration, r, r + size, ...
+  //    Each repeat then gets the results of its original from the rank that ran it.
   talus::app::install_stop_handlers();
   std::vector<std::size_t> mine;
-  for (std::size_t i = static_cast<std::size_t>(r.rank); i < plan.cases.size();
-       i += static_cast<std::size_t>(r.size))
-    mine.push_back(i);
+  std::size_t originals = 0;
+  for (std::size_t i = 0; i < plan.cases.size(); ++i) {
+    if (plan.cases[i].same_as >= 0) continue;
+    if (originals++ % static_cast<std::size_t>(r.size) == static_cast<std::size_t>(r.rank)) mine.push_back(i);
+  }
+  if (r.rank == 0 && !s.quiet && originals < plan.cases.size())
+    fmt::print(stderr,
+               "{}{} of {} cases repeat the configuration of an earlier case: run once, results copied\n",
+               s.prefix, plan.cases.size() - originals, plan.cases.size());
   Statuses status = talus::app::run_cases(plan, mine, s);
+  status.merge(talus::app::copy_repeats(plan, status, s));
   if (!r.gather) return all_completed(status) ? 0 : 1;
   // Only rank 0 reports the sweep's outcome: a rank that exits non-zero makes mpirun kill the others.
   if (r.rank != 0) {

@@ -15,6 +15,7 @@
 
 #include "case_processes.hpp"
 #include "core/error.hpp"
+#include "io/files.hpp"
 
 namespace talus::app {
 namespace {
@@ -81,6 +82,27 @@ int lock_case(const fs::path& out, const std::string& name, bool wait) {
   if (flock(fd, LOCK_EX | (wait ? 0 : LOCK_NB)) == 0) return fd;
   close(fd);
   return -1;
+}
+
+// DIR/to becomes a copy of DIR/from (a completed case of the same configuration), built beside it and
+// renamed into place, so that it is whole or absent. The copy's config.resolved.toml and summary.json name
+// it.
+void copy_case_folder(const fs::path& out, const io::SweepCase& from, const io::SweepCase& to) {
+  const fs::path tmp = out / ".sweep" / ("copy-" + to.name), dest = out / to.name;
+  fs::remove_all(tmp);
+  fs::copy(out / from.name, tmp, fs::copy_options::recursive);
+  fs::remove_all(tmp / "checkpoint");
+  talus::io::write_file_atomic(tmp / "config.resolved.toml", to.resolved_toml);
+  std::ifstream in(tmp / "summary.json");
+  nlohmann::ordered_json summary = nlohmann::ordered_json::parse(in, nullptr, false);
+  in.close();
+  if (summary.is_object()) {
+    summary["case"] = to.name;
+    summary["same_configuration_as"] = from.name;
+    talus::io::write_file_atomic(tmp / "summary.json", summary.dump(2) + "\n");
+  }
+  fs::remove_all(dest);
+  fs::rename(tmp, dest);
 }
 
 std::string last_line(const std::string& text) {
@@ -254,6 +276,34 @@ void check_case_folders(const io::SweepPlan& plan, const SweepSettings& s) {
 SweepStatuses run_cases(const io::SweepPlan& plan, const std::vector<std::size_t>& indices,
                         const SweepSettings& s) {
   return Scheduler(plan, s).run(indices);
+}
+
+SweepStatuses copy_repeats(const io::SweepPlan& plan, const SweepStatuses& originals,
+                           const SweepSettings& s) {
+  SweepStatuses out;
+  for (std::size_t i = 0; i < plan.cases.size(); ++i) {
+    const io::SweepCase& c = plan.cases[i];
+    const auto o = c.same_as < 0 ? originals.end() : originals.find(static_cast<std::size_t>(c.same_as));
+    if (o == originals.end()) continue;
+    if (o->second != "completed" || stop_requested()) {
+      out[i] = o->second == "completed" ? "not run" : o->second;
+      continue;
+    }
+    const int fd = lock_case(s.out, c.name, true);
+    if (fd < 0) {
+      out[i] = "not run";
+      continue;
+    }
+    if (prior_state(s.out / c.name, c, s.force) != Prior::kCompleted) {
+      copy_case_folder(s.out, plan.cases[o->first], c);
+      if (!s.quiet)
+        fmt::print(stderr, "{}{}: the same configuration as {}; its results copied\n", s.prefix, c.name,
+                   plan.cases[o->first].name);
+    }
+    close(fd);
+    out[i] = "completed";
+  }
+  return out;
 }
 
 }  // namespace talus::app

@@ -38,4 +38,9 @@ void check_case_folders(const io::SweepPlan& plan, const SweepSettings& s);
 SweepStatuses run_cases(const io::SweepPlan& plan, const std::vector<std::size_t>& indices,
                         const SweepSettings& s);
 
+// The statuses of the cases that repeat one of `originals` (io::SweepCase::same_as). A repeat of a
+// completed case gets a copy of its folder, with its own config.resolved.toml and, in summary.json, its
+// own name and `same_configuration_as`; a repeat of a case that did not complete shares its status.
+SweepStatuses copy_repeats(const io::SweepPlan& plan, const SweepStatuses& originals, const SweepSettings& s);
+
 }  // namespace talus::app

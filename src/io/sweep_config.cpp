@@ -375,8 +375,20 @@ std::string cell_text(const toml::node& n) {
   return os.str();
 }
 
-// Loads every case's configuration as `talus run` will, so that nothing runs unless all cases are valid.
+// A configuration without what results do not depend on (the case's name, its thread count), as text:
+// two cases with the same key give the same results.
+std::string results_key(toml::table t) {
+  t.erase("name");
+  if (toml::table* run = t["run"].as_table()) run->erase("threads");
+  std::ostringstream os;
+  os << t;
+  return os.str();
+}
+
+// Loads every case's configuration as `talus run` will, so that nothing runs unless all cases are valid;
+// marks the cases that repeat an earlier one.
 void validate(SweepPlan& plan) {
+  std::map<std::string, int> first;  // results key -> first case with it
   for (SweepCase& c : plan.cases) {
     try {
       c.resolved_toml = load_case(plan.base.string(), c.run_overrides()).resolved_toml;
@@ -389,6 +401,9 @@ void validate(SweepPlan& plan) {
       const toml::node_view v = resolved.at_path(key);
       c.column_values.push_back(v ? cell_text(*v.node()) : std::string{});
     }
+    const int index = static_cast<int>(&c - plan.cases.data());
+    const auto [it, fresh] = first.emplace(results_key(resolved), index);
+    if (!fresh) c.same_as = it->second;
   }
 }
 

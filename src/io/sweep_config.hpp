@@ -23,6 +23,9 @@ struct SweepCase {
   std::vector<SweepOverride> overrides;    // [set], then the varied values or the case's own set table
   std::vector<std::string> column_values;  // effective value (SI) of every SweepPlan::columns key
   std::string resolved_toml;               // the case's effective configuration (as config.resolved.toml)
+  // The first earlier case whose configuration is the same but for its name and thread count, whose
+  // results are therefore this case's too (the sweep runs it once and copies them), or -1.
+  int same_as = -1;
   // The `--set` arguments of `talus run` for this case, the case name included.
   std::vector<std::string> run_overrides() const;
 };

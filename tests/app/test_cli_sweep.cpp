@@ -192,6 +192,38 @@ TEST_F(CliSweep, FailedCasesAreRecordedAndTheOthersFinish) {
   EXPECT_EQ(again[5], rows[5]);
 }
 
+TEST_F(CliSweep, ACaseThatRepeatsAnotherIsRunOnceAndGetsItsResults) {
+  // "again" is the third case of the product under another name (the reference study repeats its base
+  // rock and its base Rat_F this way).
+  write(kRoot / "repeat.toml", std::string(kSweep) +
+                                   "[[case]]\nname = \"again\"\nset = { \"test.confining_pressure\" = "
+                                   "\"8e6 Pa\", \"breakage.enabled\" = true }\n");
+  const fs::path out = kRoot / "repeat";
+  const std::string args = "sweep " + (kRoot / "repeat.toml").string() + " --out " + out.string();
+  ASSERT_EQ(talus(args, kRoot / "repeat.log"), 0) << slurp(kRoot / "repeat.log");
+  const std::string log = slurp(kRoot / "repeat.log");
+  EXPECT_NE(log.find("1 of 5 cases repeat the configuration of an earlier case"), std::string::npos) << log;
+  EXPECT_NE(log.find("4 of 4 cases to run"), std::string::npos) << log;
+  EXPECT_NE(log.find("again: the same configuration as " + kCases[2] + "; its results copied"),
+            std::string::npos)
+      << log;
+  for (const char* f : {"history.csv", "breaks.csv", "particles_final.csv"})
+    EXPECT_EQ(slurp(out / "again" / f), slurp(kRoot / "j1" / kCases[2] / f)) << f;
+  const std::string summary = slurp(out / "again" / "summary.json");
+  EXPECT_NE(summary.find("\"case\": \"again\""), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"same_configuration_as\": \"" + kCases[2] + "\""), std::string::npos);
+  EXPECT_NE(slurp(out / "again" / "config.resolved.toml").find("name = 'again'"), std::string::npos);
+  const std::vector<std::string> rows = lines_of(without_wall_time(slurp(out / "sweep.csv")));
+  const std::vector<std::string> ref = lines_of(reference());
+  ASSERT_EQ(rows.size(), 6U);
+  for (std::size_t k = 1; k < 5; ++k) EXPECT_EQ(rows[k], ref[k]);
+  EXPECT_EQ(rows[5].substr(rows[5].find(',')), ref[3].substr(ref[3].find(',')));
+  // Run again: nothing to run, and the copy is kept.
+  ASSERT_EQ(talus(args, kRoot / "repeat2.log"), 0) << slurp(kRoot / "repeat2.log");
+  EXPECT_NE(slurp(kRoot / "repeat2.log").find("0 of 4 cases to run"), std::string::npos);
+  EXPECT_EQ(slurp(out / "again" / "summary.json"), summary);
+}
+
 TEST_F(CliSweep, AKilledSweepRunAgainGivesTheSameResults) {
   const fs::path out = kRoot / "killed";
   const pid_t pid = fork();

@@ -88,6 +88,21 @@ TEST_F(SweepConfig, ExplicitCasesFollowTheProductAndOverrideSet) {
   EXPECT_EQ(p.cases[3].column_values[4], "0.3");
 }
 
+TEST_F(SweepConfig, CasesThatRepeatAnEarlierConfigurationAreMarked) {
+  // "again" sets, in other units and another order, what "seed=2" is (its name does not count); "other"
+  // differs by one value.
+  const SweepPlan p = load(
+      "base = \"base.toml\"\n"
+      "[vary]\n\"sample.seed\" = [1, 2]\n"
+      "[[case]]\nname = \"again\"\nset = { \"rock.sigma_c\" = \"300e6 Pa\", \"sample.seed\" = 2 }\n"
+      "[[case]]\nname = \"other\"\nset = { \"sample.seed\" = 2, \"rock.sigma_c\" = \"301 MPa\" }\n");
+  ASSERT_EQ(p.cases.size(), 4U);
+  EXPECT_EQ(p.cases[0].same_as, -1);
+  EXPECT_EQ(p.cases[1].same_as, -1);
+  EXPECT_EQ(p.cases[2].same_as, 1);
+  EXPECT_EQ(p.cases[3].same_as, -1);
+}
+
 TEST_F(SweepConfig, ValuesKeepTheirTomlTypeAndNestedTablesAreDottedKeys) {
   const SweepPlan p = load(
       "base = \"base.toml\"\n"
