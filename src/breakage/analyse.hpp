@@ -67,6 +67,7 @@ struct Scratch {
   std::vector<int> changed_segments;
   std::vector<float> coarse;
   std::vector<unsigned char> doubt;  // per element: whether the coarse bounds leave it in doubt
+  std::vector<int> doubt_order;      // the elements in doubt, those plastic in the reference first
 };
 
 struct FirstPlastic {

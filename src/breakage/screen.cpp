@@ -126,24 +126,29 @@ bool cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scr
   const double margin = kRelativeMargin * scale;
   scratch.doubt.resize(ne);
   in_doubt(ne, ref.slack.data(), coarse.data(), margin, b_max, scratch.doubt.data());
-  // The elements in doubt read their rows of b_ek from memory: ask for all of them before the first is
-  // needed, so that the cache misses overlap instead of queueing one after the other.
-  const std::size_t row_bytes = model.stress_bound_row(0).size_bytes();
+  // The elements in doubt, the plastic ones (negative slack: B_e >= 0 cannot be covered) first, so that
+  // a screen that must fail fails before reading any row of b_ek.
+  std::vector<int>& order = scratch.doubt_order;
+  order.clear();
   for (int e = 0; e < ne; ++e)
-    if (scratch.doubt[e]) {
-      const char* row = reinterpret_cast<const char*>(model.stress_bound_row(e).data());
-      for (std::size_t b = 0; b < row_bytes; b += 64) __builtin_prefetch(row + b);
-    }
+    if (scratch.doubt[e] && ref.slack[e] < 0.0F) order.push_back(e);
+  const std::size_t n_plastic = order.size();
+  for (int e = 0; e < ne; ++e)
+    if (scratch.doubt[e] && !(ref.slack[e] < 0.0F)) order.push_back(e);
   const Budget budget = plastic_budget(model, params);
   const auto areas = model.areas();
   double possible = 0.0;
-  for (int e = 0; e < ne; ++e) {
-    if (!scratch.doubt[e]) continue;
-    const double slack = static_cast<double>(ref.slack[e]) - margin;
-    const auto row = model.stress_bound_row(e);
-    double b = 0.0;
-    for (int k : scratch.changed) b += scratch.change[k] * static_cast<double>(row[k]);
-    if (slack >= b) continue;
+  for (std::size_t q = 0; q < order.size(); ++q) {
+    const int e = order[q];
+    if (q >= n_plastic) {
+      // Each row is read from memory: ask for the one after next while this one is summed.
+      if (q + 2 < order.size()) __builtin_prefetch(model.stress_bound_row(order[q + 2]).data());
+      const double slack = static_cast<double>(ref.slack[e]) - margin;
+      const auto row = model.stress_bound_row(e);
+      double b = 0.0;
+      for (int k : scratch.changed) b += scratch.change[k] * static_cast<double>(row[k]);
+      if (slack >= b) continue;
+    }
     possible += budget.by_area ? areas[e] : 1.0;
     if (possible >= budget.limit) return false;
   }
@@ -160,11 +165,15 @@ void remember(const fem::BodyModel& model, const BreakageParams& params, const S
   const auto fac = model.strength_factors();
   // The criterion's share of the rounding margin (point 6) is taken off here, once.
   const double strength_margin = kStrengthMargin * params.rock.sigma_c;
+  const auto areas = model.areas();
+  double plastic = 0.0;
   for (int e = 0; e < ne; ++e) {
     const double slack =
         element_slack(params.rock, fac[e], scratch.elements.sigma1[e], scratch.elements.sigma3[e]);
     ref.slack[e] = round_down(slack - strength_margin * fac[e]);
+    if (ref.slack[e] < 0.0F) plastic += params.count_by_area ? areas[e] : 1.0;
   }
+  ref.hopeless = plastic >= plastic_budget(model, params).limit;
 }
 
 }  // namespace
@@ -192,7 +201,7 @@ BreakageDecision analyse_screened(const fem::BodyModel& model, std::span<const C
   d.n_elements = model.n_elements();
   if (!build_load_case(model, contacts, params, scratch)) return d;
   const bool applies = screen_applies(model, params);
-  if (applies && ref.valid && cannot_break(model, params, scratch, ref)) {
+  if (applies && ref.valid && !ref.hopeless && cannot_break(model, params, scratch, ref)) {
     d.analysed = true;
     d.screened = true;
     return d;

@@ -54,6 +54,10 @@ struct ScreenReference {
   std::vector<double> gb;    // boundary nodal forces: loads + support reactions, N (2 n_b)
   std::vector<float> slack;  // per element, Pa, less the criterion's rounding margin, rounded down
                              // (negative: plastic)
+  // The elements with negative slack (plastic in the reference) weigh at least what a break needs: no
+  // change of the loads can make their slack cover it, so the screen cannot succeed from this
+  // reference (a particle that broke, or whose split was vetoed), and is not tried.
+  bool hopeless = false;
 };
 
 // The largest spectral-norm change of an element's stress that cannot make it plastic (point 4 above;

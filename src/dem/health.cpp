@@ -7,6 +7,10 @@
 namespace talus::dem {
 namespace {
 
+// Contact depth limits, in sizes (min Feret width) of the smaller particle (health.hpp).
+constexpr double kDepthLimit = 0.5;
+constexpr double kBoundaryDepthLimit = 1.0;
+
 bool finite(Vec2 v) {
   return std::isfinite(v.x) && std::isfinite(v.y);
 }
@@ -41,16 +45,18 @@ std::optional<HealthIssue> check_health(const World& w) {
   }
   for (const Contact& c : w.contacts()) {
     const double ratio = c.geom.depth / std::min(p.size[c.i], p.size[c.j]);
-    if (ratio > 0.5) {
+    const bool boundary = p.motion[c.i] == Motion::kKinematic || p.motion[c.j] == Motion::kKinematic;
+    if (ratio > (boundary ? kBoundaryDepthLimit : kDepthLimit)) {
       return HealthIssue{step,
                          fmt::format("particles {} and {} overlap by {:.0f} % of the smaller one's size; "
-                                     "likely cause: {}",
-                                     c.id_i, c.id_j, 100.0 * ratio, cause(w))};
+                                     "likely cause: {}{}",
+                                     c.id_i, c.id_j, 100.0 * ratio, cause(w),
+                                     boundary ? " (or a particle caught between boundary particles)" : "")};
     }
   }
   for (const WallContact& c : w.wall_contacts()) {
     const double ratio = c.geom.depth / p.size[c.i];
-    if (ratio > 0.5) {
+    if (ratio > kDepthLimit) {
       return HealthIssue{step,
                          fmt::format("particle {} overlaps wall {} by {:.0f} % of its size; likely cause: "
                                      "{} (or a wall or servo speed too high)",

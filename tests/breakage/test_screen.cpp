@@ -197,3 +197,30 @@ TEST(Screen, ReferenceIsPerBodyAndSurvivesAnyLoadChange) {
   EXPECT_FALSE(d.screened);
   EXPECT_TRUE(same(d, analyse(model, loads_of(model, cs), params, t)));
 }
+
+TEST(Screen, AReferenceThatBrokeIsHopelessUntilTheLoadsFall) {
+  // After a full analysis that breaks the body, enough elements are plastic that no load change can be
+  // covered: the screen is not tried, and the decisions are the full analysis's, also after the loads
+  // fall back (the screen works again from the next reference).
+  Rng rng(57);
+  const fem::BodyModel model(random_body(rng), {});
+  const BreakageParams params;
+  std::vector<Contact> cs = random_contacts(model, rng, 100.0);
+  ScreenReference ref;
+  Scratch s, t;
+  // The smallest scaling of the loads (in steps of 3) under which the full analysis breaks the body.
+  std::vector<Contact> heavy = cs;
+  for (int k = 0; k < 20 && !analyse(model, loads_of(model, heavy), params, t).breaks; ++k)
+    for (Contact& c : heavy) c.force *= 3.0;
+  const BreakageDecision broke = analyse_screened(model, loads_of(model, heavy), params, s, ref);
+  ASSERT_TRUE(broke.breaks) << "the test needs loads that break the body";
+  EXPECT_TRUE(ref.hopeless);
+  const BreakageDecision again = analyse_screened(model, loads_of(model, heavy), params, s, ref);
+  EXPECT_FALSE(again.screened);
+  EXPECT_TRUE(same(again, analyse(model, loads_of(model, heavy), params, t)));
+  const BreakageDecision light = analyse_screened(model, loads_of(model, cs), params, s, ref);
+  EXPECT_FALSE(light.screened);
+  EXPECT_TRUE(same(light, analyse(model, loads_of(model, cs), params, t)));
+  EXPECT_FALSE(ref.hopeless);
+  EXPECT_TRUE(analyse_screened(model, loads_of(model, cs), params, s, ref).screened);
+}
