@@ -60,14 +60,10 @@ struct Scratch {
   std::vector<int> plastic;     // their element indices
   std::vector<int> order;
   // The breakage screen's (breakage/screen.hpp): per boundary node |f - f_ref| (N) and the nodes where it
-  // is not zero; the same summed per segment of nodes; per element the segments' bound of its change.
+  // is not zero; per element the bound B_e of its stress change (Pa).
   std::vector<double> change;
   std::vector<int> changed;
-  std::vector<double> segment_change;
-  std::vector<int> changed_segments;
-  std::vector<float> coarse;
-  std::vector<unsigned char> doubt;  // per element: whether the coarse bounds leave it in doubt
-  std::vector<int> doubt_order;      // the elements in doubt, those plastic in the reference first
+  std::vector<double> bound;
 };
 
 struct FirstPlastic {

@@ -1,6 +1,7 @@
 // The breakage screen (the proof is in screen.hpp).
 #include "breakage/screen.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -13,18 +14,10 @@ namespace {
 constexpr double kRelativeMargin = 1e-4;
 constexpr double kStrengthMargin = 1e-6;
 
-// Allowance for the rounding of a short single-precision sum of non-negative terms.
-constexpr double kSingleSum = 1.0 + 1e-5;
-
-// The nearest float at or below v, and at or above.
+// The nearest float at or below v.
 float round_down(double v) {
   float f = static_cast<float>(v);
   if (static_cast<double>(f) > v) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
-  return f;
-}
-float round_up(double v) {
-  float f = static_cast<float>(v);
-  if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
   return f;
 }
 
@@ -59,10 +52,10 @@ Budget plastic_budget(const fem::BodyModel& model, const BreakageParams& params)
   return b;
 }
 
-// How far the boundary nodal forces moved from the reference's: per node |f_k - f_ref,k| and per
-// segment of nodes their sum, into the scratch. Returns an upper bound on the stress scale of both
-// states, sum_k (|f_k| + |f_ref,k|) max_e b_ek, and sets b_max = sum_k |f_k - f_ref,k| max_e b_ek, which
-// bounds every element's stress change.
+// How far the boundary nodal forces moved from the reference's: per node |f_k - f_ref,k| and the nodes
+// where it is not zero, into the scratch. Returns an upper bound on the stress scale of both states,
+// sum_k (|f_k| + |f_ref,k|) max_e b_ek, and sets b_max = sum_k |f_k - f_ref,k| max_e b_ek, which bounds
+// every element's stress change.
 double force_changes(const fem::BodyModel& model, const ScreenReference& ref, Scratch& scratch,
                      double& b_max) {
   const std::vector<double>& g = scratch.ws.gb;
@@ -70,8 +63,6 @@ double force_changes(const fem::BodyModel& model, const ScreenReference& ref, Sc
   const int nb = model.n_boundary();
   scratch.change.resize(nb);
   scratch.changed.clear();
-  scratch.segment_change.assign(model.n_bound_segments(), 0.0);
-  scratch.changed_segments.clear();
   b_max = 0.0;
   double scale = 0.0;
   for (int k = 0; k < nb; ++k) {
@@ -83,72 +74,38 @@ double force_changes(const fem::BodyModel& model, const ScreenReference& ref, Sc
     if (!(d > 0.0)) continue;
     scratch.change[k] = d;
     scratch.changed.push_back(k);
-    scratch.segment_change[k / fem::BodyModel::kBoundSegment] += d;
     b_max += d * top[k];
   }
-  for (int s = 0; s < model.n_bound_segments(); ++s)
-    if (scratch.segment_change[s] > 0.0) scratch.changed_segments.push_back(s);
   return scale;
 }
 
-// acc[e] += f * col[e] over the elements, in single precision (vectorised; rounding allowed for by the
-// caller).
-TALUS_SIMD_CLONES void add_scaled(int n, const float* __restrict col, float f, float* __restrict acc) {
-  for (int e = 0; e < n; ++e) acc[e] += f * col[e];
-}
-
-// doubt[e] = 1 where neither coarse bound of B_e - b_max, or the segments' sum acc[e] allowed kSingleSum
-// for its rounding - is covered by slack[e] - margin (vectorised).
-TALUS_SIMD_CLONES void in_doubt(int n, const float* __restrict slack, const float* __restrict acc,
-                                double margin, double b_max, unsigned char* __restrict doubt) {
-  for (int e = 0; e < n; ++e) {
-    const double s = static_cast<double>(slack[e]) - margin;
-    doubt[e] = s >= b_max || s >= kSingleSum * static_cast<double>(acc[e]) ? 0 : 1;  // NaN: in doubt
-  }
+// acc[e] += f * col[e] over the elements, in double from the single-precision bounds (vectorised).
+TALUS_SIMD_CLONES void add_scaled(int n, const float* __restrict col, double f, double* __restrict acc) {
+  for (int e = 0; e < n; ++e) acc[e] += f * static_cast<double>(col[e]);
 }
 
 // Points 1-6 of screen.hpp: true when the current loads (scratch.load_case) provably leave fewer plastic
-// elements than a break needs. An element's B_e is bounded from the cheapest end, as far as needed to
-// show that its slack covers it: b_max (every node at its worst element); each segment of nodes at its
-// worst node for e (for every element at once, in single precision: n + 1 rounded non-negative terms
-// carry a relative error below (n + 1) 2^-24, far inside kSingleSum); node by node.
+// elements than a break needs. First the bound b_max of every element's change against the smallest
+// slack; then B_e of every element at once, from the columns b_.k of the nodes whose force changed
+// (summed in double: the rounding, a relative ~1e-15, is far inside the margin).
 bool cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
                   const ScreenReference& ref) {
   if (!model.estimate_boundary_forces(scratch.load_case, scratch.ws)) return false;
   double b_max = 0.0;
   const double scale = force_changes(model, ref, scratch, b_max);
   if (!std::isfinite(scale)) return false;
-  const int ne = model.n_elements();
-  std::vector<float>& coarse = scratch.coarse;
-  coarse.assign(ne, 0.0F);
-  for (int s : scratch.changed_segments)
-    add_scaled(ne, model.segment_stress_bound(s).data(), round_up(scratch.segment_change[s]), coarse.data());
   const double margin = kRelativeMargin * scale;
-  scratch.doubt.resize(ne);
-  in_doubt(ne, ref.slack.data(), coarse.data(), margin, b_max, scratch.doubt.data());
-  // The elements in doubt, the plastic ones (negative slack: B_e >= 0 cannot be covered) first, so that
-  // a screen that must fail fails before reading any row of b_ek.
-  std::vector<int>& order = scratch.doubt_order;
-  order.clear();
-  for (int e = 0; e < ne; ++e)
-    if (scratch.doubt[e] && ref.slack[e] < 0.0F) order.push_back(e);
-  const std::size_t n_plastic = order.size();
-  for (int e = 0; e < ne; ++e)
-    if (scratch.doubt[e] && !(ref.slack[e] < 0.0F)) order.push_back(e);
+  if (static_cast<double>(ref.min_slack) - margin >= b_max) return true;
+  const int ne = model.n_elements();
+  std::vector<double>& bound = scratch.bound;
+  bound.assign(ne, 0.0);
+  for (int k : scratch.changed)
+    add_scaled(ne, model.stress_bound_column(k).data(), scratch.change[k], bound.data());
   const Budget budget = plastic_budget(model, params);
   const auto areas = model.areas();
   double possible = 0.0;
-  for (std::size_t q = 0; q < order.size(); ++q) {
-    const int e = order[q];
-    if (q >= n_plastic) {
-      // Each row is read from memory: ask for the one after next while this one is summed.
-      if (q + 2 < order.size()) __builtin_prefetch(model.stress_bound_row(order[q + 2]).data());
-      const double slack = static_cast<double>(ref.slack[e]) - margin;
-      const auto row = model.stress_bound_row(e);
-      double b = 0.0;
-      for (int k : scratch.changed) b += scratch.change[k] * static_cast<double>(row[k]);
-      if (slack >= b) continue;
-    }
+  for (int e = 0; e < ne; ++e) {
+    if (static_cast<double>(ref.slack[e]) - margin >= bound[e]) continue;  // NaN: possibly plastic
     possible += budget.by_area ? areas[e] : 1.0;
     if (possible >= budget.limit) return false;
   }
@@ -174,6 +131,7 @@ void remember(const fem::BodyModel& model, const BreakageParams& params, const S
     if (ref.slack[e] < 0.0F) plastic += params.count_by_area ? areas[e] : 1.0;
   }
   ref.hopeless = plastic >= plastic_budget(model, params).limit;
+  ref.min_slack = ne > 0 ? *std::min_element(ref.slack.begin(), ref.slack.end()) : 0.0F;
 }
 
 }  // namespace

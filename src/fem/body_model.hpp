@@ -171,24 +171,19 @@ class BodyModel {
   void stresses_from_influence(Workspace& ws) const;
 
   // The breakage screen's data (fem/body_model_screen.cpp). For element e and boundary node k,
-  // b_ek = stress_bound_row(e)[k] >= max over unit vectors d of |sigma_e(d at node k)|_2: the spectral
+  // b_ek = stress_bound_column(k)[e] >= max over unit vectors d of |sigma_e(d at node k)|_2: the spectral
   // norm of the stress that a unit force at node k causes in element e when the body's inertia balances
   // that force (inertia relief). Any load set whose forces and body forces are in equilibrium - loads
   // plus support reactions, or loads plus the d'Alembert body force - produces the stress
   // sum_k sigma(f_k at node k) of its boundary nodal forces f_k alone, so |sigma_e|_2 <= sum_k |f_k| b_ek.
-  // Coarser bounds for a quick first pass: node_stress_bounds()[k] = max_e b_ek, and
-  // segment_stress_bound(s)[e] = max of b_ek over the boundary nodes k of segment s = k / kBoundSegment.
-  // All rounded up (single precision).
-  static constexpr int kBoundSegment = 4;
+  // Stored node-major: the screen sums the columns of the few nodes whose force changed, for every
+  // element at once, streaming each column. node_stress_bounds()[k] = max_e b_ek. All rounded up
+  // (single precision).
   bool has_screen_bounds() const { return !bound_.empty(); }
-  std::span<const float> stress_bound_row(int e) const {
-    return {&bound_[static_cast<std::size_t>(e) * mesh_.boundary.size()], mesh_.boundary.size()};
+  std::span<const float> stress_bound_column(int k) const {
+    return {&bound_[static_cast<std::size_t>(k) * mesh_.elements.size()], mesh_.elements.size()};
   }
   std::span<const double> node_stress_bounds() const { return bound_node_; }
-  int n_bound_segments() const { return (n_boundary() + kBoundSegment - 1) / kBoundSegment; }
-  std::span<const float> segment_stress_bound(int s) const {
-    return {&bound_segment_[static_cast<std::size_t>(s) * mesh_.elements.size()], mesh_.elements.size()};
-  }
   // The boundary nodal forces ws.gb (loads + support reactions) of a load case, like solve_forces() but
   // by a cheaper route: the reactions from the saddle-point system assembled from the few Dbb entries it
   // needs and solved at fixed size. The result equals solve_forces()'s to round-off, not bit for bit, so
@@ -259,12 +254,11 @@ class BodyModel {
   // or (influence_displacement) nodal displacements: column j = u(2 n_nodes) for boundary DOF j
   std::vector<double> u_;
   std::vector<float> u_float_;
-  std::vector<double> u_body_;        // 2 n_nodes x 3
-  std::vector<double> dbb_;           // 2 n_b x 2 n_b
-  std::vector<double> dbody_;         // 2 n_b x 3: boundary displacements per body pattern
-  std::vector<float> bound_;          // n_e x n_b: screen bounds b_ek, element-major
-  std::vector<double> bound_node_;    // n_b: max over the elements
-  std::vector<float> bound_segment_;  // n_segments x n_e: max over each segment's nodes, segment-major
+  std::vector<double> u_body_;      // 2 n_nodes x 3
+  std::vector<double> dbb_;         // 2 n_b x 2 n_b
+  std::vector<double> dbody_;       // 2 n_b x 3: boundary displacements per body pattern
+  std::vector<float> bound_;        // n_b x n_e: screen bounds b_ek, node-major
+  std::vector<double> bound_node_;  // n_b: max over the elements
 };
 
 }  // namespace talus::fem

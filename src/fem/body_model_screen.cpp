@@ -148,7 +148,6 @@ void BodyModel::build_screen_bounds() {
   const std::size_t nbs = static_cast<std::size_t>(nb);
   bound_.assign(nbs * ne, 0.0F);
   bound_node_.assign(nb, 0.0);
-  bound_segment_.assign(static_cast<std::size_t>(n_bound_segments()) * ne, 0.0F);
   for (int k = 0; k < nb; ++k) {
     const Vec2 x = mesh_.nodes[mesh_.boundary[k]];
     for (int d = 0; d < 2; ++d) {
@@ -158,15 +157,14 @@ void BodyModel::build_screen_bounds() {
       for (std::size_t i = 0; i < len; ++i)
         col[d * len + i] = s[i] + c[0] * s_body_[i] + c[1] * s_body_[len + i] + c[2] * s_body_[2 * len + i];
     }
-    float* segment = &bound_segment_[static_cast<std::size_t>(k / kBoundSegment) * ne];
+    float* column = &bound_[static_cast<std::size_t>(k) * ne];
     for (int e = 0; e < ne; ++e) {
       const double a[3] = {col[e], col[ne + e], col[2 * ne + e]};
       const double b[3] = {col[len + e], col[len + ne + e], col[len + 2 * ne + e]};
       // The relative margin covers the rounding of the bound itself.
       const float v = round_up(pair_norm_bound(a, b) * (1.0 + 1e-9));
-      bound_[static_cast<std::size_t>(e) * nbs + k] = v;
+      column[e] = v;
       bound_node_[k] = std::max(bound_node_[k], static_cast<double>(v));
-      segment[e] = std::max(segment[e], v);
     }
   }
 }

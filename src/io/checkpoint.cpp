@@ -202,9 +202,21 @@ void write_checkpoint(const std::filesystem::path& case_dir, const Checkpoint& c
     out.flush();
     if (!out) throw RunError("cannot write " + tmp.string());
   }
+  // The newest becomes the previous by a hard link renamed over state.prev.bin, and only then is the new
+  // one renamed over state.bin: each rename replaces its target atomically, so at every instant - also
+  // when the process is killed in between - state.bin is a whole checkpoint, the old or the new one.
   std::error_code ec;
-  if (fs::exists(dir / "state.bin")) fs::rename(dir / "state.bin", dir / "state.prev.bin", ec);
-  if (!ec) fs::rename(tmp, dir / "state.bin", ec);
+  if (fs::exists(dir / "state.bin")) {
+    const fs::path link = dir / ".state.prev.bin.tmp";
+    fs::remove(link, ec);
+    fs::create_hard_link(dir / "state.bin", link, ec);
+    if (ec) fs::copy_file(dir / "state.bin", link, fs::copy_options::overwrite_existing, ec);
+    if (!ec) fs::rename(link, dir / "state.prev.bin", ec);
+    if (ec)
+      throw RunError("cannot keep " + (dir / "state.bin").string() +
+                     " as the previous checkpoint: " + ec.message());
+  }
+  fs::rename(tmp, dir / "state.bin", ec);
   if (ec) throw RunError("cannot rename " + tmp.string() + ": " + ec.message());
 }
 

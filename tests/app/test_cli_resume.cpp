@@ -72,9 +72,10 @@ bool wait_for_shear_checkpoint(pid_t pid, const fs::path& out) {
     if (waitpid(pid, &status, WNOHANG) == pid) return false;
     const std::string h = slurp(out / ".history.csv.tmp");
     if (h.find(",shear,") != std::string::npos && fs::exists(out / "checkpoint" / "state.prev.bin")) {
-      const auto t = fs::last_write_time(out / "checkpoint" / "state.bin");
+      std::error_code ec;
+      const auto t = fs::last_write_time(out / "checkpoint" / "state.bin", ec);
       // A checkpoint written after the first shear rows.
-      if (t > fs::last_write_time(out / "psd_initial.csv")) return true;
+      if (!ec && t > fs::last_write_time(out / "psd_initial.csv")) return true;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

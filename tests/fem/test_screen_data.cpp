@@ -77,9 +77,8 @@ LoadCase random_case(const BodyModel& m, Rng& rng, int kind) {
 // sum_k |f_k| b_ek for the boundary nodal forces gb.
 double bound_of(const BodyModel& m, const std::vector<double>& gb, int e) {
   double b = 0.0;
-  const auto row = m.stress_bound_row(e);
   for (int k = 0; k < m.n_boundary(); ++k)
-    b += std::hypot(gb[2 * k], gb[2 * k + 1]) * static_cast<double>(row[k]);
+    b += std::hypot(gb[2 * k], gb[2 * k + 1]) * static_cast<double>(m.stress_bound_column(k)[e]);
   return b;
 }
 
@@ -101,12 +100,9 @@ TEST(ScreenData, BoundsCoverTheStressOfEveryEquilibratedLoad) {
         const double b = bound_of(model, ws.gb, e);
         ASSERT_LE(s, b * (1.0 + 1e-9)) << body << " " << trial << " " << e;
         if (s > 0.5 * b) ++tight;
-        // The coarser bounds are above the element's own.
-        for (int k = 0; k < model.n_boundary(); ++k) {
-          const float bek = model.stress_bound_row(e)[k];
-          ASSERT_LE(static_cast<double>(bek), top[k]);
-          ASSERT_LE(bek, model.segment_stress_bound(k / BodyModel::kBoundSegment)[e]);
-        }
+        // The per-node maximum is above the element's own bound.
+        for (int k = 0; k < model.n_boundary(); ++k)
+          ASSERT_LE(static_cast<double>(model.stress_bound_column(k)[e]), top[k]);
       }
     }
     EXPECT_GT(tight, 0) << "the bound is never within a factor 2 of the stress";
@@ -128,7 +124,7 @@ TEST(ScreenData, UnitForceAtOneNodeReachesItsBound) {
       ASSERT_EQ(model.solve(lc, ws, SolvePath::kDirect), SolveStatus::kOk);
       for (int e = 0; e < model.n_elements(); ++e) {
         const double s = spectral(ws.sxx[e], ws.syy[e], ws.sxy[e]);
-        ASSERT_LE(s, static_cast<double>(model.stress_bound_row(e)[k]) * (1.0 + 1e-9));
+        ASSERT_LE(s, static_cast<double>(model.stress_bound_column(k)[e]) * (1.0 + 1e-9));
         best = std::max(best, s);
       }
     }

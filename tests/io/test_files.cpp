@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "io/checkpoint.hpp"
 #include "io/files.hpp"
 
 using namespace talus;
@@ -43,4 +44,23 @@ TEST(Files, DoublesRoundTrip) {
     EXPECT_EQ(std::stod(io::format_double(v)), v);
   }
   EXPECT_EQ(io::format_double(1000.0), "1000");
+}
+
+TEST(Files, CheckpointsRotateAndLeaveNoTemporaryFile) {
+  // Two checkpoints of different steps: the newest is state.bin, the one before state.prev.bin, and both
+  // read back; no temporary file is left.
+  const fs::path dir = fs::temp_directory_path() / "talus_test_checkpoint_rotation";
+  fs::remove_all(dir);
+  io::Checkpoint c;
+  c.restart.step = 100;
+  io::write_checkpoint(dir, c);
+  EXPECT_FALSE(fs::exists(dir / "checkpoint" / "state.prev.bin"));
+  c.restart.step = 200;
+  io::write_checkpoint(dir, c);
+  EXPECT_EQ(io::read_checkpoint(dir, nullptr).restart.step, 200);
+  fs::remove(dir / "checkpoint" / "state.bin");
+  std::string note;
+  EXPECT_EQ(io::read_checkpoint(dir, &note).restart.step, 100);
+  for (const auto& e : fs::directory_iterator(dir / "checkpoint"))
+    EXPECT_NE(e.path().filename().string().front(), '.') << e.path();
 }
