@@ -14,6 +14,19 @@
 namespace talus::app {
 namespace {
 
+// The free particles' mass over what the rock's density gives their area (1 without mass scaling).
+double mass_scaling_factor(const dem::World& world, double density) {
+  const dem::Particles& p = world.particles();
+  double mass = 0.0, area = 0.0;
+  for (std::size_t i = 0; i < p.size_n(); ++i) {
+    if (p.motion[i] != dem::Motion::kFree) continue;
+    mass += p.mass[i];
+    area += p.area[i];
+  }
+  const double physical = density * world.params().thickness * area;
+  return physical > 0.0 ? mass / physical : 1.0;
+}
+
 // summary.json (INTERFACE.md): the figures of the run.
 nlohmann::ordered_json summary(const protocols::Case& c, const protocols::RunOutcome& outcome,
                                const CaseObserver& obs, const dem::World& world) {
@@ -34,7 +47,14 @@ nlohmann::ordered_json summary(const protocols::Case& c, const protocols::RunOut
     s["axial_strain_at_phi_max"] = peak.axial_strain_at_phi_max;
     s["q_max_pa"] = peak.q_max;
     s["shear_strain_rate_per_s"] = peak.axial_rate;
-    if (peak.inertial_number >= 0.0) s["inertial_number"] = peak.inertial_number;
+    if (peak.inertial_number >= 0.0) {
+      s["inertial_number"] = peak.inertial_number;
+      // Mass scaling makes the particles heavier than the rock's density says, and the shear less
+      // quasi-static than `inertial_number` (computed with that density): I grows with sqrt(mass).
+      const double factor = mass_scaling_factor(world, c.dem.density);
+      s["mass_scaling_factor_final"] = factor;
+      s["inertial_number_effective_final"] = peak.inertial_number * std::sqrt(factor);
+    }
   }
   s["breakage_percent_final"] = peak.breakage_percent;
   s["marsal_bg_final"] = peak.marsal_bg;

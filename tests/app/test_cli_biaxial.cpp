@@ -143,6 +143,11 @@ TEST_F(CliBiaxial, SummaryAgreesWithHistoryAndBreaks) {
   const double a0 = s["solid_area_initial_m2"].get<double>();
   EXPECT_NEAR(s["solid_area_final_m2"].get<double>(), a0, 1e-12 * a0);
   EXPECT_EQ(s["confining_pressure_pa"].get<double>(), 2e6);
+  // Mass scaling only adds mass, and the effective inertial number grows with its square root.
+  const double factor = s["mass_scaling_factor_final"].get<double>();
+  EXPECT_GE(factor, 1.0);
+  EXPECT_NEAR(s["inertial_number_effective_final"].get<double>(),
+              s["inertial_number"].get<double>() * std::sqrt(factor), 1e-12);
 }
 
 // The grading files and Marsal's Bg recomputed from their definitions (METHOD.md section 4): sieving
