@@ -1,6 +1,7 @@
 #include "analysis/measure.hpp"
 
 #include "analysis/breakage_factors.hpp"
+#include "analysis/rothenburg.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -51,6 +52,19 @@ HistoryRow basic_row(const dem::World& w, std::string_view stage) {
   return row;
 }
 
+void add_stress_columns(const Stress2& s, HistoryRow& row) {
+  const StressScalars sc = stress_scalars(s);
+  row[Col::kSxx] = s.xx;
+  row[Col::kSyy] = s.yy;
+  row[Col::kSxy] = s.xy;
+  row[Col::kSigma1] = sc.sigma1;
+  row[Col::kSigma3] = sc.sigma3;
+  row[Col::kP] = sc.p;
+  row[Col::kQ] = sc.q;
+  row[Col::kP2d] = sc.p2d;
+  row[Col::kSinPhi] = sc.sin_phi;
+}
+
 void add_box_columns(const dem::World& w, double w0, double h0, HistoryRow& row) {
   const auto& walls = w.walls();
   if (walls.size() < 4) return;
@@ -61,17 +75,7 @@ void add_box_columns(const dem::World& w, double w0, double h0, HistoryRow& row)
   Stress2 s;
   s.xx = 0.5 * (dem::wall_stress(walls[0], t) + dem::wall_stress(walls[1], t));
   s.yy = 0.5 * (dem::wall_stress(walls[2], t) + dem::wall_stress(walls[3], t));
-  const Principal pr = principal(s);
-  row[Col::kSxx] = s.xx;
-  row[Col::kSyy] = s.yy;
-  row[Col::kSxy] = s.xy;
-  row[Col::kSigma1] = pr.sigma1;
-  row[Col::kSigma3] = pr.sigma3;
-  row[Col::kP] = (pr.sigma1 + 2.0 * pr.sigma3) / 3.0;
-  row[Col::kQ] = pr.sigma1 - pr.sigma3;
-  row[Col::kP2d] = 0.5 * (pr.sigma1 + pr.sigma3);
-  const double sum = pr.sigma1 + pr.sigma3;
-  row[Col::kSinPhi] = sum > 0.0 ? (pr.sigma1 - pr.sigma3) / sum : 0.0;
+  add_stress_columns(s, row);
   row[Col::kAxialStrain] = (h0 - height) / h0;
   row[Col::kLateralStrain] = (w0 - width) / w0;
   row[Col::kVolumetricStrain] = (width * height - w0 * h0) / (w0 * h0);

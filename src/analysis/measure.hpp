@@ -30,6 +30,9 @@ std::vector<Stress2> particle_stresses(const dem::World& w);
 // kinetic energy, max overlap, dt.
 HistoryRow basic_row(const dem::World& w, std::string_view stage);
 
+// Fills sxx, syy, sxy (compression positive), sigma1, sigma3, p, q, p2d and sin phi from a stress tensor.
+void add_stress_columns(const Stress2& s, HistoryRow& row);
+
 // Adds the columns of a four-wall box (walls in protocols::BoxWall order): wall stresses as sxx/syy,
 // principal values, p, q, p2d, sin phi, void ratio and specific volume. Strains are measured from the
 // reference box width w0 and height h0 (m); volumetric strain is dilation positive.

@@ -102,17 +102,7 @@ Stress2 boundary_stress(const dem::World& w, const SampleOutline& o) {
 void add_sample_columns(const dem::World& w, const SampleOutline& o, const SampleReference* ref,
                         HistoryRow& row) {
   if (!(o.area > 0.0)) return;
-  const Stress2 s = sample_stress(w, o).stress;
-  const StressScalars sc = stress_scalars(s);
-  row[Col::kSxx] = s.xx;
-  row[Col::kSyy] = s.yy;
-  row[Col::kSxy] = s.xy;
-  row[Col::kSigma1] = sc.sigma1;
-  row[Col::kSigma3] = sc.sigma3;
-  row[Col::kP] = sc.p;
-  row[Col::kQ] = sc.q;
-  row[Col::kP2d] = sc.p2d;
-  row[Col::kSinPhi] = sc.sin_phi;
+  add_stress_columns(sample_stress(w, o).stress, row);
   const Stress2 b = boundary_stress(w, o);
   row[Col::kSxxBoundary] = b.xx;
   row[Col::kSyyBoundary] = b.yy;
