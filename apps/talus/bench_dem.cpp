@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "bench.hpp"
 #include "protocols/box.hpp"
@@ -15,9 +18,66 @@ namespace talus::app {
 
 namespace {
 
-// A dense sample of n particles: frictionless compaction to `stress` (Pa) by servo walls (not timed).
-// Mass scaling to a 10 us step makes the preparation short; the cost of a step does not depend on masses.
-dem::World dense_sample(int n_particles, double stress, std::int64_t* prep_steps) {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// How the (untimed) preparation of a dense sample went.
+struct Preparation {
+  std::int64_t steps = 0;
+  bool converged = false;     // every wall stress within 5 % of the target, in equilibrium
+  double wall_stress_pa = 0;  // mean of the four walls at the end
+  double seconds = 0;
+};
+
+// Homogeneous compaction of a box sample to `stress` (Pa): every step the particle centroids and the walls
+// are moved towards the box centre by a strain chosen per axis from that axis' mean wall stress (the full
+// rate below half the target, then proportional to the gap); the walls do not move otherwise. Moving
+// only the walls pushes a band of particles ahead of each wall, and Cundall's local
+// damping, which resists any motion, makes the band's resistance grow with its size: at 5000 particles
+// the walls read the target while the middle of the box was still loose, and the servo then crept for
+// hundreds of thousands of steps. Stops when both axes are within `tolerance` of the target and the
+// assembly is in equilibrium (or max_steps); returns the steps.
+std::int64_t affine_compaction(dem::World& world, double stress, double tolerance, std::int64_t max_steps) {
+  auto& walls = world.walls();
+  const double t = world.params().thickness;
+  // Full rate: 1e-4 per step (10 /s). Near the target a strain e changes the stress by about kn e / t, so
+  // a gain of 0.1 of that per step is stable.
+  const double full = 1e-4;
+  const double gain = 0.1 * stress * t / world.params().contact.kn;
+  for (auto& w : walls) {
+    w.control = dem::WallControl::kVelocity;
+    w.velocity = 0.0;
+  }
+  std::int64_t steps = 0;
+  for (; steps < max_steps; ++steps) {
+    double strain[2];
+    bool on_target = true;
+    for (int a = 0; a < 2; ++a) {
+      const double s = 0.5 * (dem::wall_stress(walls[2 * a], t) + dem::wall_stress(walls[2 * a + 1], t));
+      strain[a] = s < 0.5 * stress ? full : std::clamp(gain * (1.0 - s / stress), -full, full);
+      on_target = on_target && std::abs(s / stress - 1.0) <= tolerance;
+    }
+    if (on_target && world.stats().unbalanced_force_ratio <= 0.05) break;
+    const Vec2 c{0.5 * (walls[protocols::kLeft].point.x + walls[protocols::kRight].point.x),
+                 0.5 * (walls[protocols::kBottom].point.y + walls[protocols::kTop].point.y)};
+    auto map = [&](Vec2 x) {
+      return Vec2{c.x + (1.0 - strain[0]) * (x.x - c.x), c.y + (1.0 - strain[1]) * (x.y - c.y)};
+    };
+    for (Vec2& x : world.particles().position) x = map(x);
+    for (auto& w : walls) w.point = map(w.point);
+    protocols::update_box_lengths(walls);
+    world.step();
+    protocols::update_box_lengths(walls);
+  }
+  return steps;
+}
+
+// A dense sample of n particles: frictionless homogeneous compaction to `stress` (Pa), then the box
+// protocol's servo until every wall is within 5 % of the target (not timed). Mass scaling to a 10 us step
+// makes the preparation short; the cost of a step does not depend on masses.
+dem::World dense_sample(int n_particles, double stress, Preparation* prep) {
+  const auto t0 = std::chrono::steady_clock::now();
   protocols::Case c;
   c.sample.n_particles = n_particles;
   c.sample.seed = 42;
@@ -25,23 +85,31 @@ dem::World dense_sample(int n_particles, double stress, std::int64_t* prep_steps
   c.dem.local_damping = 0.7;
   c.dem.target_dt = 1e-5;
   dem::World world = protocols::build_world(c);
-  // Wall speeds scale with the box so that the preparation takes a similar number of steps at any size;
-  // a dynamic compaction is fine here, since only the cost of the dense steps that follow is measured.
+  world.set_friction(0.0);
+  const std::int64_t max_steps = 60000;
+  const std::int64_t affine = affine_compaction(world, stress, 0.05, max_steps);
   protocols::Compaction k;
   k.target_stress = stress;
-  k.wall_speed = 20.0 * protocols::box_width(world.walls());  // m/s
-  k.servo_max_speed = 0.5 * k.wall_speed;
+  k.wall_speed = 0.1;
+  k.servo_from = 0.0;  // servo from the first step
+  k.servo_max_speed = 0.1;
   k.tolerance = 0.05;
   k.max_unbalanced = 0.05;
-  k.max_steps = 60000;
-  world.set_friction(0.0);
-  *prep_steps = protocols::compact_box(world, k);
+  k.max_steps = max_steps - affine;
+  protocols::CompactionState st;
+  protocols::compact_box(world, k, st, {});
   world.set_friction(c.dem.contact.friction);
+  double mean_stress = 0.0;
+  for (const auto& w : world.walls()) mean_stress += 0.25 * dem::wall_stress(w, world.params().thickness);
+  *prep = {affine + st.steps, st.converged, mean_stress, seconds_since(t0)};
   return world;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+void add_preparation(nlohmann::ordered_json& j, const Preparation& p) {
+  j["preparation_steps"] = p.steps;
+  j["preparation_converged"] = p.converged;
+  j["preparation_wall_stress_pa"] = p.wall_stress_pa;
+  j["preparation_s"] = p.seconds;
 }
 
 // CPU time of the whole process (all threads), s: on a shared machine it is not inflated by waiting for
@@ -72,8 +140,8 @@ nlohmann::ordered_json bench_record(const std::string& name, int n_particles, in
 
 nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int steps) {
   omp_set_num_threads(threads);
-  std::int64_t prep_steps = 0;
-  dem::World world = dense_sample(n_particles, 1e6, &prep_steps);
+  Preparation prep;
+  dem::World world = dense_sample(n_particles, 1e6, &prep);
   auto& walls = world.walls();
   const double thickness = world.params().thickness;
   // Slow shear: the top wall moves in at a fixed speed, the lateral walls keep their servo.
@@ -81,6 +149,7 @@ nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int ste
   walls[protocols::kTop].velocity = 0.01 * protocols::box_height(walls);
   walls[protocols::kBottom].control = dem::WallControl::kVelocity;
   walls[protocols::kBottom].velocity = 0.0;
+  const std::int64_t builds0 = world.neighbour_list_builds();
   const auto t0 = std::chrono::steady_clock::now();
   const double c0 = process_cpu_s();
   for (int s = 0; s < steps; ++s) {
@@ -93,12 +162,15 @@ nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int ste
       bench_record("dem-dense-" + std::to_string(n_particles), n_particles, steps, threads, wall_s, cpu_s);
   j["contacts_per_particle"] = static_cast<double>(world.contacts().size()) / n_particles;
   j["coordination_number"] = world.stats().coordination;
-  j["preparation_steps"] = prep_steps;
+  add_preparation(j, prep);
   double mean_stress = 0.0;
   for (const auto& w : walls) mean_stress += 0.25 * dem::wall_stress(w, thickness);
   j["wall_stress_mean_pa"] = mean_stress;
   j["unbalanced_force_ratio"] = world.stats().unbalanced_force_ratio;
   j["neighbour_list_builds"] = world.neighbour_list_builds();
+  j["neighbour_list_builds_timed"] = world.neighbour_list_builds() - builds0;
+  // The same at any thread count (the step is bit-reproducible): compare runs with --threads 1 and 2.
+  j["state_hash"] = fmt::format("{:016x}", world.state_hash());
   return j;
 }
 
@@ -135,8 +207,8 @@ CheckedSteps checked_steps(dem::World world, protocols::Crusher& crusher, int st
 
 nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int steps) {
   omp_set_num_threads(threads);
-  std::int64_t prep_steps = 0;
-  dem::World world = dense_sample(n_particles, 2e6, &prep_steps);
+  Preparation prep;
+  dem::World world = dense_sample(n_particles, 2e6, &prep);
   protocols::BreakageConfig b;
   b.enabled = true;
   b.model.elastic.thickness = world.params().thickness;
@@ -173,7 +245,7 @@ nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int step
   j["same_result_with_and_without_screen"] = wb.hash == exact.hash && wb.events == exact.events;
   j["fe_models"] = models;
   j["break_events"] = wb.events;
-  j["preparation_steps"] = prep_steps;
+  add_preparation(j, prep);
   return j;
 }
 
