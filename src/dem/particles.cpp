@@ -80,10 +80,8 @@ void remove_particles(Particles& p, const std::vector<std::uint8_t>& remove) {
   p.world_vertices = std::move(world);
 }
 
-void update_world_vertices(Particles& p) {
-  const auto n = static_cast<std::ptrdiff_t>(p.size_n());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+void update_world_vertices(Particles& p, std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) {
     const double c = std::cos(p.angle[i]);
     const double s = std::sin(p.angle[i]);
     const Vec2 x = p.position[i];

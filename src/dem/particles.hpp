@@ -70,7 +70,8 @@ struct NewParticle {
 void append_particle(Particles& p, const NewParticle& np, double density, double thickness);
 // Removes the particles whose flag is set, keeping the order of the others.
 void remove_particles(Particles& p, const std::vector<std::uint8_t>& remove);
-// Recomputes world_vertices from position and angle for every particle.
-void update_world_vertices(Particles& p);
+// Recomputes world_vertices from position and angle for the particles [begin, end) (serial: the step
+// splits the particles between threads itself).
+void update_world_vertices(Particles& p, std::size_t begin, std::size_t end);
 
 }  // namespace talus::dem

@@ -7,6 +7,7 @@
 
 #include "core/assert.hpp"
 #include "core/hash.hpp"
+#include "dem/blocks.hpp"
 
 namespace talus::dem {
 namespace {
@@ -14,14 +15,6 @@ namespace {
 // Velocity of the material point x of particle i.
 inline Vec2 point_velocity(const Particles& p, std::size_t i, Vec2 x) {
   return p.velocity[i] + cross(p.omega[i], x - p.position[i]);
-}
-
-// Concatenates per-thread buffers in thread order. With schedule(static) thread t owns the t-th
-// contiguous block of iterations, so the result is in iteration order whatever the thread count.
-template <class T>
-void gather(std::vector<std::vector<T>>& parts, std::vector<T>& out) {
-  out.clear();
-  for (auto& part : parts) out.insert(out.end(), part.begin(), part.end());
 }
 
 // The contact laws of METHOD.md 3 on one contact (particle-particle or wall): normal spring plus viscous
@@ -33,24 +26,6 @@ void apply_contact_laws(C& c, NormalLawFn law, const ContactParams& cp, Vec2 ft_
   c.fn = std::max(fn_spring + normal_damping(c.geom.normal, v_rel, m_eff, cp), 0.0);
   c.ft = tangential_force(ft_old, c.geom.normal, v_rel, dt, fn_spring, cp, &c.slipped);
   c.force = c.fn * c.geom.normal + c.ft;
-}
-
-// Runs body(i, this_thread_output) for every particle i in parallel, each thread owning a contiguous block
-// of particles (schedule(static)), then concatenates the outputs in thread order: the result is in particle
-// order whatever the thread count.
-template <class T, class Body>
-void parallel_collect(std::ptrdiff_t n, std::vector<std::vector<T>>& parts, std::vector<T>& out,
-                      Body&& body) {
-  const int nthreads = omp_get_max_threads();
-  parts.resize(static_cast<std::size_t>(nthreads));
-#pragma omp parallel num_threads(nthreads)
-  {
-    auto& mine = parts[static_cast<std::size_t>(omp_get_thread_num())];
-    mine.clear();
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) body(static_cast<std::uint32_t>(i), mine);
-  }
-  gather(parts, out);
 }
 
 bool key_less(std::int64_t a0, std::int64_t a1, std::int64_t b0, std::int64_t b1) {
@@ -95,6 +70,7 @@ void World::restore(WorldRestart r) {
   previous_.clear();
   previous_wall_.clear();
   neighbours_ = {};
+  pairs_build_ = -1;
 }
 
 void World::update_time_step() {
@@ -113,122 +89,154 @@ void World::update_time_step() {
 }
 
 void World::step() {
-  // 1. Geometry of this step's configuration.
-  update_world_vertices(p_);
-  // 2. Contacts: broad phase, exact narrow phase, contact laws (parallel, order-preserving).
-  detect_particle_contacts();
-  detect_wall_contacts();
-  // 3. Forces on particles and walls, summed serially in contact order (bit-reproducible).
-  accumulate_forces();
-  // 4. Boundary control: servo walls pick their speed from the stress they just measured.
+  // 1. Geometry of this step's configuration; the neighbour list is rebuilt once a particle moved too far.
+  if (refresh_geometry()) rebuild_neighbour_list();
+  // 2. Contacts: exact narrow phase and contact laws on the listed pairs and the walls, per block of
+  //    particles (parallel).
+  detect_contacts();
+  // 3. Boundary control: wall loads in contact order, then servo walls pick their speed from the stress
+  //    they just measured.
+  sum_wall_loads();
   control_walls();
-  // 5. Integration of free particles, kinematic boundary particles and walls.
-  integrate();
+  // 4. Contacts gathered in particle order; each particle's force and torque summed in the order of a
+  //    serial loop over the contacts (bit-identical at any thread count), then integrated (parallel).
+  gather_and_integrate();
   time_ += dt_;
   ++step_;
 }
 
-void World::detect_particle_contacts() {
+bool World::refresh_geometry() {
+  const std::size_t n = p_.size_n();
+  const bool resized = neighbours_.ids.size() != n;
+  const int nb = omp_get_max_threads();
+  bool moved = false;
+  // One pass over the particles for both: the world vertices and the Verlet list's displacement check.
+#pragma omp parallel num_threads(nb) reduction(|| : moved)
+  for_my_blocks(nb, [&](int b) {
+    const std::size_t lo = even_bound(n, b, nb);
+    const std::size_t hi = even_bound(n, b + 1, nb);
+    update_world_vertices(p_, lo, hi);
+    if (!resized) moved = moved_beyond_skin(p_, neighbours_, lo, hi) || moved;
+  });
+  return resized || moved;
+}
+
+void World::rebuild_neighbour_list() {
   // Verlet skin: a tenth of the smallest bounding radius, so the list stays short and is rebuilt only
   // after a particle has moved by 5 % of the smallest particle's radius.
-  if (needs_rebuild(p_, neighbours_)) {
-    double r_min = INFINITY;
-    for (double r : p_.radius) r_min = std::min(r_min, r);
-    build_neighbour_list(p_, grid_, neighbours_, std::isfinite(r_min) ? 0.1 * r_min : 0.0);
-  }
+  double r_min = INFINITY;
+  for (double r : p_.radius) r_min = std::min(r_min, r);
+  build_neighbour_list(p_, grid_, neighbours_, std::isfinite(r_min) ? 0.1 * r_min : 0.0);
+}
+
+void World::detect_contacts() {
   std::swap(previous_, contacts_);
-  const ContactParams& cp = params_.contact;
-  const double dt = dt_;
-  parallel_collect(
-      static_cast<std::ptrdiff_t>(p_.size_n()), contact_parts_, contacts_,
-      [&](std::uint32_t i, std::vector<Contact>& mine) {
-        Overlap ov;
-        for (std::uint32_t k = neighbours_.start[i]; k < neighbours_.start[i + 1]; ++k) {
-          const std::uint32_t j = neighbours_.j[k];
-          if (p_.motion[i] == Motion::kKinematic && p_.motion[j] == Motion::kKinematic) continue;
-          const double rr = p_.radius[i] + p_.radius[j];
-          if (length_squared(p_.position[j] - p_.position[i]) >= rr * rr) continue;
-          if (!convex_overlap(p_.world(i), p_.world(j), ov)) continue;
-          Contact c;
-          c.i = i;
-          c.j = j;
-          c.id_i = p_.id[i];
-          c.id_j = p_.id[j];
-          c.geom = make_contact_geometry(ov, p_.position[j] - p_.position[i]);
-          // History: the previous step's contact of the same pair (ids), by binary search.
-          Vec2 ft_old{};
-          auto it = std::lower_bound(
-              previous_.begin(), previous_.end(), c,
-              [](const Contact& a, const Contact& b) { return key_less(a.id_i, a.id_j, b.id_i, b.id_j); });
-          if (it != previous_.end() && it->id_i == c.id_i && it->id_j == c.id_j) ft_old = it->ft;
-          const Vec2 v_rel = point_velocity(p_, j, c.geom.point) - point_velocity(p_, i, c.geom.point);
-          const double m_eff = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
-          apply_contact_laws(c, normal_law_, cp, ft_old, v_rel, m_eff, dt);
-          mine.push_back(c);
-        }
-      });
-}
-
-void World::detect_wall_contacts() {
   std::swap(previous_wall_, wall_contacts_);
-  wall_contacts_.clear();
-  if (walls_.empty()) return;
+  std::swap(previous_of_pair_, contact_of_pair_);
+  const std::size_t n = p_.size_n();
+  const int nb = omp_get_max_threads();
+  // Blocks of equal work (listed pairs plus particles) rather than equal length; gather_and_integrate
+  // places each block's output by the same bounds.
+  split_by_work(neighbours_, n, nb, block_bounds_);
+  blocks_.resize(static_cast<std::size_t>(nb));
+  contact_of_pair_.resize(neighbours_.j.size());
+  wall_begin_.resize(n + 1);
   // Walls may have their own friction (lubricated platens of a biaxial test are frictionless).
-  ContactParams cp = params_.contact;
-  if (cp.wall_friction >= 0.0) cp.friction = cp.wall_friction;
-  const double dt = dt_;
-  parallel_collect(static_cast<std::ptrdiff_t>(p_.size_n()), wall_parts_, wall_contacts_,
-                   [&](std::uint32_t i, std::vector<WallContact>& mine) {
-                     if (p_.motion[i] == Motion::kKinematic) return;
-                     Overlap ov;
-                     for (int k = 0; k < static_cast<int>(walls_.size()); ++k) {
-                       const Wall& w = walls_[static_cast<std::size_t>(k)];
-                       // Quick reject: the bounding circle is entirely on the sample side.
-                       if (dot(w.normal, p_.position[i] - w.point) >= p_.radius[i]) continue;
-                       if (!halfplane_overlap(p_.world(i), w.point, w.normal, ov)) continue;
-                       WallContact c;
-                       c.i = i;
-                       c.id = p_.id[i];
-                       c.wall = k;
-                       c.geom = make_contact_geometry(ov, w.normal);
-                       c.geom.normal = w.normal;  // a wall pushes along its own normal
-                       Vec2 ft_old{};
-                       auto it = std::lower_bound(previous_wall_.begin(), previous_wall_.end(), c,
-                                                  [](const WallContact& a, const WallContact& b) {
-                                                    return key_less(a.id, a.wall, b.id, b.wall);
-                                                  });
-                       if (it != previous_wall_.end() && it->id == c.id && it->wall == k) ft_old = it->ft;
-                       const Vec2 v_rel = point_velocity(p_, i, c.geom.point) - w.velocity * w.normal;
-                       apply_contact_laws(c, normal_law_, cp, ft_old, v_rel, p_.mass[i], dt);
-                       mine.push_back(c);
-                     }
-                   });
+  ContactParams wall_cp = params_.contact;
+  if (wall_cp.wall_friction >= 0.0) wall_cp.friction = wall_cp.wall_friction;
+#pragma omp parallel num_threads(nb)
+  for_my_blocks(nb, [&](int b) {
+    BlockContacts& out = blocks_[static_cast<std::size_t>(b)];
+    out.contacts.clear();
+    out.pair.clear();
+    out.walls.clear();
+    for (std::uint32_t i = block_bounds_[b]; i < block_bounds_[b + 1]; ++i) {
+      detect_pairs_of(i, out);
+      wall_begin_[i] = static_cast<std::uint32_t>(out.walls.size());  // block-local until gathered
+      detect_walls_of(i, wall_cp, out);
+    }
+  });
 }
 
-void World::accumulate_forces() {
-  const std::size_t n = p_.size_n();
-  std::fill(p_.force.begin(), p_.force.end(), Vec2{});
-  std::fill(p_.torque.begin(), p_.torque.end(), 0.0);
-  for (const Contact& c : contacts_) {
-    p_.force[c.j] += c.force;
-    p_.force[c.i] -= c.force;
-    p_.torque[c.j] += cross(c.geom.point - p_.position[c.j], c.force);
-    p_.torque[c.i] -= cross(c.geom.point - p_.position[c.i], c.force);
+// Contacts of particle i with the listed particles above it, in list order (ascending j).
+void World::detect_pairs_of(std::uint32_t i, BlockContacts& out) {
+  Overlap ov;
+  for (std::uint32_t k = neighbours_.start[i]; k < neighbours_.start[i + 1]; ++k) {
+    contact_of_pair_[k] = kNoContact;  // set by gather_block if the pair is in contact
+    const std::uint32_t j = neighbours_.j[k];
+    if (p_.motion[i] == Motion::kKinematic && p_.motion[j] == Motion::kKinematic) continue;
+    const double rr = p_.radius[i] + p_.radius[j];
+    if (length_squared(p_.position[j] - p_.position[i]) >= rr * rr) continue;
+    if (!convex_overlap(p_.world(i), p_.world(j), ov)) continue;
+    Contact c;
+    c.i = i;
+    c.j = j;
+    c.id_i = p_.id[i];
+    c.id_j = p_.id[j];
+    c.geom = make_contact_geometry(ov, p_.position[j] - p_.position[i]);
+    const Vec2 ft_old = history_of(c, k);
+    const Vec2 v_rel = point_velocity(p_, j, c.geom.point) - point_velocity(p_, i, c.geom.point);
+    const double m_eff = p_.mass[i] * p_.mass[j] / (p_.mass[i] + p_.mass[j]);
+    apply_contact_laws(c, normal_law_, params_.contact, ft_old, v_rel, m_eff, dt_);
+    out.contacts.push_back(c);
+    out.pair.push_back(k);
   }
+}
+
+Vec2 World::history_of(const Contact& c, std::uint32_t pair) const {
+  // The previous step's contact of the same pair: through last step's pair map while the neighbour list
+  // (hence the pairs and the particle ids) is the same, else by a binary search on the ids. Both find the
+  // same contact.
+  if (pairs_build_ == neighbours_.builds) {
+    const std::uint32_t q = previous_of_pair_[pair];
+    return q == kNoContact ? Vec2{} : previous_[q].ft;
+  }
+  auto it = std::lower_bound(previous_.begin(), previous_.end(), c, [](const Contact& a, const Contact& b) {
+    return key_less(a.id_i, a.id_j, b.id_i, b.id_j);
+  });
+  return it != previous_.end() && it->id_i == c.id_i && it->id_j == c.id_j ? it->ft : Vec2{};
+}
+
+void World::detect_walls_of(std::uint32_t i, const ContactParams& cp, BlockContacts& out) {
+  if (p_.motion[i] == Motion::kKinematic) return;
+  Overlap ov;
+  for (int k = 0; k < static_cast<int>(walls_.size()); ++k) {
+    const Wall& w = walls_[static_cast<std::size_t>(k)];
+    // Quick reject: the bounding circle is entirely on the sample side.
+    if (dot(w.normal, p_.position[i] - w.point) >= p_.radius[i]) continue;
+    if (!halfplane_overlap(p_.world(i), w.point, w.normal, ov)) continue;
+    WallContact c;
+    c.i = i;
+    c.id = p_.id[i];
+    c.wall = k;
+    c.geom = make_contact_geometry(ov, w.normal);
+    c.geom.normal = w.normal;  // a wall pushes along its own normal
+    Vec2 ft_old{};
+    auto it = std::lower_bound(
+        previous_wall_.begin(), previous_wall_.end(), c,
+        [](const WallContact& a, const WallContact& b) { return key_less(a.id, a.wall, b.id, b.wall); });
+    if (it != previous_wall_.end() && it->id == c.id && it->wall == k) ft_old = it->ft;
+    const Vec2 v_rel = point_velocity(p_, i, c.geom.point) - w.velocity * w.normal;
+    apply_contact_laws(c, normal_law_, cp, ft_old, v_rel, p_.mass[i], dt_);
+    out.walls.push_back(c);
+  }
+}
+
+void World::sum_wall_loads() {
   for (Wall& w : walls_) {
     w.force = {};
     w.normal_force = 0.0;
     w.n_contacts = 0;
   }
-  for (const WallContact& c : wall_contacts_) {
-    p_.force[c.i] += c.force;
-    p_.torque[c.i] += cross(c.geom.point - p_.position[c.i], c.force);
-    Wall& w = walls_[static_cast<std::size_t>(c.wall)];
-    w.force -= c.force;
-    w.normal_force += c.fn;
-    ++w.n_contacts;
+  // Blocks in order: the order of wall_contacts_.
+  for (const BlockContacts& blk : blocks_) {
+    for (const WallContact& c : blk.walls) {
+      Wall& w = walls_[static_cast<std::size_t>(c.wall)];
+      w.force -= c.force;
+      w.normal_force += c.fn;
+      ++w.n_contacts;
+    }
   }
-  (void)n;
 }
 
 void World::control_walls() {
@@ -239,38 +247,103 @@ void World::control_walls() {
   }
 }
 
-void World::integrate() {
-  const auto n = static_cast<std::ptrdiff_t>(p_.size_n());
-  const double dt = dt_;
-  const double alpha = params_.local_damping;
-  const Vec2 g = params_.gravity;
-  const AffineField f = field_;
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p_.motion[i] == Motion::kKinematic) {
-      const Vec2 r = p_.position[i] - f.center;
-      p_.velocity[i] = {f.exx * r.x, f.eyy * r.y};
-      p_.omega[i] = 0.0;
-      p_.position[i] += dt * p_.velocity[i];
-      continue;
-    }
-    Vec2 F = p_.force[i] + p_.mass[i] * g;
-    double T = p_.torque[i];
-    // Cundall's local damping: each component is reduced by alpha |F| against the velocity.
-    if (alpha > 0.0) {
-      const Vec2 v = p_.velocity[i];
-      F.x -= alpha * std::abs(F.x) * (v.x > 0.0 ? 1.0 : v.x < 0.0 ? -1.0 : 0.0);
-      F.y -= alpha * std::abs(F.y) * (v.y > 0.0 ? 1.0 : v.y < 0.0 ? -1.0 : 0.0);
-      const double w = p_.omega[i];
-      T -= alpha * std::abs(T) * (w > 0.0 ? 1.0 : w < 0.0 ? -1.0 : 0.0);
-    }
-    // Semi-implicit (symplectic) Euler: the leapfrog scheme with velocities at half steps.
-    p_.velocity[i] += (dt / p_.mass[i]) * F;
-    p_.omega[i] += dt * T / p_.inertia[i];
-    p_.position[i] += dt * p_.velocity[i];
-    p_.angle[i] += dt * p_.omega[i];
+void World::gather_and_integrate() {
+  const int nb = static_cast<int>(blocks_.size());
+  std::size_t n_contacts = 0;
+  std::size_t n_wall = 0;
+  for (BlockContacts& blk : blocks_) {
+    blk.contact_offset = n_contacts;
+    blk.wall_offset = n_wall;
+    n_contacts += blk.contacts.size();
+    n_wall += blk.walls.size();
   }
-  for (Wall& w : walls_) w.point += (dt * w.velocity) * w.normal;
+  contacts_.resize(n_contacts);
+  wall_contacts_.resize(n_wall);
+  wall_begin_[p_.size_n()] = static_cast<std::uint32_t>(n_wall);
+#pragma omp parallel num_threads(nb)
+  {
+    for_my_blocks(nb, [&](int b) { gather_block(static_cast<std::size_t>(b)); });
+    // A particle's sums read contacts that other blocks found.
+#pragma omp barrier
+    for_my_blocks(nb, [&](int b) {
+      for (std::uint32_t i = block_bounds_[b]; i < block_bounds_[b + 1]; ++i) {
+        sum_loads_of(i);
+        integrate_particle(i);
+      }
+    });
+  }
+  pairs_build_ = neighbours_.builds;
+  for (Wall& w : walls_) w.point += (dt_ * w.velocity) * w.normal;
+}
+
+void World::gather_block(std::size_t b) {
+  const BlockContacts& blk = blocks_[b];
+  std::copy(blk.contacts.begin(), blk.contacts.end(),
+            contacts_.begin() + static_cast<std::ptrdiff_t>(blk.contact_offset));
+  std::copy(blk.walls.begin(), blk.walls.end(),
+            wall_contacts_.begin() + static_cast<std::ptrdiff_t>(blk.wall_offset));
+  for (std::size_t k = 0; k < blk.pair.size(); ++k) {
+    contact_of_pair_[blk.pair[k]] = static_cast<std::uint32_t>(blk.contact_offset + k);
+  }
+  const auto at = static_cast<std::uint32_t>(blk.wall_offset);
+  for (std::uint32_t i = block_bounds_[b]; i < block_bounds_[b + 1]; ++i) wall_begin_[i] += at;
+}
+
+void World::sum_loads_of(std::uint32_t i) {
+  // The additions of a serial loop over contacts_ (+ force on j, - force on i) and then wall_contacts_,
+  // in the same order: contacts are sorted by their lower particle, so i's contacts as the upper particle
+  // (by ascending lower particle) come first, then its contacts as the lower one, then its wall contacts.
+  Vec2 f{};
+  double t = 0.0;
+  const Vec2 x = p_.position[i];
+  for (std::uint32_t q = neighbours_.below_start[i]; q < neighbours_.below_start[i + 1]; ++q) {
+    const std::uint32_t k = contact_of_pair_[neighbours_.below_pair[q]];
+    if (k == kNoContact) continue;
+    const Contact& c = contacts_[k];
+    f += c.force;
+    t += cross(c.geom.point - x, c.force);
+  }
+  for (std::uint32_t q = neighbours_.start[i]; q < neighbours_.start[i + 1]; ++q) {
+    const std::uint32_t k = contact_of_pair_[q];
+    if (k == kNoContact) continue;
+    const Contact& c = contacts_[k];
+    f -= c.force;
+    t -= cross(c.geom.point - x, c.force);
+  }
+  for (std::uint32_t k = wall_begin_[i]; k < wall_begin_[i + 1]; ++k) {
+    const WallContact& c = wall_contacts_[k];
+    f += c.force;
+    t += cross(c.geom.point - x, c.force);
+  }
+  p_.force[i] = f;
+  p_.torque[i] = t;
+}
+
+void World::integrate_particle(std::uint32_t i) {
+  const double dt = dt_;
+  if (p_.motion[i] == Motion::kKinematic) {
+    const Vec2 r = p_.position[i] - field_.center;
+    p_.velocity[i] = {field_.exx * r.x, field_.eyy * r.y};
+    p_.omega[i] = 0.0;
+    p_.position[i] += dt * p_.velocity[i];
+    return;
+  }
+  Vec2 F = p_.force[i] + p_.mass[i] * params_.gravity;
+  double T = p_.torque[i];
+  // Cundall's local damping: each component is reduced by alpha |F| against the velocity.
+  const double alpha = params_.local_damping;
+  if (alpha > 0.0) {
+    const Vec2 v = p_.velocity[i];
+    F.x -= alpha * std::abs(F.x) * (v.x > 0.0 ? 1.0 : v.x < 0.0 ? -1.0 : 0.0);
+    F.y -= alpha * std::abs(F.y) * (v.y > 0.0 ? 1.0 : v.y < 0.0 ? -1.0 : 0.0);
+    const double w = p_.omega[i];
+    T -= alpha * std::abs(T) * (w > 0.0 ? 1.0 : w < 0.0 ? -1.0 : 0.0);
+  }
+  // Semi-implicit (symplectic) Euler: the leapfrog scheme with velocities at half steps.
+  p_.velocity[i] += (dt / p_.mass[i]) * F;
+  p_.omega[i] += dt * T / p_.inertia[i];
+  p_.position[i] += dt * p_.velocity[i];
+  p_.angle[i] += dt * p_.omega[i];
 }
 
 std::vector<SplitIds> World::apply_splits(std::span<const Split> splits) {
@@ -299,6 +372,7 @@ std::vector<SplitIds> World::apply_splits(std::span<const Split> splits) {
     ids.push_back(sid);
   }
   hand_over_histories(ids, splits);
+  pairs_build_ = -1;  // contacts_ is re-sorted by the fragments' ids: the pair map no longer indexes it
   remove_particles(p_, remove);
   for (const NewParticle& np : born) append_particle(p_, np, params_.density, params_.thickness);
   // Fragments have the parent's mass-scaling status re-evaluated with their own (smaller) areas.

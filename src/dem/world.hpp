@@ -88,7 +88,7 @@ class World {
   World(DemParams params, Particles particles, std::vector<Wall> walls = {});
 
   // One explicit step of length dt(). Phases: geometry, contacts (broad + narrow phase and contact
-  // laws), force accumulation, boundary control, integration.
+  // laws), boundary control, force accumulation and integration. Bit-identical at any thread count.
   void step();
 
   const DemParams& params() const { return params_; }
@@ -130,11 +130,29 @@ class World {
   std::uint64_t state_hash() const;
 
  private:
-  void detect_particle_contacts();
-  void detect_wall_contacts();
-  void accumulate_forces();
+  // What one block of particles found in the contact phase, in particle order, and where it goes in the
+  // step's contact lists.
+  struct BlockContacts {
+    std::vector<Contact> contacts;
+    std::vector<std::uint32_t> pair;  // neighbour-list pair index of each contact
+    std::vector<WallContact> walls;
+    std::size_t contact_offset = 0;
+    std::size_t wall_offset = 0;
+  };
+  static constexpr std::uint32_t kNoContact = 0xffffffffU;
+
+  bool refresh_geometry();
+  void rebuild_neighbour_list();
+  void detect_contacts();
+  void detect_pairs_of(std::uint32_t i, BlockContacts& out);
+  Vec2 history_of(const Contact& c, std::uint32_t pair) const;
+  void detect_walls_of(std::uint32_t i, const ContactParams& cp, BlockContacts& out);
+  void sum_wall_loads();
   void control_walls();
-  void integrate();
+  void gather_and_integrate();
+  void gather_block(std::size_t b);
+  void sum_loads_of(std::uint32_t i);
+  void integrate_particle(std::uint32_t i);
   void hand_over_histories(const std::vector<SplitIds>& ids, std::span<const Split> splits);
 
   DemParams params_;
@@ -148,9 +166,16 @@ class World {
   std::vector<Contact> previous_;
   std::vector<WallContact> wall_contacts_;
   std::vector<WallContact> previous_wall_;
-  // Per-thread contact buffers of the parallel detection, gathered in thread order.
-  std::vector<std::vector<Contact>> contact_parts_;
-  std::vector<std::vector<WallContact>> wall_parts_;
+  // Scratch of the parallel phases, rebuilt every step: the particle blocks (bounds, size blocks + 1) and
+  // their buffers; the contact of each listed pair (index into contacts_, or kNoContact) and last step's
+  // (into previous_), valid for history look-ups while neighbours_.builds == pairs_build_; the start of
+  // each particle's wall contacts in wall_contacts_ (size n + 1).
+  std::vector<std::uint32_t> block_bounds_;
+  std::vector<BlockContacts> blocks_;
+  std::vector<std::uint32_t> contact_of_pair_;
+  std::vector<std::uint32_t> previous_of_pair_;
+  std::int64_t pairs_build_ = -1;
+  std::vector<std::uint32_t> wall_begin_;
   double dt_ = 0;
   double time_ = 0;
   std::int64_t step_ = 0;

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <bit>
 #include <cmath>
+#include <vector>
 
 #include "dem/world.hpp"
 #include "protocols/box.hpp"
@@ -136,5 +138,116 @@ TEST(World, BitIdenticalAtOneAndTwoThreads) {
   const std::uint64_t again = hash_after(1, 400);
   EXPECT_EQ(one, again);
   EXPECT_EQ(one, two);
+  omp_set_num_threads(1);
+}
+
+namespace {
+
+// A dense assembly: frictionless compaction by servo walls to 1 MPa (mass scaled to a 10 us step, as in the
+// dense benchmark), friction restored.
+World dense_world(int n) {
+  protocols::Case c;
+  c.sample.n_particles = n;
+  c.sample.seed = 42;
+  c.test.kind = protocols::TestKind::kCompression;
+  c.dem.local_damping = 0.7;
+  c.dem.target_dt = 1e-5;
+  World w = protocols::build_world(c);
+  protocols::Compaction k;
+  k.target_stress = 1e6;
+  k.wall_speed = 1.0;
+  k.servo_max_speed = 0.5;
+  k.tolerance = 0.05;
+  k.max_unbalanced = 0.05;
+  k.max_steps = 20000;
+  w.set_friction(0.0);
+  protocols::compact_box(w, k);
+  w.set_friction(c.dem.contact.friction);
+  return w;
+}
+
+// Loads of a step by the plain serial loop over its contacts, particle contacts first, with the positions
+// `x` the forces were computed at (those before the step's integration).
+struct Loads {
+  std::vector<Vec2> force;
+  std::vector<double> torque;
+  std::vector<Wall> walls;
+};
+
+Loads serial_loads(const World& w, const std::vector<Vec2>& x) {
+  Loads l;
+  l.force.assign(x.size(), Vec2{});
+  l.torque.assign(x.size(), 0.0);
+  for (const Contact& c : w.contacts()) {
+    l.force[c.j] += c.force;
+    l.force[c.i] -= c.force;
+    l.torque[c.j] += cross(c.geom.point - x[c.j], c.force);
+    l.torque[c.i] -= cross(c.geom.point - x[c.i], c.force);
+  }
+  l.walls = w.walls();
+  for (Wall& wall : l.walls) {
+    wall.force = {};
+    wall.normal_force = 0.0;
+    wall.n_contacts = 0;
+  }
+  for (const WallContact& c : w.wall_contacts()) {
+    l.force[c.i] += c.force;
+    l.torque[c.i] += cross(c.geom.point - x[c.i], c.force);
+    Wall& wall = l.walls[static_cast<std::size_t>(c.wall)];
+    wall.force -= c.force;
+    wall.normal_force += c.fn;
+    ++wall.n_contacts;
+  }
+  return l;
+}
+
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+bool same_bits(Vec2 a, Vec2 b) {
+  return same_bits(a.x, b.x) && same_bits(a.y, b.y);
+}
+
+// Particles and walls whose loads differ in any bit from the serial sums.
+int mismatches(const World& w, const Loads& ref) {
+  int bad = 0;
+  for (std::size_t i = 0; i < ref.force.size(); ++i) {
+    if (!same_bits(w.particles().force[i], ref.force[i]) ||
+        !same_bits(w.particles().torque[i], ref.torque[i]))
+      ++bad;
+  }
+  for (std::size_t k = 0; k < ref.walls.size(); ++k) {
+    const Wall& a = w.walls()[k];
+    const Wall& b = ref.walls[k];
+    if (!same_bits(a.force, b.force) || !same_bits(a.normal_force, b.normal_force) ||
+        a.n_contacts != b.n_contacts)
+      ++bad;
+  }
+  return bad;
+}
+
+}  // namespace
+
+TEST(World, ForceSumsAreBitIdenticalToASerialLoopAtOneAndTwoThreads) {
+  omp_set_num_threads(1);
+  const World dense = dense_world(200);
+  ASSERT_GT(static_cast<double>(dense.contacts().size()) / static_cast<double>(dense.particles().size_n()),
+            1.2);
+  std::vector<std::uint64_t> hashes;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    World w = dense;
+    // The top wall moves in, so that contacts change from step to step.
+    w.walls()[protocols::kTop].control = WallControl::kVelocity;
+    w.walls()[protocols::kTop].velocity = 0.01;
+    for (int s = 0; s < 100; ++s) {
+      const std::vector<Vec2> x = w.particles().position;
+      w.step();
+      protocols::update_box_lengths(w.walls());
+      ASSERT_EQ(mismatches(w, serial_loads(w, x)), 0) << threads << " threads, step " << s;
+    }
+    hashes.push_back(w.state_hash());
+  }
+  EXPECT_EQ(hashes[0], hashes[1]);
   omp_set_num_threads(1);
 }
