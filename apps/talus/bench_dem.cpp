@@ -32,12 +32,12 @@ struct Preparation {
 
 // Homogeneous compaction of a box sample to `stress` (Pa): every step the particle centroids and the walls
 // are moved towards the box centre by a strain chosen per axis from that axis' mean wall stress (the full
-// rate below half the target, then proportional to the gap); the walls do not move otherwise. Moving
-// only the walls pushes a band of particles ahead of each wall, and Cundall's local
-// damping, which resists any motion, makes the band's resistance grow with its size: at 5000 particles
-// the walls read the target while the middle of the box was still loose, and the servo then crept for
-// hundreds of thousands of steps. Stops when both axes are within `tolerance` of the target and the
-// assembly is in equilibrium (or max_steps); returns the steps.
+// rate below half the target, then proportional to the gap); the walls do not move otherwise. Moving only
+// the walls pushes a band of particles ahead of each wall, and Cundall's local damping, which resists any
+// motion, makes the band's resistance grow with its size: the walls read the target while the middle of
+// the box is still loose, and the servo, sized for a jammed sample, then creeps (~0.5 um per step; at 5000
+// particles the old preparation ended at 0.45 contacts per particle). Stops when both axes are within
+// `tolerance` of the target and the assembly is in equilibrium (or max_steps); returns the steps.
 std::int64_t affine_compaction(dem::World& world, double stress, double tolerance, std::int64_t max_steps) {
   auto& walls = world.walls();
   const double t = world.params().thickness;
@@ -53,7 +53,7 @@ std::int64_t affine_compaction(dem::World& world, double stress, double toleranc
   for (; steps < max_steps; ++steps) {
     double strain[2];
     bool on_target = true;
-    for (int a = 0; a < 2; ++a) {
+    for (int a = 0; a < 2; ++a) {  // x: walls kLeft, kRight; y: kBottom, kTop
       const double s = 0.5 * (dem::wall_stress(walls[2 * a], t) + dem::wall_stress(walls[2 * a + 1], t));
       strain[a] = s < 0.5 * stress ? full : std::clamp(gain * (1.0 - s / stress), -full, full);
       on_target = on_target && std::abs(s / stress - 1.0) <= tolerance;
