@@ -2,6 +2,8 @@
 // never breaks under the full analysis, over many random bodies, load histories and criteria.
 #include <gtest/gtest.h>
 
+#include "random_body.hpp"
+
 #include <cmath>
 #include <numbers>
 
@@ -15,6 +17,8 @@ using namespace talus::breakage;
 
 namespace {
 
+using talus_test::random_body;
+
 bool plastic(const HoekBrown& rock, double fac, double sigma1, double sigma3) {
   HoekBrown hb = rock;
   hb.sigma_c *= fac;
@@ -27,17 +31,6 @@ fem::Principal perturbed(double s1, double s3, double theta, double dxx, double 
   // Tension-positive components of the compression-positive principal state, then the change.
   const double sxx = -(s1 * c * c + s3 * s * s), syy = -(s1 * s * s + s3 * c * c), sxy = -(s1 - s3) * c * s;
   return fem::principal_compression_positive(sxx + dxx, syy + dyy, sxy + dxy);
-}
-
-Polygon random_body(Rng& rng) {
-  const int n = rng.uniform_int(5, 8);
-  const double aspect = rng.uniform(0.5, 1.0);
-  Polygon p;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * std::numbers::pi * (i + rng.uniform(-0.3, 0.3)) / n;
-    p.push_back({0.005 * std::cos(a), 0.005 * aspect * std::sin(a)});
-  }
-  return make_ccw(p);
 }
 
 // Contacts as the DEM gives them: a zone around a boundary point, the force pressing inward.

@@ -3,6 +3,8 @@
 // data stays inside the screen's rounding margin.
 #include <gtest/gtest.h>
 
+#include "random_body.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -16,17 +18,7 @@ using namespace talus::fem;
 
 namespace {
 
-// A convex particle like the DEM's: 5-8 vertices at jittered angles on an ellipse, ~1 cm across.
-Polygon random_body(Rng& rng) {
-  const int n = rng.uniform_int(5, 8);
-  const double aspect = rng.uniform(0.5, 1.0);
-  Polygon p;
-  for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * std::numbers::pi * (i + rng.uniform(-0.3, 0.3)) / n;
-    p.push_back({0.005 * std::cos(a), 0.005 * aspect * std::sin(a)});
-  }
-  return make_ccw(p);
-}
+using talus_test::random_body;
 
 BodyModelOptions options(Rng& rng, int variant) {
   BodyModelOptions o;
