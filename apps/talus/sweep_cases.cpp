@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <deque>
 #include <fstream>
 #include <optional>
@@ -145,6 +146,9 @@ SweepStatuses Scheduler::run(const std::vector<std::size_t>& indices) {
       todo_.push_back(i);
     }
   }
+  // Cases with breakage first (they are the long ones), each group in case order: with a few cores the
+  // short cases then fill the gaps at the end instead of a long case running alone.
+  std::stable_partition(todo_.begin(), todo_.end(), [&](std::size_t i) { return plan_.cases[i].breakage; });
   total_ = static_cast<int>(todo_.size());
   if (!s_.quiet)
     fmt::print(stderr, "{}{} of {} cases to run ({} completed already), {} at a time, {} thread(s) each\n",

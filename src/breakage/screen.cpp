@@ -2,7 +2,9 @@
 #include "breakage/screen.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "fem/simd.hpp"
@@ -14,11 +16,44 @@ namespace {
 constexpr double kRelativeMargin = 1e-4;
 constexpr double kStrengthMargin = 1e-6;
 
-// The nearest float at or below v.
-float round_down(double v) {
-  float f = static_cast<float>(v);
-  if (static_cast<double>(f) > v) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
-  return f;
+// The nearest float at or below v: the conversion rounds to nearest, so step one ulp down when it went
+// up (bit arithmetic instead of std::nextafter, so that the loops that use it vectorise; +0 steps to
+// the negative denormal, +inf to the largest float; NaN stays NaN).
+inline float round_down(double v) {
+  const float f = static_cast<float>(v);
+  if (!(static_cast<double>(f) > v)) return f;
+  const auto bits = std::bit_cast<std::uint32_t>(f);
+  const std::uint32_t down = f > 0.0F ? bits - 1U : f == 0.0F ? 0x80000001U : bits + 1U;
+  return std::bit_cast<float>(down);
+}
+
+// element_slack() (point 4 of screen.hpp) with sigma_c and sigma_t already scaled by the element's
+// strength factor.
+inline double slack_of(double sc, double st, double m_b, double s, double sigma1, double sigma3) {
+  const double d = sigma1 - sigma3;
+  // 4 B^2 + bq B + cq <= 0: the larger root in the form that does not cancel (bq > 0).
+  const double bq = 4.0 * d + m_b * sc;
+  const double cq = d * d - s * sc * sc - m_b * sc * sigma3;
+  const double disc = bq * bq - 16.0 * cq;
+  const double shear_root =
+      disc >= 0.0 ? -2.0 * cq / (bq + std::sqrt(disc)) : -std::numeric_limits<double>::infinity();
+  return std::min(sigma3 - st, std::max(shear_root, -sigma1));
+}
+
+// The reference's slack of n elements, less the criterion's rounding margin (strength_margin sigma_c
+// per unit strength factor), rounded down to float; returns how many are negative (plastic).
+TALUS_SIMD_CLONES int reference_slacks(int n, const double* __restrict sigma1,
+                                       const double* __restrict sigma3, const double* __restrict fac,
+                                       const HoekBrown& rock, double strength_margin, float* __restrict out) {
+  const double sigma_c = rock.sigma_c, m_b = rock.m_b, s = rock.s;
+  int plastic = 0;
+  for (int e = 0; e < n; ++e) {
+    const double sc = sigma_c * fac[e];
+    const double v = slack_of(sc, -s * sc / m_b, m_b, s, sigma1[e], sigma3[e]);
+    out[e] = round_down(v - strength_margin * fac[e]);
+    plastic += out[e] < 0.0F ? 1 : 0;
+  }
+  return plastic;
 }
 
 // How much possible plasticity the criterion tolerates: the screen gives up once the elements that may be
@@ -79,18 +114,38 @@ double force_changes(const fem::BodyModel& model, const ScreenReference& ref, Sc
   return scale;
 }
 
-// acc[e] += f * col[e] over the elements, in double from the single-precision bounds (vectorised).
-TALUS_SIMD_CLONES void add_scaled(int n, const float* __restrict col, double f, double* __restrict acc) {
+// acc[e] += f * col[e] over the elements, in double from the 16-bit levels of the bounds (vectorised).
+TALUS_SIMD_CLONES void add_scaled(int n, const std::uint16_t* __restrict col, double f,
+                                  double* __restrict acc) {
   for (int e = 0; e < n; ++e) acc[e] += f * static_cast<double>(col[e]);
+}
+
+// How much of the body may be plastic now: the number of elements whose slack, less the margin, does not
+// cover their bound (NaN: possibly plastic), or their area. Branch-free; the count (an integer sum)
+// vectorises.
+TALUS_SIMD_CLONES int possible_count(int n, const float* __restrict slack, const double* __restrict bound,
+                                     double margin) {
+  int c = 0;
+  for (int e = 0; e < n; ++e) c += static_cast<double>(slack[e]) - margin >= bound[e] ? 0 : 1;
+  return c;
+}
+double possible_area(int n, const float* __restrict slack, const double* __restrict bound, double margin,
+                     const double* __restrict area) {
+  double a = 0.0;
+  for (int e = 0; e < n; ++e) a += static_cast<double>(slack[e]) - margin >= bound[e] ? 0.0 : area[e];
+  return a;
 }
 
 // Points 1-6 of screen.hpp: true when the current loads (scratch.load_case) provably leave fewer plastic
 // elements than a break needs. First the bound b_max of every element's change against the smallest
 // slack; then B_e of every element at once, from the columns b_.k of the nodes whose force changed
 // (summed in double: the rounding, a relative ~1e-15, is far inside the margin).
+// `solved` says whether scratch.ws then holds solve()'s own boundary forces (supports, no inertia), from
+// which a full analysis can go on.
 bool cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
-                  const ScreenReference& ref) {
+                  const ScreenReference& ref, bool& solved) {
   if (!model.estimate_boundary_forces(scratch.load_case, scratch.ws)) return false;
+  solved = !scratch.load_case.inertia;
   double b_max = 0.0;
   const double scale = force_changes(model, ref, scratch, b_max);
   if (!std::isfinite(scale)) return false;
@@ -100,16 +155,13 @@ bool cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scr
   std::vector<double>& bound = scratch.bound;
   bound.assign(ne, 0.0);
   for (int k : scratch.changed)
-    add_scaled(ne, model.stress_bound_column(k).data(), scratch.change[k], bound.data());
+    add_scaled(ne, model.stress_bound_column(k).data(), scratch.change[k] * model.stress_bound_scale(k),
+               bound.data());
   const Budget budget = plastic_budget(model, params);
-  const auto areas = model.areas();
-  double possible = 0.0;
-  for (int e = 0; e < ne; ++e) {
-    if (static_cast<double>(ref.slack[e]) - margin >= bound[e]) continue;  // NaN: possibly plastic
-    possible += budget.by_area ? areas[e] : 1.0;
-    if (possible >= budget.limit) return false;
-  }
-  return true;
+  const double possible =
+      budget.by_area ? possible_area(ne, ref.slack.data(), bound.data(), margin, model.areas().data())
+                     : possible_count(ne, ref.slack.data(), bound.data(), margin);
+  return possible < budget.limit;
 }
 
 void remember(const fem::BodyModel& model, const BreakageParams& params, const Scratch& scratch,
@@ -119,16 +171,15 @@ void remember(const fem::BodyModel& model, const BreakageParams& params, const S
   ref.gb = scratch.ws.gb;
   const int ne = model.n_elements();
   ref.slack.resize(ne);
-  const auto fac = model.strength_factors();
   // The criterion's share of the rounding margin (point 6) is taken off here, once.
-  const double strength_margin = kStrengthMargin * params.rock.sigma_c;
-  const auto areas = model.areas();
-  double plastic = 0.0;
-  for (int e = 0; e < ne; ++e) {
-    const double slack =
-        element_slack(params.rock, fac[e], scratch.elements.sigma1[e], scratch.elements.sigma3[e]);
-    ref.slack[e] = round_down(slack - strength_margin * fac[e]);
-    if (ref.slack[e] < 0.0F) plastic += params.count_by_area ? areas[e] : 1.0;
+  const int n_plastic = reference_slacks(ne, scratch.elements.sigma1.data(), scratch.elements.sigma3.data(),
+                                         model.strength_factors().data(), params.rock,
+                                         kStrengthMargin * params.rock.sigma_c, ref.slack.data());
+  double plastic = n_plastic;
+  if (params.count_by_area) {
+    const auto areas = model.areas();
+    plastic = 0.0;
+    for (int e = 0; e < ne; ++e) plastic += ref.slack[e] < 0.0F ? areas[e] : 0.0;
   }
   ref.hopeless = plastic >= plastic_budget(model, params).limit;
   ref.min_slack = ne > 0 ? *std::min_element(ref.slack.begin(), ref.slack.end()) : 0.0F;
@@ -138,15 +189,7 @@ void remember(const fem::BodyModel& model, const BreakageParams& params, const S
 
 double element_slack(const HoekBrown& rock, double strength_factor, double sigma1, double sigma3) {
   const double sc = rock.sigma_c * strength_factor;
-  const double st = -rock.s * sc / rock.m_b;
-  const double d = sigma1 - sigma3;
-  // 4 B^2 + bq B + cq <= 0: the larger root in the form that does not cancel (bq > 0).
-  const double bq = 4.0 * d + rock.m_b * sc;
-  const double cq = d * d - rock.s * sc * sc - rock.m_b * sc * sigma3;
-  const double disc = bq * bq - 16.0 * cq;
-  const double shear_root =
-      disc >= 0.0 ? -2.0 * cq / (bq + std::sqrt(disc)) : -std::numeric_limits<double>::infinity();
-  return std::min(sigma3 - st, std::max(shear_root, -sigma1));
+  return slack_of(sc, -rock.s * sc / rock.m_b, rock.m_b, rock.s, sigma1, sigma3);
 }
 
 bool screen_applies(const fem::BodyModel& model, const BreakageParams& params) {
@@ -159,12 +202,20 @@ BreakageDecision analyse_screened(const fem::BodyModel& model, std::span<const C
   d.n_elements = model.n_elements();
   if (!build_load_case(model, contacts, params, scratch)) return d;
   const bool applies = screen_applies(model, params);
-  if (applies && ref.valid && !ref.hopeless && cannot_break(model, params, scratch, ref)) {
+  bool solved = false;
+  if (applies && ref.valid && !ref.hopeless && cannot_break(model, params, scratch, ref, solved)) {
     d.analysed = true;
     d.screened = true;
     return d;
   }
-  d = solve_and_decide(model, contacts, params, scratch);
+  // The screen's boundary forces are solve()'s own (fem::BodyModel::estimate_boundary_forces), so the
+  // analysis goes on from them: the decision is the one analyse() gives, bit for bit.
+  if (solved) {
+    model.stresses_from_influence(scratch.ws);
+    d = decide(model, params, scratch);
+  } else {
+    d = solve_and_decide(model, contacts, params, scratch);
+  }
   if (applies) remember(model, params, scratch, d, ref);
   return d;
 }

@@ -283,7 +283,7 @@ std::size_t BodyModel::memory_bytes() const {
   b += (s_.size() + s_body_.size() + dbb_.size() + dbody_.size()) * sizeof(double);
   b += (s_float_.size() + u_float_.size()) * sizeof(float) + (u_.size() + u_body_.size()) * sizeof(double);
   b += 3 * patterns_[0].size() * sizeof(double);
-  b += bound_.size() * sizeof(float) + bound_node_.size() * sizeof(double);
+  b += bound_.size() * sizeof(std::uint16_t) + (bound_scale_.size() + bound_node_.size()) * sizeof(double);
   b += static_cast<std::size_t>(factor_->ldlt.matrixL().nestedExpression().nonZeros()) * 12;
   b += static_cast<std::size_t>(stiffness_->nonZeros()) * 12;
   return b;

@@ -16,6 +16,7 @@
 #include <Eigen/SparseCore>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
@@ -171,26 +172,31 @@ class BodyModel {
   void stresses_from_influence(Workspace& ws) const;
 
   // The breakage screen's data (fem/body_model_screen.cpp). For element e and boundary node k,
-  // b_ek = stress_bound_column(k)[e] >= max over unit vectors d of |sigma_e(d at node k)|_2: the spectral
-  // norm of the stress that a unit force at node k causes in element e when the body's inertia balances
-  // that force (inertia relief). Any load set whose forces and body forces are in equilibrium - loads
-  // plus support reactions, or loads plus the d'Alembert body force - produces the stress
+  // b_ek = stress_bound(k, e) >= max over unit vectors d of |sigma_e(d at node k)|_2: the spectral norm of
+  // the stress that a unit force at node k causes in element e when the body's inertia balances that
+  // force (inertia relief). Any load set whose forces and body forces are in equilibrium - loads plus
+  // support reactions, or loads plus the d'Alembert body force - produces the stress
   // sum_k sigma(f_k at node k) of its boundary nodal forces f_k alone, so |sigma_e|_2 <= sum_k |f_k| b_ek.
-  // Stored node-major: the screen sums the columns of the few nodes whose force changed, for every
-  // element at once, streaming each column. node_stress_bounds()[k] = max_e b_ek. All rounded up
-  // (single precision).
+  // Stored node-major and quantised to 16 bits per node: b_ek = stress_bound_scale(k) *
+  // stress_bound_column(k)[e], every level rounded up, so each stored bound exceeds the exact one by less
+  // than 1/65535 of the node's largest (the screen sums the columns of the few nodes whose force changed,
+  // for every element at once: half the memory traffic of single precision). node_stress_bounds()[k] =
+  // max_e b_ek.
   bool has_screen_bounds() const { return !bound_.empty(); }
-  std::span<const float> stress_bound_column(int k) const {
+  std::span<const std::uint16_t> stress_bound_column(int k) const {
     return {&bound_[static_cast<std::size_t>(k) * mesh_.elements.size()], mesh_.elements.size()};
   }
+  double stress_bound_scale(int k) const { return bound_scale_[k]; }  // Pa/N per level
+  double stress_bound(int k, int e) const { return bound_scale_[k] * stress_bound_column(k)[e]; }  // Pa/N
   std::span<const double> node_stress_bounds() const { return bound_node_; }
-  // The boundary nodal forces ws.gb (loads + support reactions) of a load case, like solve_forces() but
-  // by a cheaper route: the reactions from the saddle-point system assembled from the few Dbb entries it
-  // needs and solved at fixed size. The result equals solve_forces()'s to round-off, not bit for bit, so
-  // it serves bounds only. With `inertia` the loads alone (the body force that balances them is implied
-  // by the inertia-relief bounds). Returns false - and the caller must take the full route - when it does
-  // not apply: no influence data, no supports and no inertia, supports with the inertia, more than four
-  // constraints, or supports that come anywhere near a mechanism (where solve() might fall back).
+  // The boundary nodal forces ws.gb (loads + support reactions) of a load case for the breakage screen.
+  // With supports it is solve_forces() itself, bit for bit, whenever solve() takes the fixed-size route
+  // (solve_supports_small: up to four constraints, well posed), so that a check the screen cannot skip
+  // goes on from these forces without solving again. With `inertia` the loads alone (the body force that
+  // balances them is implied by the inertia-relief bounds). Returns false - and the caller must take the
+  // full route - when it does not apply: no influence data, no supports and no inertia, supports with
+  // the inertia, more than four constraints, or supports that come anywhere near a mechanism (where
+  // solve() might fall back).
   bool estimate_boundary_forces(const LoadCase& lc, Workspace& ws) const;
 
   // Resultant of the body forces of the solved case (the inertia balance), N.
@@ -213,6 +219,12 @@ class BodyModel {
     double h[4][2] = {};
   };
   void support_blocks(const LoadCase& lc, Workspace& ws, SupportBlocks& out) const;
+  // The reactions of up to four well-posed constraints without inertia from the saddle-point system of
+  // balance() assembled from the few Dbb entries it needs and solved at fixed size (partial pivoting):
+  // sets ws.gb, reactions, rigid and body (zero). Returns false when it does not apply or the system is
+  // within round-off of singular; balance() then takes its rank-revealing LU route, which decides between
+  // a solution and a mechanism.
+  bool solve_supports_small(const LoadCase& lc, Workspace& ws) const;
   Eigen::VectorXd full_load(const Workspace& ws) const;
   void solve_reduced(const Eigen::VectorXd& g, Eigen::VectorXd& u) const;  // K0 u = g, u_fixed = 0
   SolveStatus balance(const LoadCase& lc, Workspace& ws, bool use_influence) const;
@@ -254,11 +266,12 @@ class BodyModel {
   // or (influence_displacement) nodal displacements: column j = u(2 n_nodes) for boundary DOF j
   std::vector<double> u_;
   std::vector<float> u_float_;
-  std::vector<double> u_body_;      // 2 n_nodes x 3
-  std::vector<double> dbb_;         // 2 n_b x 2 n_b
-  std::vector<double> dbody_;       // 2 n_b x 3: boundary displacements per body pattern
-  std::vector<float> bound_;        // n_b x n_e: screen bounds b_ek, node-major
-  std::vector<double> bound_node_;  // n_b: max over the elements
+  std::vector<double> u_body_;        // 2 n_nodes x 3
+  std::vector<double> dbb_;           // 2 n_b x 2 n_b
+  std::vector<double> dbody_;         // 2 n_b x 3: boundary displacements per body pattern
+  std::vector<std::uint16_t> bound_;  // n_b x n_e: screen bounds b_ek in levels, node-major
+  std::vector<double> bound_scale_;   // n_b: Pa/N per level
+  std::vector<double> bound_node_;    // n_b: max over the elements, Pa/N
 };
 
 }  // namespace talus::fem

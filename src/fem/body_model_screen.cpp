@@ -25,13 +25,6 @@ double pair_norm_bound(const double a[3], const double b[3]) {
   return std::hypot(ca, cb) + h;
 }
 
-// The nearest float at or above v.
-float round_up(double v) {
-  float f = static_cast<float>(v);
-  if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-  return f;
-}
-
 void spread_force(const LoadCase& lc, int patch, Vec2 f, std::vector<double>& gb) {
   const Patch& pa = lc.patches[patch];
   for (int i = pa.begin; i < pa.end; ++i) {
@@ -56,13 +49,19 @@ bool supports_well_posed(const LoadCase& lc, double size) {
   return g.determinant() >= 1e-3 * tr * tr;
 }
 
-// Gaussian elimination with partial pivoting of the augmented dim x (dim + 1) system (dim <= 7; the
-// caller has made sure it is regular).
-void solve_small(double (&a)[7][8], int dim, double (&x)[7]) {
+// Gaussian elimination with partial pivoting of the augmented dim x (dim + 1) system (dim <= 7).
+// Returns false, leaving x unspecified, when a pivot is below 1e-10 of the largest entry (the entries are
+// O(1) by the caller's scaling, so that is a system within round-off of singular) or the solution is not
+// finite: the caller then takes the rank-revealing route.
+bool solve_small(double (&a)[7][8], int dim, double (&x)[7]) {
+  double top = 0.0;
+  for (int r = 0; r < dim; ++r)
+    for (int c = 0; c < dim; ++c) top = std::max(top, std::abs(a[r][c]));
   for (int c = 0; c < dim; ++c) {
     int piv = c;
     for (int r = c + 1; r < dim; ++r)
       if (std::abs(a[r][c]) > std::abs(a[piv][c])) piv = r;
+    if (!(std::abs(a[piv][c]) > 1e-10 * top)) return false;
     if (piv != c)
       for (int j = c; j <= dim; ++j) std::swap(a[c][j], a[piv][j]);
     for (int r = c + 1; r < dim; ++r) {
@@ -70,11 +69,14 @@ void solve_small(double (&a)[7][8], int dim, double (&x)[7]) {
       for (int j = c; j <= dim; ++j) a[r][j] -= f * a[c][j];
     }
   }
+  bool finite = true;
   for (int r = dim - 1; r >= 0; --r) {
     double v = a[r][dim];
     for (int j = r + 1; j < dim; ++j) v -= a[r][j] * x[j];
     x[r] = v / a[r][r];
+    finite = finite && std::isfinite(x[r]);
   }
+  return finite;
 }
 
 }  // namespace
@@ -146,8 +148,10 @@ void BodyModel::build_screen_bounds() {
   const Eigen::PartialPivLU<Eigen::Matrix3d> lu = m.partialPivLu();
   std::vector<double> col(2 * len);
   const std::size_t nbs = static_cast<std::size_t>(nb);
-  bound_.assign(nbs * ne, 0.0F);
+  bound_.assign(nbs * ne, 0);
+  bound_scale_.assign(nb, 0.0);
   bound_node_.assign(nb, 0.0);
+  std::vector<double> exact(ne);
   for (int k = 0; k < nb; ++k) {
     const Vec2 x = mesh_.nodes[mesh_.boundary[k]];
     for (int d = 0; d < 2; ++d) {
@@ -157,20 +161,44 @@ void BodyModel::build_screen_bounds() {
       for (std::size_t i = 0; i < len; ++i)
         col[d * len + i] = s[i] + c[0] * s_body_[i] + c[1] * s_body_[len + i] + c[2] * s_body_[2 * len + i];
     }
-    float* column = &bound_[static_cast<std::size_t>(k) * ne];
+    double top = 0.0;
     for (int e = 0; e < ne; ++e) {
       const double a[3] = {col[e], col[ne + e], col[2 * ne + e]};
       const double b[3] = {col[len + e], col[len + ne + e], col[len + 2 * ne + e]};
       // The relative margin covers the rounding of the bound itself.
-      const float v = round_up(pair_norm_bound(a, b) * (1.0 + 1e-9));
-      column[e] = v;
-      bound_node_[k] = std::max(bound_node_[k], static_cast<double>(v));
+      exact[e] = pair_norm_bound(a, b) * (1.0 + 1e-9);
+      top = std::max(top, exact[e]);
     }
+    // 65535 levels of `scale` span [0, top] with room for the rounding of q * scale; each level is the
+    // smallest whose value is at or above the bound.
+    constexpr double kLevels = 65535.0;
+    const double scale = top > 0.0 ? top * (1.0 + 1e-12) / kLevels : 1.0;
+    std::uint16_t* column = &bound_[static_cast<std::size_t>(k) * ne];
+    for (int e = 0; e < ne; ++e) {
+      double q = std::min(std::ceil(exact[e] / scale), kLevels);
+      if (!(q >= 0.0)) q = kLevels;  // NaN: no bound (the screen then gives up on this element)
+      while (q < kLevels && q * scale < exact[e]) q += 1.0;
+      column[e] = static_cast<std::uint16_t>(q);
+      bound_node_[k] = std::max(bound_node_[k], q * scale);
+    }
+    bound_scale_[k] = scale;
   }
 }
 
 bool BodyModel::estimate_boundary_forces(const LoadCase& lc, Workspace& ws) const {
   if (dbb_.empty()) return false;
+  if (!lc.inertia) return solve_supports_small(lc, ws);
+  if (!lc.constraints.empty()) return false;
+  // The loads alone: the body force that balances them is implied by the inertia-relief bounds.
+  ws.gb.assign(2 * static_cast<std::size_t>(n_boundary()), 0.0);
+  for (const auto& ld : lc.loads) spread_force(lc, ld.patch, ld.force, ws.gb);
+  return true;
+}
+
+bool BodyModel::solve_supports_small(const LoadCase& lc, Workspace& ws) const {
+  const int n = static_cast<int>(lc.constraints.size());
+  const double size = std::sqrt(total_area_);
+  if (dbb_.empty() || lc.inertia || n == 0 || n > 4 || !supports_well_posed(lc, size)) return false;
   const std::size_t m = 2 * static_cast<std::size_t>(n_boundary());
   ws.gb.assign(m, 0.0);
   double tot[3] = {0.0, 0.0, 0.0};
@@ -180,10 +208,6 @@ bool BodyModel::estimate_boundary_forces(const LoadCase& lc, Workspace& ws) cons
     tot[1] += ld.force.y;
     tot[2] += cross(lc.patches[ld.patch].mean, ld.force);
   }
-  const int n = static_cast<int>(lc.constraints.size());
-  if (lc.inertia) return n == 0;  // the loads alone: the balancing body force is implied by the bounds
-  const double size = std::sqrt(total_area_);
-  if (n == 0 || n > 4 || !supports_well_posed(lc, size)) return false;
   ws.loaded.clear();
   for (std::size_t j = 0; j < m; ++j)
     if (ws.gb[j] != 0.0) ws.loaded.push_back(static_cast<int>(j));
@@ -213,9 +237,14 @@ bool BodyModel::estimate_boundary_forces(const LoadCase& lc, Workspace& ws) cons
   sys[n + 1][dim] = -tot[1];
   sys[n + 2][dim] = -tot[2] / size;
   double sol[7];
-  solve_small(sys, dim, sol);
-  for (int k = 0; k < n; ++k)
+  if (!solve_small(sys, dim, sol)) return false;
+  ws.reactions.assign(n, 0.0);
+  for (int k = 0; k < n; ++k) {
+    ws.reactions[k] = sol[k];
     spread_force(lc, lc.constraints[k].patch, sol[k] * lc.constraints[k].direction, ws.gb);
+  }
+  ws.body = {0.0, 0.0, 0.0};
+  ws.rigid = {sol[n] / kappa, sol[n + 1] / kappa, sol[n + 2] / (kappa * size)};
   return true;
 }
 

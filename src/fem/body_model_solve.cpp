@@ -228,6 +228,9 @@ void BodyModel::constraint_block_direct(const LoadCase& lc, Workspace& ws, doubl
 }
 
 SolveStatus BodyModel::balance(const LoadCase& lc, Workspace& ws, bool use_influence) const {
+  // The DEM's `paper` supports (two pins, or a pin and a roller): the fixed-size route, which the breakage
+  // screen shares (estimate_boundary_forces).
+  if (use_influence && solve_supports_small(lc, ws)) return SolveStatus::kOk;
   ws.gb.assign(2 * n_boundary(), 0.0);
   ws.body = {0.0, 0.0, 0.0};
   ws.rigid = {0.0, 0.0, 0.0};

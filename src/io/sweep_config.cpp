@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 #include <tuple>
+#include <utility>
 
 #include "core/error.hpp"
 #include "io/case_config.hpp"
@@ -391,7 +392,9 @@ void validate(SweepPlan& plan) {
   std::map<std::string, int> first;  // results key -> first case with it
   for (SweepCase& c : plan.cases) {
     try {
-      c.resolved_toml = load_case(plan.base.string(), c.run_overrides()).resolved_toml;
+      LoadedCase loaded = load_case(plan.base.string(), c.run_overrides());
+      c.resolved_toml = std::move(loaded.resolved_toml);
+      c.breakage = loaded.value.breakage.enabled;
     } catch (const InputError& e) {
       throw in_sweep_file(e, plan, c);
     }

@@ -26,6 +26,9 @@ struct SweepCase {
   // The first earlier case whose configuration is the same but for its name and thread count, whose
   // results are therefore this case's too (the sweep runs it once and copies them), or -1.
   int same_as = -1;
+  // Breakage is on: such a case takes 5-50 times as long as the same case without it, so the sweep starts
+  // these first and the short ones fill the cores at the end (the order changes no result).
+  bool breakage = false;
   // The `--set` arguments of `talus run` for this case, the case name included.
   std::vector<std::string> run_overrides() const;
 };

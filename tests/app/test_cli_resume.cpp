@@ -141,6 +141,10 @@ TEST_F(CliResume, CorruptNewestCheckpointFallsBackToThePreviousOne) {
   std::string bytes = slurp(newest);
   ASSERT_GT(bytes.size(), 100U);
   bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x5a);
+  // A new file, not a rewrite in place: the rotation hard-links state.bin to state.prev.bin before it
+  // renames the new checkpoint over state.bin, so a run killed between the two leaves both names on one
+  // inode, and writing through one would corrupt the other as well.
+  fs::remove(newest);
   std::ofstream(newest, std::ios::binary | std::ios::trunc) << bytes;
   EXPECT_EQ(talus_test::talus("resume " + dir.string(), base_ / "corrupt_resume.log"), 0)
       << slurp(base_ / "corrupt_resume.log");

@@ -69,8 +69,7 @@ LoadCase random_case(const BodyModel& m, Rng& rng, int kind) {
 // sum_k |f_k| b_ek for the boundary nodal forces gb.
 double bound_of(const BodyModel& m, const std::vector<double>& gb, int e) {
   double b = 0.0;
-  for (int k = 0; k < m.n_boundary(); ++k)
-    b += std::hypot(gb[2 * k], gb[2 * k + 1]) * static_cast<double>(m.stress_bound_column(k)[e]);
+  for (int k = 0; k < m.n_boundary(); ++k) b += std::hypot(gb[2 * k], gb[2 * k + 1]) * m.stress_bound(k, e);
   return b;
 }
 
@@ -93,8 +92,7 @@ TEST(ScreenData, BoundsCoverTheStressOfEveryEquilibratedLoad) {
         ASSERT_LE(s, b * (1.0 + 1e-9)) << body << " " << trial << " " << e;
         if (s > 0.5 * b) ++tight;
         // The per-node maximum is above the element's own bound.
-        for (int k = 0; k < model.n_boundary(); ++k)
-          ASSERT_LE(static_cast<double>(model.stress_bound_column(k)[e]), top[k]);
+        for (int k = 0; k < model.n_boundary(); ++k) ASSERT_LE(model.stress_bound(k, e), top[k]);
       }
     }
     EXPECT_GT(tight, 0) << "the bound is never within a factor 2 of the stress";
@@ -116,7 +114,7 @@ TEST(ScreenData, UnitForceAtOneNodeReachesItsBound) {
       ASSERT_EQ(model.solve(lc, ws, SolvePath::kDirect), SolveStatus::kOk);
       for (int e = 0; e < model.n_elements(); ++e) {
         const double s = spectral(ws.sxx[e], ws.syy[e], ws.sxy[e]);
-        ASSERT_LE(s, static_cast<double>(model.stress_bound_column(k)[e]) * (1.0 + 1e-9));
+        ASSERT_LE(s, model.stress_bound(k, e) * (1.0 + 1e-9));
         best = std::max(best, s);
       }
     }
@@ -125,18 +123,24 @@ TEST(ScreenData, UnitForceAtOneNodeReachesItsBound) {
 }
 
 TEST(ScreenData, EstimatedBoundaryForcesEqualSolveForces) {
+  // The screen's boundary forces are solve()'s own, bit for bit (a check the screen cannot skip goes on
+  // from them), and they agree with the independent route: a back-substitution per constraint and a
+  // rank-revealing LU of the saddle-point system (SolvePath::kDirect).
   Rng rng(7);
   for (int body = 0; body < 6; ++body) {
     const BodyModel model(random_body(rng), options(rng, body));
     for (int trial = 0; trial < 30; ++trial) {
       const LoadCase lc = random_case(model, rng, trial % 3);
-      Workspace a, b;
+      Workspace a, b, c;
       ASSERT_TRUE(model.estimate_boundary_forces(lc, a)) << body << " " << trial;
       ASSERT_EQ(model.solve_forces(lc, b), SolveStatus::kOk);
+      ASSERT_EQ(model.solve_forces(lc, c, SolvePath::kDirect), SolveStatus::kOk);
+      EXPECT_EQ(a.gb, b.gb) << body << " " << trial;
+      EXPECT_EQ(a.reactions, b.reactions) << body << " " << trial;
       double top = 0.0, diff = 0.0;
-      for (std::size_t j = 0; j < b.gb.size(); ++j) {
-        top = std::max(top, std::abs(b.gb[j]));
-        diff = std::max(diff, std::abs(a.gb[j] - b.gb[j]));
+      for (std::size_t j = 0; j < c.gb.size(); ++j) {
+        top = std::max(top, std::abs(c.gb[j]));
+        diff = std::max(diff, std::abs(a.gb[j] - c.gb[j]));
       }
       EXPECT_LE(diff, 1e-10 * top) << body << " " << trial;
     }
