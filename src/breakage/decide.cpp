@@ -77,13 +77,26 @@ int evaluate_elements(const fem::BodyModel& model, const BreakageParams& params,
       sf[e] = v;
       if (v < best) best = v, first = e;
     }
-    const auto centroids = model.centroids();
-    for (int e = 0; e < ne; ++e)
-      if (sf[e] < 1.0) {
-        scratch.points.push_back(centroids[e]);
-        scratch.weights.push_back(1.0 / sf[e]);
-        scratch.plastic.push_back(e);
-      }
+    // Written through raw pointers into buffers sized for every element, then cut to the count (a
+    // push_back per plastic element reloads the vectors' ends every time).
+    const Vec2* __restrict centroids = model.centroids().data();
+    scratch.points.resize(ne);
+    scratch.weights.resize(ne);
+    scratch.plastic.resize(ne);
+    Vec2* __restrict points = scratch.points.data();
+    double* __restrict weights = scratch.weights.data();
+    int* __restrict plastic = scratch.plastic.data();
+    int n = 0;
+    for (int e = 0; e < ne; ++e) {
+      if (!(sf[e] < 1.0)) continue;
+      points[n] = centroids[e];
+      weights[n] = 1.0 / sf[e];
+      plastic[n] = e;
+      ++n;
+    }
+    scratch.points.resize(n);
+    scratch.weights.resize(n);
+    scratch.plastic.resize(n);
     return first;
   } else {
     HoekBrown hb = rock;

@@ -126,6 +126,7 @@ struct Workspace {
   Eigen::VectorXd rhs, sol, tmp;
   std::vector<Eigen::VectorXd> cols;
   std::vector<int> loaded;          // the loaded DOFs (gb != 0), ascending
+  std::vector<int> loaded_runs;     // solve_supports_small: the loaded nodes as DOF runs, begin/end pairs
   std::vector<unsigned char> rows;  // constraint_block_influence: the rows of D v_k it forms (flags, list)
   std::vector<int> row_list;
   std::vector<PatchEntry> support_nodes;  // estimate_boundary_forces: the supported patches, node by node

@@ -79,6 +79,27 @@ bool solve_small(double (&a)[7][8], int dim, double (&x)[7]) {
   return finite;
 }
 
+// rx += sum_j a[j] g[j] and ry += sum_j b[j] g[j] over [0, n): four partial sums each, so that the
+// products of one run go side by side in vector registers instead of one chain of dependent additions.
+// Inline rather than cloned for AVX2: the runs are short (a contact's few nodes) and many, and a call
+// through the clone resolver per run costs more than the wider vectors gain.
+inline void dot2(int n, const double* __restrict a, const double* __restrict b, const double* __restrict g,
+                 double& rx, double& ry) {
+  double x[4] = {0.0, 0.0, 0.0, 0.0}, y[4] = {0.0, 0.0, 0.0, 0.0};
+  int j = 0;
+  for (; j + 4 <= n; j += 4)
+    for (int l = 0; l < 4; ++l) {
+      x[l] += a[j + l] * g[j + l];
+      y[l] += b[j + l] * g[j + l];
+    }
+  for (int l = 0; j < n; ++j, ++l) {
+    x[l] += a[j] * g[j];
+    y[l] += b[j] * g[j];
+  }
+  rx += (x[0] + x[1]) + (x[2] + x[3]);
+  ry += (y[0] + y[1]) + (y[2] + y[3]);
+}
+
 }  // namespace
 
 // The supported patches of a load case (a pin holds two directions on one patch) and, for each, the
@@ -118,7 +139,10 @@ void BodyModel::support_blocks(const LoadCase& lc, Workspace& ws, SupportBlocks&
       const double* dx = &dbb_[static_cast<std::size_t>(2 * ea.bnode) * m];
       const double* dy = dx + m;
       double rx = 0.0, ry = 0.0;
-      for (int j : ws.loaded) rx += dx[j] * ws.gb[j], ry += dy[j] * ws.gb[j];
+      for (std::size_t r = 0; r + 1 < ws.loaded_runs.size(); r += 2) {
+        const int j = ws.loaded_runs[r];
+        dot2(ws.loaded_runs[r + 1] - j, dx + j, dy + j, ws.gb.data() + j, rx, ry);
+      }
       out.h[a][0] += ea.weight * rx;
       out.h[a][1] += ea.weight * ry;
       for (int b = a; b < out.n; ++b) {
@@ -208,9 +232,16 @@ bool BodyModel::solve_supports_small(const LoadCase& lc, Workspace& ws) const {
     tot[1] += ld.force.y;
     tot[2] += cross(lc.patches[ld.patch].mean, ld.force);
   }
-  ws.loaded.clear();
-  for (std::size_t j = 0; j < m; ++j)
-    if (ws.gb[j] != 0.0) ws.loaded.push_back(static_cast<int>(j));
+  // The loaded boundary nodes as runs of DOFs [begin, end): a contact loads a few consecutive nodes.
+  ws.loaded_runs.clear();
+  for (std::size_t j = 0; j < m; j += 2) {
+    if (ws.gb[j] == 0.0 && ws.gb[j + 1] == 0.0) continue;
+    const int dof = static_cast<int>(j);
+    if (!ws.loaded_runs.empty() && ws.loaded_runs.back() == dof)
+      ws.loaded_runs.back() = dof + 2;
+    else
+      ws.loaded_runs.insert(ws.loaded_runs.end(), {dof, dof + 2});
+  }
   SupportBlocks blocks;
   support_blocks(lc, ws, blocks);
   // The saddle-point system of balance(), scaled the same way: rows k < n say that constraint k holds,
