@@ -5,6 +5,7 @@
 #   make demo   deps + build + run examples/demo.toml into out/demo and draw its figures
 #   make bench  run the built-in performance scenarios
 #   make fuzz   build the libFuzzer targets (clang, ASan+UBSan) and run each for FUZZ_SECONDS (default 60)
+#   make update-golden  rewrite the golden regression data (tests/golden/data) from the release build
 
 SHELL := /bin/bash
 JOBS ?= $(shell nproc)
@@ -19,7 +20,8 @@ DEB_PACKAGES := g++ cmake ninja-build make git pkg-config \
   libopenmpi-dev openmpi-bin clang libclang-rt-dev clang-format \
   python3 python3-numpy python3-matplotlib python3-pil
 
-.PHONY: deps build build-asan build-fuzz test test-release test-asan demo bench fuzz format format-check clean
+.PHONY: deps build build-asan build-fuzz test test-release test-asan demo bench fuzz format format-check clean \
+  update-golden
 
 deps:
 	@missing=$$(for p in $(DEB_PACKAGES); do \
@@ -86,6 +88,11 @@ fuzz: deps build-fuzz
 	  fi; \
 	  echo "make fuzz: $$t: $$(grep -E '^#[0-9]+[[:space:]]+DONE' $$log/fuzz.log | tail -1)"; passed=$$((passed + 1)); \
 	done; echo "fuzz: $$passed passed, $$fail failed"; [ $$fail = 0 ]
+
+# Never part of `make test`: the data are rewritten only when asked, and the diff is reviewed before it is
+# committed (docs/validation.md, "Golden regression cases").
+update-golden: build
+	TALUS_UPDATE_GOLDEN=1 build/bin/test_golden
 
 format:
 	@git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
