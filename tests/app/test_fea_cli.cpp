@@ -22,8 +22,26 @@ using talus_test::talus;
 
 namespace {
 
+// Every test process (ctest runs each case in its own) writes under its own folder, removed at the end
+// when every test passed, kept for a look when one failed.
+fs::path scratch_root() {
+  return fs::temp_directory_path() / ("talus_test_fea_" + std::to_string(::getpid()));
+}
+
+class ScratchCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    if (::testing::UnitTest::GetInstance()->Passed()) {
+      std::error_code ec;
+      fs::remove_all(scratch_root(), ec);
+    }
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kCleanup =
+    ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
+
 fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("talus_test_fea_" + std::to_string(::getpid())) / name;
+  const fs::path d = scratch_root() / name;
   fs::remove_all(d);
   fs::create_directories(d.parent_path());
   return d;
