@@ -56,7 +56,82 @@ BodyModel::BodyModel(std::span<const Vec2> polygon, const BodyModelOptions& opti
     corner_length2_.push_back(length_squared(corner_edge_.back()));
   }
   build_matrices();
+  build_smoothing();
   if (options.stress_influence) build_influence();
+}
+
+void BodyModel::build_smoothing() {
+  smooth_ptr_.clear();
+  smooth_idx_.clear();
+  smooth_w_.clear();
+  if (options_.stress_recovery == StressRecovery::kCompatible) return;
+  const int ne = n_elements();
+  // Edges as (smaller node, larger node, element), sorted: an edge's one or two triangles are adjacent.
+  std::vector<std::array<int, 3>> half;
+  half.reserve(3 * static_cast<std::size_t>(ne));
+  for (int e = 0; e < ne; ++e)
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh_.elements[e][k], b = mesh_.elements[e][(k + 1) % 3];
+      half.push_back({std::min(a, b), std::max(a, b), e});
+    }
+  std::sort(half.begin(), half.end());
+  // Per element: its three edges' (neighbour or -1).
+  std::vector<std::array<int, 3>> nbr(ne, {-1, -1, -1});
+  std::vector<int> fill(ne, 0);
+  for (std::size_t i = 0; i < half.size();) {
+    std::size_t j = i + 1;
+    while (j < half.size() && half[j][0] == half[i][0] && half[j][1] == half[i][1]) ++j;
+    const int e0 = half[i][2];
+    const int e1 = j - i > 1 ? half[i + 1][2] : -1;
+    nbr[e0][fill[e0]++] = e1;
+    if (e1 >= 0) nbr[e1][fill[e1]++] = e0;
+    i = j;
+  }
+  smooth_ptr_.push_back(0);
+  for (int e = 0; e < ne; ++e) {
+    // Edge domain k: eps_k = (A_e eps_e + A_n eps_n) / (A_e + A_n), domain area A_k = (A_e + A_n) / 3.
+    double we[3], wn[3], ak[3], asum = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const int n = nbr[e][k];
+      const double tot = areas_[e] + (n >= 0 ? areas_[n] : 0.0);
+      we[k] = areas_[e] / tot;
+      wn[k] = n >= 0 ? areas_[n] / tot : 0.0;
+      ak[k] = tot / 3.0;
+      asum += ak[k];
+    }
+    double self = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double c = options_.stress_recovery == StressRecovery::kEdgeMean ? 1.0 / 3.0 : ak[k] / asum;
+      self += c * we[k];
+      if (nbr[e][k] >= 0) {
+        smooth_idx_.push_back(nbr[e][k]);
+        smooth_w_.push_back(c * wn[k]);
+      }
+    }
+    smooth_idx_.push_back(e);
+    smooth_w_.push_back(self);
+    smooth_ptr_.push_back(static_cast<int>(smooth_idx_.size()));
+  }
+}
+
+void BodyModel::smooth_stresses(double* sxx, double* syy, double* sxy, std::vector<double>& tmp) const {
+  if (smooth_ptr_.empty()) return;
+  const int ne = n_elements();
+  tmp.resize(3 * static_cast<std::size_t>(ne));
+  std::copy(sxx, sxx + ne, tmp.begin());
+  std::copy(syy, syy + ne, tmp.begin() + ne);
+  std::copy(sxy, sxy + ne, tmp.begin() + 2 * ne);
+  for (int e = 0; e < ne; ++e) {
+    double a = 0.0, b = 0.0, c = 0.0;
+    for (int q = smooth_ptr_[e]; q < smooth_ptr_[e + 1]; ++q) {
+      const int t = smooth_idx_[q];
+      const double w = smooth_w_[q];
+      a += w * tmp[t];
+      b += w * tmp[ne + t];
+      c += w * tmp[2 * ne + t];
+    }
+    sxx[e] = a, syy[e] = b, sxy[e] = c;
+  }
 }
 
 void BodyModel::build_matrices() {
@@ -250,6 +325,14 @@ void BodyModel::build_influence() {
         dbody_[static_cast<std::size_t>(col - 2 * nb) * 2 * nb + i] = ui;
     }
   }
+  if (!smooth_ptr_.empty()) {
+    std::vector<double> tmp;
+    for (int col = 0; col < ncol; ++col) {
+      double* sc = col < 2 * nb ? &s_[static_cast<std::size_t>(col) * 3 * ne]
+                                : &s_body_[static_cast<std::size_t>(col - 2 * nb) * 3 * ne];
+      smooth_stresses(sc, sc + ne, sc + 2 * ne, tmp);
+    }
+  }
   if (options_.screen_bounds) build_screen_bounds();
   if (options_.influence_displacement) {
     std::vector<double>().swap(s_);
@@ -286,6 +369,7 @@ std::size_t BodyModel::memory_bytes() const {
   b += bound_.size() * sizeof(std::uint16_t) + (bound_scale_.size() + bound_node_.size()) * sizeof(double);
   b += static_cast<std::size_t>(factor_->ldlt.matrixL().nestedExpression().nonZeros()) * 12;
   b += static_cast<std::size_t>(stiffness_->nonZeros()) * 12;
+  b += (smooth_ptr_.size() + smooth_idx_.size()) * sizeof(int) + smooth_w_.size() * sizeof(double);
   return b;
 }
 

@@ -37,6 +37,19 @@ inline double fmod_positive(double s, double p) {
   return std::fmod(s, p);
 }
 
+// How an element's stress is recovered from the nodal displacements (a linear map of u in every case, so
+// the influence data, the screen's bounds and the check path keep their form).
+enum class StressRecovery {
+  kCompatible,  // D B_e u: the element's own constant strain (the default, with either stiffness)
+  // D times the mean over the element of the edge-smoothed strain field: the element is split into three
+  // equal sub-triangles, one in each of its edges' smoothing domains, so the element strain is
+  // (1/3) sum over its edges of eps_k, eps_k = sum_{t at edge k} A_t eps_t / sum A_t (the ES-FEM strain
+  // of the edge's domain). Consistent with edge_smoothing's stiffness.
+  kEdgeMean,
+  // The same, but the three edges' strains weighted by their whole domains' areas A_k.
+  kEdgeAreaWeighted,
+};
+
 struct BodyModelOptions {
   MeshOptions mesh;
   Elastic elastic;
@@ -45,8 +58,11 @@ struct BodyModelOptions {
   // adjacent triangles' constant strains, K = sum_edges t A_k Bk^T D Bk. Same nodes and DOFs as the CST,
   // passes the patch test, softer and more accurate at ~200 elements (docs/fem.md: the Brazilian centre
   // stresses within 1.5 % at 206 elements instead of 4.7 %). false (the default for now): the plain CST
-  // stiffness sum_e t A_e B^T D B. Element stresses are D B u in both cases, so the check path is the same.
+  // stiffness sum_e t A_e B^T D B. Element stresses are D B u in both cases unless stress_recovery says
+  // otherwise, so the check path is the same.
   bool edge_smoothing = false;
+  // Experimental (wip/esfem): recovery of the element stresses; kCompatible is the default.
+  StressRecovery stress_recovery = StressRecovery::kCompatible;
   // Precompute S and Dbb (about 8 (3 n_e + 2 n_b) 2 n_b bytes, ~0.35 MB for 200 elements). Without it every
   // analysis runs a sparse back-substitution instead (the "direct" path).
   bool stress_influence = true;
@@ -132,6 +148,7 @@ struct Workspace {
   std::vector<PatchEntry> support_nodes;  // estimate_boundary_forces: the supported patches, node by node
   std::vector<double> wk;
   std::vector<double> uacc;
+  std::vector<double> smooth_tmp;  // stress recovery other than kCompatible
   Eigen::FullPivLU<Eigen::MatrixXd> lu;
 };
 
@@ -232,6 +249,10 @@ class BodyModel {
   void constraint_block_influence(const LoadCase& lc, Workspace& ws, double kappa) const;
   void constraint_block_direct(const LoadCase& lc, Workspace& ws, double kappa) const;
   void stresses_from_displacement(Workspace& ws) const;
+  // sigma_e <- sum_t M_et sigma_t (the recovery's smoothing of the compatible stresses; no-op for
+  // kCompatible). D is the same in every element, so smoothing the stresses is smoothing the strains.
+  void smooth_stresses(double* sxx, double* syy, double* sxy, std::vector<double>& tmp) const;
+  void build_smoothing();
   int edge_at(double s) const;
 
   BodyModelOptions options_;
@@ -241,6 +262,9 @@ class BodyModel {
   std::vector<double> strength_;
   std::vector<double> inv_strength_;
   std::vector<Mat36> db_;  // D B per element, Pa/m
+  // Recovery smoothing M (CSR, <= 4 entries per row), empty for kCompatible.
+  std::vector<int> smooth_ptr_, smooth_idx_;
+  std::vector<double> smooth_w_;
   // The same data compactly for the check's recovery loop (structure of arrays): shape-function gradients
   // gx[3 e + i], gy[3 e + i] (1/m) and the element's DOF base 2 n_i; D is applied per element from
   // d11_, d12_, d33_ (Pa). 60 bytes per element instead of the 156 of D B and the node triple.

@@ -375,6 +375,7 @@ void BodyModel::stresses_from_influence(Workspace& ws) const {
     ws.sxy.resize(ne);
     recover(ne, gx_.data(), gy_.data(), dof_.data(), u, d11_, d12_, d33_, ws.sxx.data(), ws.syy.data(),
             ws.sxy.data());
+    smooth_stresses(ws.sxx.data(), ws.syy.data(), ws.sxy.data(), ws.smooth_tmp);
     return;
   }
   const std::size_t len = 3 * static_cast<std::size_t>(ne);
@@ -409,6 +410,7 @@ void BodyModel::stresses_from_displacement(Workspace& ws) const {
     ws.syy[e] = s[1];
     ws.sxy[e] = s[2];
   }
+  smooth_stresses(ws.sxx.data(), ws.syy.data(), ws.sxy.data(), ws.smooth_tmp);
 }
 
 SolveStatus BodyModel::solve(const LoadCase& lc, Workspace& ws, SolvePath path) const {

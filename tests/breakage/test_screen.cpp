@@ -5,6 +5,7 @@
 #include "random_body.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "breakage/screen.hpp"
@@ -154,6 +155,55 @@ TEST(Screen, ScreenedBodiesNeverBreakAndTheRestAreAnalysedExactly) {
   EXPECT_GT(screened, checks / 4) << "the screen hardly ever works";
   RecordProperty("screened_fraction",
                  std::to_string(static_cast<double>(screened) / static_cast<double>(checks)));
+}
+
+// wip/esfem: the same with the edge-smoothed stiffness and the edge-mean stress recovery (the screen's
+// bounds are built from the recovered stresses, so they bound that recovery's stress change).
+TEST(Screen, HoldsForTheEdgeSmoothedRecovery) {
+  // Random bodies under random load histories, with every criterion: whenever the screen skips, the full
+  // analysis agrees that the body does not break; otherwise the decision is the full analysis's.
+  Rng rng(29);
+  long checks = 0, screened = 0, breaks = 0;
+  for (int body = 0; body < 12; ++body) {
+    fem::BodyModelOptions o;
+    o.mesh.target_elements = 150 + 25 * (body % 3);
+    o.elastic.thickness = 0.01;
+    o.edge_smoothing = true;
+    o.stress_recovery =
+        body % 2 == 0 ? fem::StressRecovery::kEdgeMean : fem::StressRecovery::kEdgeAreaWeighted;
+    if (body % 4 == 1) o.mesh.zones.push_back({rectangle(0.003, 0.02), 0.25});
+    const fem::BodyModel model(random_body(rng), o);
+    BreakageParams params;
+    params.support = body % 3 == 2 ? Support::kEquilibrium : Support::kPaper;
+    params.criterion = body % 5 == 3 ? Criterion::kInd : body % 5 == 4 ? Criterion::kBoth : Criterion::kRat;
+    params.count_by_area = body % 2 == 1;
+    params.rat_f = body % 6 == 0 ? 0.1 : 0.4;
+    // Forces around the level at which such a body starts to break (a few kN per contact).
+    const double force = rng.uniform(100.0, 6000.0);
+    std::vector<Contact> cs = random_contacts(model, rng, force);
+    ScreenReference ref;
+    Scratch a, b;
+    for (int step = 0; step < 300; ++step) {
+      drift(model, rng, cs, force);
+      const std::vector<ContactLoad> loads = loads_of(model, cs);
+      const BreakageDecision screened_d = analyse_screened(model, loads, params, a, ref);
+      const BreakageDecision full = analyse(model, loads, params, b);
+      ++checks;
+      breaks += full.breaks;
+      if (screened_d.screened) {
+        ++screened;
+        ASSERT_FALSE(full.breaks) << body << " " << step;
+        ASSERT_TRUE(full.analysed);
+        ASSERT_TRUE(screened_d.analysed && !screened_d.breaks);
+      } else {
+        ASSERT_TRUE(same(screened_d, full)) << body << " " << step;
+      }
+    }
+  }
+  EXPECT_GT(breaks, 50) << "too few breaks: the test would prove little";
+  // 747 of 3600 here; the same bodies and loads with the CST and D B u: 794.
+  EXPECT_GT(screened, checks / 8) << "the screen hardly ever works";
+  std::printf("screened %ld of %ld checks\n", screened, checks);
 }
 
 TEST(Screen, OnlyForTheSquareRootCriterion) {

@@ -1,6 +1,7 @@
 // FE against closed forms: Brazilian disc (Frocht's point-load field) and a simply supported beam.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -33,13 +34,15 @@ struct BrazilianError {
   int elements = 0, nodes = 0;
 };
 
-BrazilianError brazilian(int elements, int segments, bool edge_smoothing = false) {
+BrazilianError brazilian(int elements, int segments, bool edge_smoothing = false,
+                         StressRecovery recovery = StressRecovery::kCompatible) {
   const double d = 0.05, r = d / 2, t = 0.01, p = 10e3;
   BodyModelOptions o;
   o.mesh.target_elements = elements;
   o.elastic = {7e10, 0.17, Plane::kStrain, t};
   o.stress_influence = false;
   o.edge_smoothing = edge_smoothing;
+  o.stress_recovery = recovery;
   const BodyModel model(regular_polygon(segments, r, {}, kPi / 2), o);
   LoadCase lc;
   // Loads spread over D/100 of arc: the change of the centre stresses from point loads is O(alpha^2) ~ 1e-4.
@@ -127,6 +130,27 @@ TEST(Brazilian, DISABLED_ConvergenceTable) {
     }
 }
 
+const char* recovery_name(StressRecovery r) {
+  return r == StressRecovery::kCompatible ? "D B u"
+         : r == StressRecovery::kEdgeMean ? "edge mean"
+                                          : "edge A_k-weighted";
+}
+
+// wip/esfem experiment: the Brazilian errors of every stiffness x recovery combination.
+//   build/bin/test_fem --gtest_also_run_disabled_tests --gtest_filter='Brazilian.DISABLED_RecoveryTable'
+TEST(Brazilian, DISABLED_RecoveryTable) {
+  for (bool smoothing : {false, true})
+    for (StressRecovery rec :
+         {StressRecovery::kCompatible, StressRecovery::kEdgeMean, StressRecovery::kEdgeAreaWeighted})
+      for (auto [target, segments] :
+           {std::pair{150, 40}, {200, 40}, {250, 40}, {300, 40}, {800, 80}, {3200, 160}}) {
+        const BrazilianError e = brazilian(target, segments, smoothing, rec);
+        std::printf("| %s | %s | %d | %d | %d | %.2f %% | %.2f %% | %.2f %% |\n",
+                    smoothing ? "edge-smoothed" : "CST", recovery_name(rec), target, segments, e.elements,
+                    100 * e.centre_sxx, 100 * e.centre_syy, 100 * e.rms);
+      }
+}
+
 TEST(Brazilian, ErrorFallsWithRefinement) {
   const BrazilianError a = brazilian(200, 40), b = brazilian(800, 80), c = brazilian(3200, 160);
   std::printf("brazilian rms error: 200 %.4f  800 %.4f  3200 %.4f\n", a.rms, b.rms, c.rms);
@@ -179,3 +203,60 @@ TEST_P(Beam, BendingStressesMatchBeamTheoryAwayFromLoadAndSupports) {
 }
 
 INSTANTIATE_TEST_SUITE_P(CstAndEdgeSmoothed, Beam, ::testing::Bool());
+
+// wip/esfem experiment: the beam of Beam.BendingStresses... for every stiffness x recovery, at 16 and at
+// 4 elements through the depth: the largest |sxx - beam| / fibre stress over the checked band.
+//   build/bin/test_fem --gtest_also_run_disabled_tests --gtest_filter='BeamRecovery.DISABLED_Table'
+TEST(BeamRecovery, DISABLED_Table) {
+  const double span = 0.04, h = 0.005, t = 0.01, p = 1000.0;
+  for (int through : {16, 8, 4})
+    for (bool smoothing : {false, true})
+      for (StressRecovery rec :
+           {StressRecovery::kCompatible, StressRecovery::kEdgeMean, StressRecovery::kEdgeAreaWeighted}) {
+        BodyModelOptions o;
+        o.mesh.element_size = h / through;
+        o.elastic = {7e10, 0.17, Plane::kStress, t};
+        o.stress_influence = false;
+        o.edge_smoothing = smoothing;
+        o.stress_recovery = rec;
+        const BodyModel model(rectangle(span, h), o);
+        LoadCase lc;
+        const double s_load = model.arc_position({0.0, h / 2});
+        lc.loads.push_back({model.add_arc_patch(lc, s_load - h / 20, s_load + h / 20), {0.0, -p}});
+        const int left = model.add_arc_patch(lc, model.arc_position({-span / 2, -h / 2}),
+                                             model.arc_position({-span / 2, -h / 2}));
+        const int right = model.add_arc_patch(lc, model.arc_position({span / 2, -h / 2}),
+                                              model.arc_position({span / 2, -h / 2}));
+        lc.constraints.push_back({left, {1.0, 0.0}});
+        lc.constraints.push_back({left, {0.0, 1.0}});
+        lc.constraints.push_back({right, {0.0, 1.0}});
+        Workspace ws;
+        ASSERT_EQ(model.solve(lc, ws, SolvePath::kDirect), SolveStatus::kOk);
+        const double inertia = t * h * h * h / 12;
+        double worst = 0.0, sum2 = 0.0;
+        int checked = 0;
+        for (int e = 0; e < model.n_elements(); ++e) {
+          const Vec2 c = model.centroids()[e];
+          const double x = span / 2 - std::abs(c.x);
+          if (std::abs(x - span / 4) > h / 2) continue;
+          const double m = p * x / 2;
+          const double fibre = m * (h / 2) / inertia;
+          const double err = (ws.sxx[e] - (-m * c.y / inertia)) / fibre;
+          worst = std::max(worst, std::abs(err));
+          sum2 += err * err;
+          ++checked;
+        }
+        // Mid-span bottom fibre: sigma_max = 3 P L / (2 t h^2), against the element nearest (0, -h/2).
+        int bottom = 0;
+        double best = INFINITY;
+        for (int e = 0; e < model.n_elements(); ++e) {
+          const double d = length(model.centroids()[e] - Vec2{0.0, -h / 2});
+          if (d < best) best = d, bottom = e;
+        }
+        const double cy = model.centroids()[bottom].y;
+        const double at_centroid = 3 * p * span / (2 * t * h * h) * (-cy / (h / 2));
+        std::printf("| %d | %s | %s | %d | %d | %.2f %% | %.2f %% | %.3f |\n", through,
+                    smoothing ? "edge-smoothed" : "CST", recovery_name(rec), model.n_elements(), checked,
+                    100 * worst, 100 * std::sqrt(sum2 / checked), ws.sxx[bottom] / at_centroid);
+      }
+}

@@ -244,3 +244,57 @@ TEST(Patches, BoundaryLookupMatchesABinarySearchBitForBit) {
     EXPECT_EQ(got.y, want.y) << s;
   }
 }
+
+// wip/esfem: the edge-smoothed stress recoveries (BodyModelOptions::stress_recovery) keep a uniform
+// stress exactly (each element's weights sum to 1), and the influence paths (S and U, double and single)
+// agree with the direct path for them as for D B u.
+TEST(SmoothedRecovery, PatchTestAndPathsAgree) {
+  const Polygon body{{-0.011, -0.009}, {0.012, -0.01}, {0.016, 0.004}, {0.003, 0.013}, {-0.013, 0.006}};
+  for (StressRecovery rec : {StressRecovery::kEdgeMean, StressRecovery::kEdgeAreaWeighted})
+    for (int variant = 0; variant < 8; ++variant) {
+      BodyModelOptions o = options(200);
+      o.influence_float = variant % 2 == 1;
+      o.influence_displacement = variant % 4 >= 2;
+      o.edge_smoothing = variant >= 4;
+      o.stress_recovery = rec;
+      const int precision = variant % 4;
+      const BodyModel model(body, o);
+      const double tol = precision == 1 ? 1e-6 : precision == 3 ? 2e-5 : 1e-9;
+      {
+        const double sxx = -3e6, syy = -8e6, sxy = 1.5e6;
+        LoadCase lc;
+        uniform_stress_loads(model, body, sxx, syy, sxy, 0.01, lc);
+        lc.inertia = true;
+        for (SolvePath path : {SolvePath::kInfluence, SolvePath::kDirect}) {
+          Workspace ws;
+          ASSERT_EQ(model.solve(lc, ws, path), SolveStatus::kOk);
+          const double ptol = precision % 2 == 1 && path == SolvePath::kInfluence ? tol : 1e-10;
+          for (int e = 0; e < model.n_elements(); ++e) {
+            EXPECT_NEAR(ws.sxx[e], sxx, ptol * 8e6);
+            EXPECT_NEAR(ws.syy[e], syy, ptol * 8e6);
+            EXPECT_NEAR(ws.sxy[e], sxy, ptol * 8e6);
+          }
+        }
+      }
+      LoadCase lc;
+      const double s = model.perimeter();
+      const int p0 = model.add_arc_patch(lc, 0.9 * s, 1.03 * s);
+      const int p1 = model.add_arc_patch(lc, 0.3 * s, 0.3 * s);
+      const int p2 = model.add_arc_patch(lc, 0.55 * s, 0.6 * s);
+      lc.loads.push_back({p0, {500.0, 1200.0}});
+      lc.loads.push_back({p1, {-100.0, -700.0}});
+      lc.constraints.push_back({p2, {1.0, 0.0}});
+      lc.constraints.push_back({p2, {0.0, 1.0}});
+      lc.constraints.push_back({p1, normalized(Vec2{0.3, 1.0})});
+      Workspace a, b;
+      ASSERT_EQ(model.solve(lc, a, SolvePath::kInfluence), SolveStatus::kOk);
+      ASSERT_EQ(model.solve(lc, b, SolvePath::kDirect), SolveStatus::kOk);
+      double smax = 0.0;
+      for (int e = 0; e < model.n_elements(); ++e) smax = std::max(smax, std::abs(b.syy[e]));
+      for (int e = 0; e < model.n_elements(); ++e) {
+        EXPECT_NEAR(a.sxx[e], b.sxx[e], tol * smax);
+        EXPECT_NEAR(a.syy[e], b.syy[e], tol * smax);
+        EXPECT_NEAR(a.sxy[e], b.sxy[e], tol * smax);
+      }
+    }
+}
