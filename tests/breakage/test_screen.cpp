@@ -157,7 +157,7 @@ TEST(Screen, ScreenedBodiesNeverBreakAndTheRestAreAnalysedExactly) {
                  std::to_string(static_cast<double>(screened) / static_cast<double>(checks)));
 }
 
-// wip/esfem: the same with the edge-smoothed stiffness and the edge-mean stress recovery (the screen's
+// ES-FEM: the same with the edge-smoothed stiffness and the edge-mean stress recovery (the screen's
 // bounds are built from the recovered stresses, so they bound that recovery's stress change).
 TEST(Screen, HoldsForTheEdgeSmoothedRecovery) {
   // Random bodies under random load histories, with every criterion: whenever the screen skips, the full

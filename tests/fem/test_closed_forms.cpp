@@ -136,7 +136,7 @@ const char* recovery_name(StressRecovery r) {
                                           : "edge A_k-weighted";
 }
 
-// wip/esfem experiment: the Brazilian errors of every stiffness x recovery combination.
+// ES-FEM experiment: the Brazilian errors of every stiffness x recovery combination.
 //   build/bin/test_fem --gtest_also_run_disabled_tests --gtest_filter='Brazilian.DISABLED_RecoveryTable'
 TEST(Brazilian, DISABLED_RecoveryTable) {
   for (bool smoothing : {false, true})
@@ -204,7 +204,7 @@ TEST_P(Beam, BendingStressesMatchBeamTheoryAwayFromLoadAndSupports) {
 
 INSTANTIATE_TEST_SUITE_P(CstAndEdgeSmoothed, Beam, ::testing::Bool());
 
-// wip/esfem experiment: the beam of Beam.BendingStresses... for every stiffness x recovery, at 16 and at
+// ES-FEM experiment: the beam of Beam.BendingStresses... for every stiffness x recovery, at 16 and at
 // 4 elements through the depth: the largest |sxx - beam| / fibre stress over the checked band.
 //   build/bin/test_fem --gtest_also_run_disabled_tests --gtest_filter='BeamRecovery.DISABLED_Table'
 TEST(BeamRecovery, DISABLED_Table) {

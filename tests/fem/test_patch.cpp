@@ -245,7 +245,7 @@ TEST(Patches, BoundaryLookupMatchesABinarySearchBitForBit) {
   }
 }
 
-// wip/esfem: the edge-smoothed stress recoveries (BodyModelOptions::stress_recovery) keep a uniform
+// ES-FEM: the edge-smoothed stress recoveries (BodyModelOptions::stress_recovery) keep a uniform
 // stress exactly (each element's weights sum to 1), and the influence paths (S and U, double and single)
 // agree with the direct path for them as for D B u.
 TEST(SmoothedRecovery, PatchTestAndPathsAgree) {

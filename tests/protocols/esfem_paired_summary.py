@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""wip/esfem: summary of the per-analysis CSV written by EsfemExperiment.DISABLED_CrushedBox (ESFEM_CSV).
+"""ES-FEM experiment: summary of the per-analysis CSV written by EsfemExperiment.DISABLED_CrushedBox (ESFEM_CSV).
    python3 tests/protocols/esfem_paired_summary.py paired.csv"""
 import collections
 import csv

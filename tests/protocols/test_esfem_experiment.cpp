@@ -1,4 +1,4 @@
-// wip/esfem experiment (disabled; not a regression test). The crushed box of
+// ES-FEM experiment (disabled; not a regression test). The crushed box of
 // Crusher.CrushedBoxKeepsItsBookkeeping, with the DEM's FE model chosen by ESFEM_DEM:
 //   cst (default) | es (edge_smoothing, D B u) | es_mean (edge_smoothing, edge-mean recovery) |
 //   es_area (edge_smoothing, A_k-weighted recovery) | cst_mean (CST stiffness, edge-mean recovery)
