@@ -171,7 +171,11 @@ TEST(Screen, HoldsForTheEdgeSmoothedRecovery) {
     o.edge_smoothing = true;
     o.stress_recovery =
         body % 2 == 0 ? fem::StressRecovery::kEdgeMean : fem::StressRecovery::kEdgeAreaWeighted;
-    if (body % 4 == 1) o.mesh.zones.push_back({rectangle(0.003, 0.02), 0.25});
+    // The zone at a random offset: centred, it made the mesher of the debug-asserting ASan build stop
+    // on a CGAL assertion (Refine_edges.h, "n == zone.fh") for one of these twelve bodies, which the
+    // release build meshes (noted for the mesher, 2026-12-13).
+    if (body % 4 == 1)
+      o.mesh.zones.push_back({rectangle(0.003, 0.02, {rng.uniform(-0.002, 0.002), 0.0}), 0.25});
     const fem::BodyModel model(random_body(rng), o);
     BreakageParams params;
     params.support = body % 3 == 2 ? Support::kEquilibrium : Support::kPaper;
@@ -201,7 +205,7 @@ TEST(Screen, HoldsForTheEdgeSmoothedRecovery) {
     }
   }
   EXPECT_GT(breaks, 50) << "too few breaks: the test would prove little";
-  // 747 of 3600 here; the same bodies and loads with the CST and D B u: 794.
+  // 1072 of 3600 here (2026-12-13).
   EXPECT_GT(screened, checks / 8) << "the screen hardly ever works";
   std::printf("screened %ld of %ld checks\n", screened, checks);
 }
