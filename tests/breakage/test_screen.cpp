@@ -113,48 +113,59 @@ TEST(Screen, SlackIsTheLargestSafeChange) {
   EXPECT_GT(tight, 5000);
 }
 
+// Screened against full analyses of one body under a random load history of 300 steps, with the
+// criterion, support and counting that `body` selects: whenever the screen skips, the full analysis
+// agrees that the body does not break; otherwise the decision is the full analysis's.
+struct ScreenTally {
+  long checks = 0, screened = 0, breaks = 0;
+};
+void screen_history(const fem::BodyModel& model, int body, Rng& rng, ScreenTally& t) {
+  BreakageParams params;
+  params.support = body % 3 == 2 ? Support::kEquilibrium : Support::kPaper;
+  params.criterion = body % 5 == 3 ? Criterion::kInd : body % 5 == 4 ? Criterion::kBoth : Criterion::kRat;
+  params.count_by_area = body % 2 == 1;
+  params.rat_f = body % 6 == 0 ? 0.1 : 0.4;
+  // Forces around the level at which such a body starts to break (a few kN per contact).
+  const double force = rng.uniform(100.0, 6000.0);
+  std::vector<Contact> cs = random_contacts(model, rng, force);
+  ScreenReference ref;
+  Scratch a, b;
+  for (int step = 0; step < 300; ++step) {
+    drift(model, rng, cs, force);
+    const std::vector<ContactLoad> loads = loads_of(model, cs);
+    const BreakageDecision screened_d = analyse_screened(model, loads, params, a, ref);
+    const BreakageDecision full = analyse(model, loads, params, b);
+    ++t.checks;
+    t.breaks += full.breaks;
+    if (screened_d.screened) {
+      ++t.screened;
+      ASSERT_FALSE(full.breaks) << body << " " << step;
+      ASSERT_TRUE(full.analysed);
+      ASSERT_TRUE(screened_d.analysed && !screened_d.breaks);
+    } else {
+      ASSERT_TRUE(same(screened_d, full)) << body << " " << step;
+    }
+  }
+}
+
 TEST(Screen, ScreenedBodiesNeverBreakAndTheRestAreAnalysedExactly) {
   // Random bodies under random load histories, with every criterion: whenever the screen skips, the full
   // analysis agrees that the body does not break; otherwise the decision is the full analysis's.
   Rng rng(23);
-  long checks = 0, screened = 0, breaks = 0;
+  ScreenTally tally;
   for (int body = 0; body < 24; ++body) {
     fem::BodyModelOptions o;
     o.mesh.target_elements = 150 + 25 * (body % 3);
     o.elastic.thickness = 0.01;
     if (body % 4 == 1) o.mesh.zones.push_back({rectangle(0.003, 0.02), 0.25});
     const fem::BodyModel model(random_body(rng), o);
-    BreakageParams params;
-    params.support = body % 3 == 2 ? Support::kEquilibrium : Support::kPaper;
-    params.criterion = body % 5 == 3 ? Criterion::kInd : body % 5 == 4 ? Criterion::kBoth : Criterion::kRat;
-    params.count_by_area = body % 2 == 1;
-    params.rat_f = body % 6 == 0 ? 0.1 : 0.4;
-    // Forces around the level at which such a body starts to break (a few kN per contact).
-    const double force = rng.uniform(100.0, 6000.0);
-    std::vector<Contact> cs = random_contacts(model, rng, force);
-    ScreenReference ref;
-    Scratch a, b;
-    for (int step = 0; step < 300; ++step) {
-      drift(model, rng, cs, force);
-      const std::vector<ContactLoad> loads = loads_of(model, cs);
-      const BreakageDecision screened_d = analyse_screened(model, loads, params, a, ref);
-      const BreakageDecision full = analyse(model, loads, params, b);
-      ++checks;
-      breaks += full.breaks;
-      if (screened_d.screened) {
-        ++screened;
-        ASSERT_FALSE(full.breaks) << body << " " << step;
-        ASSERT_TRUE(full.analysed);
-        ASSERT_TRUE(screened_d.analysed && !screened_d.breaks);
-      } else {
-        ASSERT_TRUE(same(screened_d, full)) << body << " " << step;
-      }
-    }
+    screen_history(model, body, rng, tally);
+    if (::testing::Test::HasFatalFailure()) return;
   }
-  EXPECT_GT(breaks, 100) << "too few breaks: the test would prove little";
-  EXPECT_GT(screened, checks / 4) << "the screen hardly ever works";
+  EXPECT_GT(tally.breaks, 100) << "too few breaks: the test would prove little";
+  EXPECT_GT(tally.screened, tally.checks / 4) << "the screen hardly ever works";
   RecordProperty("screened_fraction",
-                 std::to_string(static_cast<double>(screened) / static_cast<double>(checks)));
+                 std::to_string(static_cast<double>(tally.screened) / static_cast<double>(tally.checks)));
 }
 
 // ES-FEM: the same with the edge-smoothed stiffness and the edge-mean stress recovery (the screen's
@@ -163,7 +174,7 @@ TEST(Screen, HoldsForTheEdgeSmoothedRecovery) {
   // Random bodies under random load histories, with every criterion: whenever the screen skips, the full
   // analysis agrees that the body does not break; otherwise the decision is the full analysis's.
   Rng rng(29);
-  long checks = 0, screened = 0, breaks = 0;
+  ScreenTally tally;
   for (int body = 0; body < 12; ++body) {
     fem::BodyModelOptions o;
     o.mesh.target_elements = 150 + 25 * (body % 3);
@@ -177,37 +188,13 @@ TEST(Screen, HoldsForTheEdgeSmoothedRecovery) {
     if (body % 4 == 1)
       o.mesh.zones.push_back({rectangle(0.003, 0.02, {rng.uniform(-0.002, 0.002), 0.0}), 0.25});
     const fem::BodyModel model(random_body(rng), o);
-    BreakageParams params;
-    params.support = body % 3 == 2 ? Support::kEquilibrium : Support::kPaper;
-    params.criterion = body % 5 == 3 ? Criterion::kInd : body % 5 == 4 ? Criterion::kBoth : Criterion::kRat;
-    params.count_by_area = body % 2 == 1;
-    params.rat_f = body % 6 == 0 ? 0.1 : 0.4;
-    // Forces around the level at which such a body starts to break (a few kN per contact).
-    const double force = rng.uniform(100.0, 6000.0);
-    std::vector<Contact> cs = random_contacts(model, rng, force);
-    ScreenReference ref;
-    Scratch a, b;
-    for (int step = 0; step < 300; ++step) {
-      drift(model, rng, cs, force);
-      const std::vector<ContactLoad> loads = loads_of(model, cs);
-      const BreakageDecision screened_d = analyse_screened(model, loads, params, a, ref);
-      const BreakageDecision full = analyse(model, loads, params, b);
-      ++checks;
-      breaks += full.breaks;
-      if (screened_d.screened) {
-        ++screened;
-        ASSERT_FALSE(full.breaks) << body << " " << step;
-        ASSERT_TRUE(full.analysed);
-        ASSERT_TRUE(screened_d.analysed && !screened_d.breaks);
-      } else {
-        ASSERT_TRUE(same(screened_d, full)) << body << " " << step;
-      }
-    }
+    screen_history(model, body, rng, tally);
+    if (::testing::Test::HasFatalFailure()) return;
   }
-  EXPECT_GT(breaks, 50) << "too few breaks: the test would prove little";
+  EXPECT_GT(tally.breaks, 50) << "too few breaks: the test would prove little";
   // 1072 of 3600 here (2026-12-13).
-  EXPECT_GT(screened, checks / 8) << "the screen hardly ever works";
-  std::printf("screened %ld of %ld checks\n", screened, checks);
+  EXPECT_GT(tally.screened, tally.checks / 8) << "the screen hardly ever works";
+  std::printf("screened %ld of %ld checks\n", tally.screened, tally.checks);
 }
 
 TEST(Screen, OnlyForTheSquareRootCriterion) {
