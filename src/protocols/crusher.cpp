@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "geometry/split.hpp"
+#include "geometry/splittable.hpp"
 
 namespace talus::protocols {
 
@@ -60,8 +61,22 @@ void Crusher::gather(const dem::World& world) {
     if (p.motion[i] != dem::Motion::kFree) continue;
     if (static_cast<int>(count) < config_.min_contacts) continue;
     if (unmeshable_.count(p.id[i])) continue;
+    if (skip_unsplittable_ && vetoed_ids_.count(p.id[i]) && never_splits(p, i)) continue;
     candidates_.push_back({i, start_[i], count});
   }
+}
+
+bool Crusher::never_splits(const dem::Particles& p, std::uint32_t i) {
+  const std::int64_t id = p.id[i];
+  const auto it = never_splits_.find(id);
+  if (it != never_splits_.end()) return it->second;
+  const bool no = splittable(p.local(i), config_.min_fragment_size) == Splittable::kNo;
+  never_splits_.emplace(id, no);
+  if (no) {
+    ++n_unsplittable_;
+    models_.erase(id);  // never analysed again
+  }
+  return no;
 }
 
 void Crusher::build_missing_models(const dem::World& world) {
@@ -138,7 +153,8 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
                     static_cast<int>(cut->left.size()) <= config_.max_vertices &&
                     static_cast<int>(cut->right.size()) <= config_.max_vertices;
     if (!ok) {
-      // A vetoed particle stays whole and is analysed again at the next check; it is counted once.
+      // A vetoed particle stays whole and is analysed again at the next check (unless no cut could ever
+      // split it: never_splits, in gather); it is counted once.
       ++last_.vetoed;
       if (vetoed_ids_.insert(p.id[i]).second) ++n_vetoed_;
       continue;
@@ -169,6 +185,7 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
     events[k].child_b_id = ids[k].b;
     models_.erase(ids[k].parent);
     vetoed_ids_.erase(ids[k].parent);
+    never_splits_.erase(ids[k].parent);
   }
   return events;
 }

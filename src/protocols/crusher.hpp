@@ -58,12 +58,19 @@ class Crusher {
   // The breakage screen (breakage/screen.hpp) is on by default; it never changes a decision, so turning
   // it off only serves comparisons.
   void set_screening(bool on) { screening_ = on; }
+  // A vetoed particle that no straight cut could split into two parts of at least min_fragment_size
+  // (geometry/splittable.hpp proves it from the shape alone) is vetoed at every later check whatever its
+  // loads, so it is not analysed again and its FE model is released. On by default; like the screen it
+  // changes no result, so turning it off only serves comparisons.
+  void set_unsplittable_skip(bool on) { skip_unsplittable_ = on; }
   // Totals over every check: particles analysed, and of those screened.
   std::int64_t n_analysed() const { return n_analysed_; }
   std::int64_t n_screened() const { return n_screened_; }
   // Particles whose split was vetoed at least once (each counted once, however often it is re-analysed).
   std::int64_t n_vetoed() const { return n_vetoed_; }
   std::int64_t n_mesh_failures() const { return n_mesh_failures_; }
+  // Vetoed particles seen so far that no cut can split (no longer analysed).
+  std::int64_t n_unsplittable() const { return n_unsplittable_; }
   std::size_t n_models() const { return models_.size(); }
   // The bookkeeping a checkpoint keeps, and its restoration.
   CrusherState save() const;
@@ -82,6 +89,7 @@ class Crusher {
     std::uint32_t count;
   };
   void gather(const dem::World& world);
+  bool never_splits(const dem::Particles& p, std::uint32_t i);
   void build_missing_models(const dem::World& world);
   std::span<const breakage::ContactLoad> loads_of(const Candidate& c) const {
     return {loads_.data() + c.begin, c.count};
@@ -91,6 +99,9 @@ class Crusher {
   std::unordered_map<std::int64_t, std::unique_ptr<Body>> models_;  // by particle id
   std::unordered_map<std::int64_t, int> unmeshable_;                // ids that failed to mesh
   std::unordered_set<std::int64_t> vetoed_ids_;
+  // Vetoed ids: whether no cut can split the particle (a function of its shape alone, so a resumed run
+  // finds the same verdicts again).
+  std::unordered_map<std::int64_t, bool> never_splits_;
   std::vector<breakage::Scratch> scratch_;  // one per thread
   // The last check's contact loads by particle (kept between checks so their storage is reused).
   std::vector<std::uint32_t> start_;
@@ -101,6 +112,8 @@ class Crusher {
   std::vector<breakage::BreakageDecision> decisions_;
   CheckStats last_;
   bool screening_ = true;
+  bool skip_unsplittable_ = true;
+  std::int64_t n_unsplittable_ = 0;
   std::int64_t n_vetoed_ = 0;
   std::int64_t n_mesh_failures_ = 0;
   std::int64_t n_analysed_ = 0;

@@ -1,4 +1,4 @@
-talus_add_test(test_geometry SOURCES test_polygon.cpp LIBS talus_geometry)
+talus_add_test(test_geometry SOURCES test_polygon.cpp test_splittable.cpp LIBS talus_geometry)
 
 # Boost.Geometry is the independent reference for the overlap and split kernels; it is header-only and
 # used by tests alone. Its imported target is a system include, so our warning flags skip its headers.

@@ -86,10 +86,11 @@ TEST(Crusher, ParticleSqueezedBetweenWallsSplitsAlongTheLoadingAxis) {
   EXPECT_LT(ratio_max, 0.01);
 }
 
-TEST(Crusher, ScreeningChangesNoDecision) {
-  // Three hexagons side by side squeezed between a floor and a descending platen, run twice in lockstep:
-  // with the breakage screen and without it. The worlds must stay bit-identical through every split,
-  // while the screen skips most analyses.
+namespace {
+
+// Three hexagons side by side between a floor and a platen descending at 0.04 m/s (faster than the test
+// above, to keep the lockstep tests short).
+dem::World three_hexagons() {
   dem::Particles p;
   for (int k = 0; k < 3; ++k) {
     dem::NewParticle np;
@@ -99,18 +100,24 @@ TEST(Crusher, ScreeningChangesNoDecision) {
     dem::append_particle(p, np, 2500.0, 0.01);
   }
   std::vector<dem::Wall> walls = make_box_walls(-0.006, 0.006, -0.0015, 0.0015);
-  walls[kTop].velocity = 0.04;  // m/s down: faster than the test above, to keep this one short
+  walls[kTop].velocity = 0.04;  // m/s down
   dem::DemParams params;
   params.local_damping = 0.7;
-  dem::World a(params, p, walls), b(params, std::move(p), std::move(walls));
-  Crusher screened(reference_breakage()), exact(reference_breakage());
-  exact.set_screening(false);
+  return dem::World(params, std::move(p), std::move(walls));
+}
+
+// Steps two copies of a world in lockstep, each checked by its own crusher, until `done(step, events)`
+// or max_steps; every check must give the same events and the worlds the same state. Returns the
+// number of events.
+template <class Done>
+std::size_t run_lockstep(dem::World& a, dem::World& b, Crusher& ca, Crusher& cb, int max_steps, Done done) {
   std::size_t events = 0;
-  for (int s = 0; s < 100000 && events < 3; ++s) {
+  for (int s = 0; s < max_steps && !done(s, events); ++s) {
     a.step();
     b.step();
-    const std::vector<BreakEvent> ea = screened.check(a, 0.0), eb = exact.check(b, 0.0);
-    ASSERT_EQ(ea.size(), eb.size()) << "step " << s;
+    const std::vector<BreakEvent> ea = ca.check(a, 0.0), eb = cb.check(b, 0.0);
+    EXPECT_EQ(ea.size(), eb.size()) << "step " << s;
+    if (ea.size() != eb.size()) return events;
     for (std::size_t k = 0; k < ea.size(); ++k) {
       EXPECT_EQ(ea[k].parent_id, eb[k].parent_id);
       EXPECT_EQ(ea[k].rat, eb[k].rat);
@@ -118,13 +125,47 @@ TEST(Crusher, ScreeningChangesNoDecision) {
       EXPECT_EQ(ea[k].line_direction.y, eb[k].line_direction.y);
     }
     events += ea.size();
-    if (s % 500 == 0 || !ea.empty()) {
-      ASSERT_EQ(a.state_hash(), b.state_hash()) << "step " << s;
+    if ((s % 500 == 0 || !ea.empty()) && a.state_hash() != b.state_hash()) {
+      ADD_FAILURE() << "the worlds part at step " << s;
+      return events;
     }
   }
+  return events;
+}
+
+}  // namespace
+
+TEST(Crusher, ScreeningChangesNoDecision) {
+  // Three hexagons squeezed, run twice in lockstep: with the breakage screen and without it. The worlds
+  // must stay bit-identical through every split, while the screen skips most analyses.
+  dem::World a = three_hexagons(), b = three_hexagons();
+  Crusher screened(reference_breakage()), exact(reference_breakage());
+  exact.set_screening(false);
+  const std::size_t events =
+      run_lockstep(a, b, screened, exact, 100000, [](int, std::size_t n) { return n >= 3; });
   EXPECT_GE(events, 2U) << "too few breaks: the test would prove little";
   EXPECT_EQ(a.state_hash(), b.state_hash());
   EXPECT_EQ(screened.n_analysed(), exact.n_analysed());
   EXPECT_EQ(exact.n_screened(), 0);
   EXPECT_GT(screened.n_screened(), screened.n_analysed() / 2);
+}
+
+TEST(Crusher, UnsplittableParticlesAreNotAnalysedAgain) {
+  // The same squeeze with a comminution limit so coarse that most splits are vetoed, in lockstep with
+  // and without the skip of vetoed particles that no cut can split: the worlds and the events must stay
+  // bit-identical while the skipping crusher analyses fewer particles.
+  omp_set_num_threads(1);
+  dem::World a = three_hexagons(), b = three_hexagons();
+  BreakageConfig coarse = reference_breakage();
+  coarse.min_fragment_size = 0.0011;  // m: the fragments of a first split are certified unsplittable
+  Crusher skipping(coarse), exact(coarse);
+  exact.set_unsplittable_skip(false);
+  const std::size_t events = run_lockstep(a, b, skipping, exact, 60000, [&](int s, std::size_t) {
+    return skipping.n_unsplittable() >= 2 && s >= 30000;
+  });
+  EXPECT_EQ(a.state_hash(), b.state_hash());
+  EXPECT_EQ(skipping.n_vetoed(), exact.n_vetoed());
+  EXPECT_GE(events, 2U) << "too few splits: the test would prove little";
+  EXPECT_GE(skipping.n_unsplittable(), 1) << "no unsplittable particle: the test would prove little";
+  EXPECT_LT(skipping.n_analysed(), exact.n_analysed());
 }
