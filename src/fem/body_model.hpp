@@ -61,8 +61,9 @@ struct BodyModelOptions {
   // stiffness sum_e t A_e B^T D B. Element stresses are D B u in both cases unless stress_recovery says
   // otherwise, so the check path is the same.
   bool edge_smoothing = false;
-  // Recovery of the element stresses (docs/fem.md; not a config key yet): kCompatible is the default;
-  // kEdgeMean is the recovery consistent with edge_smoothing (docs/validation.md, the recovery tables).
+  // Recovery of the element stresses (docs/fem.md; config key fem.stress_recovery): kCompatible is the
+  // default; kEdgeMean is the recovery consistent with edge_smoothing (docs/validation.md, the recovery
+  // tables).
   StressRecovery stress_recovery = StressRecovery::kCompatible;
   // Precompute S and Dbb (about 8 (3 n_e + 2 n_b) 2 n_b bytes, ~0.35 MB for 200 elements). Without it every
   // analysis runs a sparse back-substitution instead (the "direct" path).

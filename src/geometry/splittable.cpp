@@ -13,9 +13,9 @@ namespace {
 // The polygon, its reference point and the clip scratch of one proof.
 struct Shape {
   std::span<const Vec2> poly;
-  Vec2 o;                   // vertex mean, m
-  double radius = 0.0;      // largest |x - o| (widened by 1e-12 of itself), m
-  std::vector<Vec2> clip;   // scratch
+  Vec2 o;                    // vertex mean, m
+  double radius = 0.0;       // largest |x - o| (widened by 1e-12 of itself), m
+  std::vector<Vec2> clip;    // scratch
   std::vector<double> side;  // scratch
   int evaluations = 0;
 };
@@ -55,7 +55,7 @@ Splittable splittable(std::span<const Vec2> poly, double min_width, int max_eval
   s.o = s.o / static_cast<double>(poly.size());
   for (Vec2 v : poly) s.radius = std::max(s.radius, length(v - s.o));
   s.radius *= 1.0 + 1e-12;
-  const double no_cut = min_width * (1.0 - 1e-9);   // proven boxes: every cut leaves a part below this
+  const double no_cut = min_width * (1.0 - 1e-9);  // proven boxes: every cut leaves a part below this
   const double cut_ok = min_width * (1.0 + 1e-9);  // a splitting cut: both parts at least this
   // A cut needs both parts at least min_width wide along its normal, so the polygon's extent along it at
   // least 2 min_width; the diameter bounds every extent.

@@ -132,6 +132,7 @@ void read_breakage_tables(TomlView& root, protocols::BreakageConfig& b, double t
   b.model.elastic.plane = fem.choice("plane", {"strain", "stress"}, "strain") == "stress"
                               ? fem::Plane::kStress
                               : fem::Plane::kStrain;
+  read_formulation(fem, b.model);
   const std::string support = fem.choice("support", {"paper", "equilibrium"}, "paper");
   fem.finish();
   b.model.stress_influence = true;  // every particle is checked every step: cache its influence data

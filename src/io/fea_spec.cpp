@@ -82,6 +82,7 @@ void read_fem(TomlView fem, FeaSpec& spec) {
   }
   m.elastic.plane = fem.choice("plane", {"strain", "stress"}, "strain") == "stress" ? fem::Plane::kStress
                                                                                     : fem::Plane::kStrain;
+  read_formulation(fem, m);
   const std::string sup = fem.choice("support", {"given", "equilibrium", "paper"}, "given");
   spec.support = sup == "paper"         ? FeaSupport::kPaper
                  : sup == "equilibrium" ? FeaSupport::kEquilibrium
@@ -106,6 +107,15 @@ void check_on_outline(TomlView& v, const Polygon& body, Vec2 at) {
 }
 
 }  // namespace
+
+void read_formulation(TomlView& fem, fem::BodyModelOptions& model) {
+  model.edge_smoothing = fem.boolean("edge_smoothing", false);
+  const std::string r =
+      fem.choice("stress_recovery", {"compatible", "edge_mean", "edge_area_weighted"}, "compatible");
+  model.stress_recovery = r == "edge_mean"            ? fem::StressRecovery::kEdgeMean
+                          : r == "edge_area_weighted" ? fem::StressRecovery::kEdgeAreaWeighted
+                                                      : fem::StressRecovery::kCompatible;
+}
 
 void read_rock(TomlView rock, FeaSpec& spec) {
   auto& hb = spec.breakage.rock;

@@ -46,5 +46,8 @@ class TomlView;
 // The [rock], [fem] and [breakage] tables, shared with the lab-test file.
 void read_rock(TomlView rock, FeaSpec& spec);
 void read_breakage(TomlView b, FeaSpec& spec);
+// The element formulation keys of [fem], shared with the case file: `edge_smoothing` (ES-FEM stiffness)
+// and `stress_recovery` ("compatible" | "edge_mean" | "edge_area_weighted"), docs/fem.md.
+void read_formulation(TomlView& fem, fem::BodyModelOptions& model);
 
 }  // namespace talus::io

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "io/case_config.hpp"
+#include "io/fea_spec.hpp"
 
 using namespace talus;
 using namespace talus::io;
@@ -77,5 +78,45 @@ TEST(CaseConfig, MissingFileIsAnInputError) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/case.toml: file not found"), std::string::npos);
+  }
+}
+
+TEST(CaseConfig, ElementFormulationKeysReachTheModel) {
+  const LoadedCase plain = load_case_text("name = \"x\"\n", "case.toml", {});
+  EXPECT_FALSE(plain.value.breakage.model.edge_smoothing);
+  EXPECT_EQ(plain.value.breakage.model.stress_recovery, fem::StressRecovery::kCompatible);
+  // Both defaults are echoed, so a resolved file says which formulation a run used.
+  EXPECT_NE(plain.resolved_toml.find("edge_smoothing = false"), std::string::npos);
+  EXPECT_NE(plain.resolved_toml.find("stress_recovery = 'compatible'"), std::string::npos);
+  const LoadedCase es = load_case_text("[fem]\nedge_smoothing = true\nstress_recovery = \"edge_mean\"\n",
+                                       "case.toml", {"fem.stress_recovery=\"edge_area_weighted\""});
+  EXPECT_TRUE(es.value.breakage.model.edge_smoothing);
+  EXPECT_EQ(es.value.breakage.model.stress_recovery, fem::StressRecovery::kEdgeAreaWeighted);
+  EXPECT_NE(error_of("[fem]\nstress_recovery = \"smooth\"\n")
+                .find("case.toml:2: fem.stress_recovery: unknown value 'smooth'"),
+            std::string::npos);
+  EXPECT_NE(error_of("[fem]\nedge_smoothing = 1\n").find("fem.edge_smoothing"), std::string::npos);
+}
+
+TEST(FeaSpec, ElementFormulationKeysReachTheModel) {
+  const std::string base =
+      "[body]\nshape = \"rectangle\"\nwidth = 0.1\nheight = 0.02\nthickness = 0.01\n"
+      "[[load]]\nat = [0.0, 0.01]\nforce = [0.0, -1000.0]\n[[load]]\nat = [0.0, -0.01]\nforce = [0.0, "
+      "1000.0]\n"
+      "[fem]\nsupport = \"equilibrium\"\n";
+  const FeaSpec plain = read_fea_spec_text(base, "spec.toml");
+  EXPECT_FALSE(plain.model.edge_smoothing);
+  EXPECT_EQ(plain.model.stress_recovery, fem::StressRecovery::kCompatible);
+  const FeaSpec es =
+      read_fea_spec_text(base + "edge_smoothing = true\nstress_recovery = \"edge_mean\"\n", "spec.toml");
+  EXPECT_TRUE(es.model.edge_smoothing);
+  EXPECT_EQ(es.model.stress_recovery, fem::StressRecovery::kEdgeMean);
+  try {
+    read_fea_spec_text(base + "stress_recovery = \"nodal\"\n", "spec.toml");
+    ADD_FAILURE() << "an unknown recovery was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("spec.toml:14: fem.stress_recovery: unknown value 'nodal'"),
+              std::string::npos)
+        << e.what();
   }
 }
