@@ -54,6 +54,19 @@ Outline build_outline(const Polygon& body, const std::vector<WeakZone>& zones) {
   const Aabb box = bounding_box(body);
   const double tol = 1e-9 * std::max(box.hi.x - box.lo.x, box.hi.y - box.lo.y);
   std::vector<std::vector<std::pair<double, Vec2>>> on_edge(body.size());
+  // Points already on the outline: the body's vertices, then the zones' crossings as they come. A zone
+  // vertex within tol of one of them is that point, exactly: the clip reconstructs a body vertex inside a
+  // zone from two edge lines, a few ulps off, and the refinement cannot split an outline edge of 1e-19 m
+  // (CGAL's Refine_edges asserts; the release build would go on with a broken mesh).
+  std::vector<Vec2> known(body.begin(), body.end());
+  auto snap = [&](Vec2& p) {
+    for (Vec2 q : known)
+      if (length(p - q) <= tol) {
+        p = q;
+        return true;
+      }
+    return false;
+  };
   Outline out;
   for (const WeakZone& z : zones) {
     if (check_convex(z.polygon) != PolygonIssue::kNone) throw std::invalid_argument("weak zone not convex");
@@ -63,8 +76,12 @@ Outline build_outline(const Polygon& body, const std::vector<WeakZone>& zones) {
     const std::size_t m = clipped.size();
     std::vector<std::pair<int, double>> where(m);
     for (std::size_t k = 0; k < m; ++k) {
+      const bool seen = snap(clipped[k]);
       where[k] = on_boundary(body, clipped[k], tol);
-      if (where[k].first >= 0) on_edge[where[k].first].push_back({where[k].second, clipped[k]});
+      if (where[k].first >= 0 && !seen) {
+        on_edge[where[k].first].push_back({where[k].second, clipped[k]});
+        known.push_back(clipped[k]);
+      }
     }
     for (std::size_t k = 0; k < m; ++k) {
       const auto& wa = where[k];

@@ -182,9 +182,8 @@ TEST(Screen, HoldsForTheEdgeSmoothedRecovery) {
     o.edge_smoothing = true;
     o.stress_recovery =
         body % 2 == 0 ? fem::StressRecovery::kEdgeMean : fem::StressRecovery::kEdgeAreaWeighted;
-    // The zone at a random offset: centred, it made the mesher of the debug-asserting ASan build stop
-    // on a CGAL assertion (Refine_edges.h, "n == zone.fh") for one of these twelve bodies, which the
-    // release build meshes (noted for the mesher, 2026-12-13).
+    // The zone at a random offset. (Centred, it once held body 5's vertex, which the mesher then
+    // duplicated a few ulps off: fixed in fem/mesh.cpp, tested by Mesh.ZoneOverABodyVertexMeshesCleanly.)
     if (body % 4 == 1)
       o.mesh.zones.push_back({rectangle(0.003, 0.02, {rng.uniform(-0.002, 0.002), 0.0}), 0.25});
     const fem::BodyModel model(random_body(rng), o);

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "fem/mesh.hpp"
+#include "geometry/intersection.hpp"
 #include "geometry/polygon.hpp"
 
 using namespace talus;
@@ -75,6 +76,36 @@ TEST(Mesh, WeakZoneIsAnElementSet) {
   }
   // The zone outline is made of element edges, so the element set covers the zone exactly.
   EXPECT_NEAR(zone_area, 0.008 * 0.01, 1e-15);
+}
+
+// A zone that holds a body vertex: the clip reconstructs that vertex a few ulps off, and before the
+// outline snapped it the two points made an outline edge of 4e-19 m, on which CGAL's refinement stopped
+// with an assertion (Refine_edges.h, "n == zone.fh") in the builds that check them.
+TEST(Mesh, ZoneOverABodyVertexMeshesCleanly) {
+  const Polygon body{{0.0048885769219821195, 0.00083690685683220274},
+                     {0.003066164950545043, 0.0031489510912164715},
+                     {-0.0046229415215326211, 0.0015187312556769522},
+                     {-0.0046952356411443371, -0.0013705154157782162},
+                     {0.00057466530362812159, -0.0039600905147964089}};
+  MeshOptions opt;
+  opt.target_elements = 175;
+  opt.zones.push_back({rectangle(0.003, 0.02, {0.0, 0.0}), 0.25});
+  const Mesh m = mesh_convex_polygon(body, opt);
+  EXPECT_NEAR(mesh_area(m), area(body), 1e-12 * area(body));
+  const std::size_t nb = m.boundary.size();
+  double shortest = INFINITY;
+  for (std::size_t k = 0; k < nb; ++k)
+    shortest = std::min(shortest, length(m.nodes[m.boundary[(k + 1) % nb]] - m.nodes[m.boundary[k]]));
+  EXPECT_GT(shortest, 1e-6);  // m: no sliver edge on the outline
+  double zone_area = 0.0;
+  for (std::size_t e = 0; e < m.elements.size(); ++e)
+    if (m.zone[e] == 0) {
+      const auto& t = m.elements[e];
+      zone_area += 0.5 * cross(m.nodes[t[1]] - m.nodes[t[0]], m.nodes[t[2]] - m.nodes[t[0]]);
+    }
+  Overlap ov;
+  ASSERT_TRUE(convex_overlap(rectangle(0.003, 0.02, {0.0, 0.0}), body, ov));
+  EXPECT_NEAR(zone_area, ov.area, 1e-12 * area(body));
 }
 
 TEST(Mesh, Deterministic) {
