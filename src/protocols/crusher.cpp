@@ -66,6 +66,9 @@ void Crusher::gather(const dem::World& world) {
   }
 }
 
+// Proven on the body-frame outline; the crusher cuts the world-frame one, whose widths differ by the
+// round-off of the world coordinates, far inside the certificate's margin of 1e-9 min_fragment_size while
+// the sample lies within ~1e5 particle sizes of the origin.
 bool Crusher::never_splits(const dem::Particles& p, std::uint32_t i) {
   const std::int64_t id = p.id[i];
   const auto it = never_splits_.find(id);
