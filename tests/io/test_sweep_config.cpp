@@ -1,9 +1,11 @@
 // Sweep files: the cases a sweep gives (order, names, overrides), the columns of sweep.csv, the resolved
 // echo, and errors that point at the line of the sweep file.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "core/error.hpp"
 #include "io/case_config.hpp"
@@ -15,16 +17,26 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kDir = fs::temp_directory_path() / "talus_test_sweep_config";
+// The folder of the running test: ctest runs each test as its own process, side by side with the
+// others, so a folder shared by all of them had one test read base.toml while another rewrote it.
+fs::path g_dir;
 
 class SweepConfig : public ::testing::Test {
  protected:
   void SetUp() override {
-    fs::create_directories(kDir);
-    std::ofstream(kDir / "base.toml")
+    g_dir = fs::temp_directory_path() /
+            ("talus_test_sweep_config_" +
+             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+             std::to_string(::getpid()));
+    fs::create_directories(g_dir);
+    std::ofstream(g_dir / "base.toml")
         << "name = \"base\"\n[sample]\nn_particles = 30\n[test]\nkind = \"biaxial\"\n";
   }
-  static SweepPlan load(const std::string& text) { return load_sweep_text(text, "sweep.toml", kDir); }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(g_dir, ec);
+  }
+  static SweepPlan load(const std::string& text) { return load_sweep_text(text, "sweep.toml", g_dir); }
   static std::string error_of(const std::string& text) {
     try {
       load(text);
@@ -49,7 +61,7 @@ TEST_F(SweepConfig, VaryIsACartesianProductWithTheFirstKeySlowest) {
       "[set]\n\"sample.n_particles\" = 20\n"
       "[vary]\n\"test.confining_pressure\" = [\"0.5 MPa\", \"1 MPa\"]\n\"breakage.enabled\" = [true, "
       "false]\n");
-  EXPECT_EQ(p.base, fs::absolute(kDir / "base.toml").lexically_normal());
+  EXPECT_EQ(p.base, fs::absolute(g_dir / "base.toml").lexically_normal());
   ASSERT_EQ(p.cases.size(), 4U);
   EXPECT_EQ(names(p), (std::vector<std::string>{
                           "confining_pressure=0.5MPa_enabled=true", "confining_pressure=0.5MPa_enabled=false",
@@ -64,7 +76,7 @@ TEST_F(SweepConfig, VaryIsACartesianProductWithTheFirstKeySlowest) {
   EXPECT_EQ(p.cases[1].column_values, (std::vector<std::string>{"20", "500000", "false"}));
   // Each case's configuration is the one `talus run` will use.
   EXPECT_EQ(p.cases[3].resolved_toml,
-            load_case((kDir / "base.toml").string(), p.cases[3].run_overrides()).resolved_toml);
+            load_case((g_dir / "base.toml").string(), p.cases[3].run_overrides()).resolved_toml);
 }
 
 TEST_F(SweepConfig, ExplicitCasesFollowTheProductAndOverrideSet) {
