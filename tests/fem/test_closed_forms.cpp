@@ -161,6 +161,26 @@ TEST(Brazilian, ErrorFallsWithRefinement) {
   EXPECT_LT(c.rms, 0.6 * a.rms);
 }
 
+namespace {
+
+// The beam of the tests below, centred on the origin: load P down over h/10 at mid-span on the top, a pin
+// at the bottom-left corner and a roller (vertical support) at the bottom-right corner.
+LoadCase simply_supported(const BodyModel& model, double span, double h, double p) {
+  LoadCase lc;
+  const double s_load = model.arc_position({0.0, h / 2});
+  lc.loads.push_back({model.add_arc_patch(lc, s_load - h / 20, s_load + h / 20), {0.0, -p}});
+  const double s_left = model.arc_position({-span / 2, -h / 2}),
+               s_right = model.arc_position({span / 2, -h / 2});
+  const int left = model.add_arc_patch(lc, s_left, s_left);
+  const int right = model.add_arc_patch(lc, s_right, s_right);
+  lc.constraints.push_back({left, {1.0, 0.0}});
+  lc.constraints.push_back({left, {0.0, 1.0}});
+  lc.constraints.push_back({right, {0.0, 1.0}});
+  return lc;
+}
+
+}  // namespace
+
 class Beam : public ::testing::TestWithParam<bool> {};
 
 TEST_P(Beam, BendingStressesMatchBeamTheoryAwayFromLoadAndSupports) {
@@ -174,16 +194,7 @@ TEST_P(Beam, BendingStressesMatchBeamTheoryAwayFromLoadAndSupports) {
   o.stress_influence = false;
   o.edge_smoothing = GetParam();
   const BodyModel model(rectangle(span, h), o);
-  LoadCase lc;
-  const double s_load = model.arc_position({0.0, h / 2});
-  lc.loads.push_back({model.add_arc_patch(lc, s_load - h / 20, s_load + h / 20), {0.0, -p}});
-  const int left = model.add_arc_patch(lc, model.arc_position({-span / 2, -h / 2}),
-                                       model.arc_position({-span / 2, -h / 2}));
-  const int right =
-      model.add_arc_patch(lc, model.arc_position({span / 2, -h / 2}), model.arc_position({span / 2, -h / 2}));
-  lc.constraints.push_back({left, {1.0, 0.0}});
-  lc.constraints.push_back({left, {0.0, 1.0}});
-  lc.constraints.push_back({right, {0.0, 1.0}});
+  const LoadCase lc = simply_supported(model, span, h, p);
   Workspace ws;
   ASSERT_EQ(model.solve(lc, ws, SolvePath::kDirect), SolveStatus::kOk);
   EXPECT_NEAR(ws.reactions[1] + ws.reactions[2], p, 1e-9 * p);
@@ -220,16 +231,7 @@ TEST(BeamRecovery, DISABLED_Table) {
         o.edge_smoothing = smoothing;
         o.stress_recovery = rec;
         const BodyModel model(rectangle(span, h), o);
-        LoadCase lc;
-        const double s_load = model.arc_position({0.0, h / 2});
-        lc.loads.push_back({model.add_arc_patch(lc, s_load - h / 20, s_load + h / 20), {0.0, -p}});
-        const int left = model.add_arc_patch(lc, model.arc_position({-span / 2, -h / 2}),
-                                             model.arc_position({-span / 2, -h / 2}));
-        const int right = model.add_arc_patch(lc, model.arc_position({span / 2, -h / 2}),
-                                              model.arc_position({span / 2, -h / 2}));
-        lc.constraints.push_back({left, {1.0, 0.0}});
-        lc.constraints.push_back({left, {0.0, 1.0}});
-        lc.constraints.push_back({right, {0.0, 1.0}});
+        const LoadCase lc = simply_supported(model, span, h, p);
         Workspace ws;
         ASSERT_EQ(model.solve(lc, ws, SolvePath::kDirect), SolveStatus::kOk);
         const double inertia = t * h * h * h / 12;
