@@ -136,6 +136,26 @@ nlohmann::ordered_json bench_record(const std::string& name, int n_particles, in
   return j;
 }
 
+// Slow shear of a prepared dense sample: the top wall moves in at 1 % of the box height per second, the
+// bottom wall stays, the lateral walls keep their servo.
+void start_slow_shear(dem::World& world) {
+  auto& walls = world.walls();
+  walls[protocols::kTop].control = dem::WallControl::kVelocity;
+  walls[protocols::kTop].velocity = 0.01 * protocols::box_height(walls);
+  walls[protocols::kBottom].control = dem::WallControl::kVelocity;
+  walls[protocols::kBottom].velocity = 0.0;
+}
+
+// `steps` steps of the slow shear; returns the wall-clock seconds.
+double timed_steps(dem::World& world, int steps) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int s = 0; s < steps; ++s) {
+    world.step();
+    protocols::update_box_lengths(world.walls());
+  }
+  return seconds_since(t0);
+}
+
 }  // namespace
 
 nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int steps) {
@@ -144,23 +164,18 @@ nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int ste
   dem::World world = dense_sample(n_particles, 1e6, &prep);
   auto& walls = world.walls();
   const double thickness = world.params().thickness;
-  // Slow shear: the top wall moves in at a fixed speed, the lateral walls keep their servo.
-  walls[protocols::kTop].control = dem::WallControl::kVelocity;
-  walls[protocols::kTop].velocity = 0.01 * protocols::box_height(walls);
-  walls[protocols::kBottom].control = dem::WallControl::kVelocity;
-  walls[protocols::kBottom].velocity = 0.0;
+  start_slow_shear(world);
   const std::int64_t builds0 = world.neighbour_list_builds();
-  const auto t0 = std::chrono::steady_clock::now();
   const double c0 = process_cpu_s();
-  for (int s = 0; s < steps; ++s) {
-    world.step();
-    protocols::update_box_lengths(walls);
-  }
-  const double wall_s = seconds_since(t0);
+  const double wall_s = timed_steps(world, steps);
   const double cpu_s = process_cpu_s() - c0;
   nlohmann::ordered_json j =
       bench_record("dem-dense-" + std::to_string(n_particles), n_particles, steps, threads, wall_s, cpu_s);
   j["contacts_per_particle"] = static_cast<double>(world.contacts().size()) / n_particles;
+  j["wall_contacts_per_particle"] = static_cast<double>(world.wall_contacts().size()) / n_particles;
+  // Narrow-phase tests per particle and step: the work of a step grows with it, so the per-particle rates
+  // of two sample sizes compare like with like only at equal pair counts.
+  j["neighbour_pairs_per_particle"] = static_cast<double>(world.neighbour_pairs()) / n_particles;
   j["coordination_number"] = world.stats().coordination;
   add_preparation(j, prep);
   double mean_stress = 0.0;
@@ -171,6 +186,93 @@ nlohmann::ordered_json run_dem_dense_bench(int n_particles, int threads, int ste
   j["neighbour_list_builds_timed"] = world.neighbour_list_builds() - builds0;
   // The same at any thread count (the step is bit-reproducible): compare runs with --threads 1 and 2.
   j["state_hash"] = fmt::format("{:016x}", world.state_hash());
+  return j;
+}
+
+namespace {
+
+// Median of a few values.
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+nlohmann::ordered_json spread(const std::vector<double>& v) {
+  nlohmann::ordered_json j;
+  j["min"] = *std::min_element(v.begin(), v.end());
+  j["median"] = median(v);
+  j["max"] = *std::max_element(v.begin(), v.end());
+  return j;
+}
+
+}  // namespace
+
+nlohmann::ordered_json run_dem_scaling_bench(int threads, int rounds) {
+  // Dense samples of 500, 2000 and 5000 particles prepared as dem-dense-N (not timed), then rounds of
+  // chunks of equal work (150,000 particle-steps each): every sample on one thread, then the largest on
+  // `threads` threads (at least 2). A round takes about 0.4 s, so a shared machine that changes speed
+  // from run to run (this VM gave 1.3-2.1 M particle-steps/s for the same dem-dense-500 within minutes)
+  // slows all chunks of a round alike, and their ratios are the measurement.
+  const int parallel = std::max(threads, 2);
+  const int sizes[] = {500, 2000, 5000};
+  constexpr int kSizes = 3, kLargest = kSizes - 1;
+  const double chunk = 150000.0;  // particle-steps
+  std::vector<dem::World> worlds;
+  std::vector<Preparation> preps(kSizes);
+  int steps[kSizes];
+  omp_set_num_threads(parallel);  // the preparation is bit-identical at any thread count
+  for (int k = 0; k < kSizes; ++k) {
+    worlds.push_back(dense_sample(sizes[k], 1e6, &preps[k]));
+    start_slow_shear(worlds.back());
+    steps[k] = static_cast<int>(chunk / sizes[k]);
+  }
+  // Time of every chunk: [size] on one thread, and [kSizes] for the largest in parallel. The first
+  // round is not counted (buffers sized, caches and the thread pool warm).
+  std::vector<double> total(kSizes + 1, 0.0);
+  std::vector<std::vector<double>> per_round(kSizes + 1);
+  for (int r = 0; r <= rounds; ++r) {
+    double t[kSizes + 1];
+    omp_set_num_threads(1);
+    for (int k = 0; k < kSizes; ++k) t[k] = timed_steps(worlds[k], steps[k]);
+    omp_set_num_threads(parallel);
+    t[kSizes] = timed_steps(worlds[kLargest], steps[kLargest]);
+    if (r == 0) continue;
+    for (int k = 0; k <= kSizes; ++k) total[k] += t[k];
+    // Ratios within the round: per-particle rate of 5000 against 500 and 2000, and the speed-up.
+    per_round[0].push_back(t[0] / t[kLargest]);
+    per_round[1].push_back(t[1] / t[kLargest]);
+    per_round[2].push_back(t[kLargest] / t[kSizes]);
+  }
+  const double work = rounds * chunk;
+  const int large = sizes[kLargest];
+  nlohmann::ordered_json j =
+      bench_record("dem-scaling", large, rounds * steps[kLargest], parallel, total[kSizes], total[kSizes]);
+  j.erase("cpu_s");  // the process CPU time would mix the one-thread and parallel chunks
+  j.erase("particle_steps_per_cpu_s");
+  j["rounds"] = rounds;
+  j["particle_steps_per_chunk"] = chunk;
+  for (int k = 0; k < kSizes; ++k) j[fmt::format("rate_{}_1_thread", sizes[k])] = work / total[k];
+  j[fmt::format("rate_{}_{}_threads", large, parallel)] = work / total[kSizes];
+  j["rate_5000_vs_500"] = total[0] / total[kLargest];
+  j["rate_5000_vs_500_per_round"] = spread(per_round[0]);
+  j["rate_5000_vs_2000"] = total[1] / total[kLargest];
+  j["rate_5000_vs_2000_per_round"] = spread(per_round[1]);
+  j["speedup_5000"] = total[kLargest] / total[kSizes];
+  j["speedup_5000_per_round"] = spread(per_round[2]);
+  bool converged = true;
+  double prep_s = 0.0;
+  for (int k = 0; k < kSizes; ++k) {
+    const dem::World& w = worlds[k];
+    j[fmt::format("neighbour_pairs_per_particle_{}", sizes[k])] =
+        static_cast<double>(w.neighbour_pairs()) / sizes[k];
+    j[fmt::format("contacts_per_particle_{}", sizes[k])] =
+        static_cast<double>(w.contacts().size()) / sizes[k];
+    converged = converged && preps[k].converged;
+    prep_s += preps[k].seconds;
+  }
+  j["preparation_converged"] = converged;
+  j["preparation_s"] = prep_s;
   return j;
 }
 

@@ -112,6 +112,8 @@ class World {
   std::int64_t take_id() { return next_id_++; }
   // How often the Verlet neighbour list has been rebuilt (for benchmarks and tests).
   std::int64_t neighbour_list_builds() const { return neighbours_.builds; }
+  // Pairs in the current neighbour list (each a narrow-phase test per step).
+  std::size_t neighbour_pairs() const { return neighbours_.j.size(); }
 
   // Topology change (breakage), applied after the loop that found it: each parent is replaced by its two
   // fragments, which get new ids, parent id, generation + 1, the parent's spin and the parent's velocity
