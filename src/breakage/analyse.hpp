@@ -8,6 +8,7 @@
 //
 // `model` is only read, so any number of threads may analyse bodies (even the same body) at once, each
 // with its own Scratch; the result does not depend on the thread count.
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <vector>
@@ -55,9 +56,10 @@ struct Scratch {
   fem::LoadCase load_case;
   fem::Workspace ws;
   ElementState elements;
-  std::vector<Vec2> points;     // plastic centroids
-  std::vector<double> weights;  // 1 / SF
-  std::vector<int> plastic;     // their element indices
+  std::vector<Vec2> points;                 // plastic centroids
+  std::vector<double> weights;              // 1 / SF
+  std::vector<int> plastic;                 // their element indices
+  std::vector<std::uint64_t> plastic_mask;  // bit e: element e is plastic (decide's collection pass)
   std::vector<int> order;
   // The breakage screen's (breakage/screen.hpp): per boundary node |f - f_ref| (N) and the nodes where it
   // is not zero; per element the bound B_e of its stress change (Pa).

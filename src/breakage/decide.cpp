@@ -1,6 +1,8 @@
 // Element safety, Rat, the breakage line, Ind and the decision on solved FE stresses.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "breakage/analyse.hpp"
@@ -41,6 +43,31 @@ TALUS_SIMD_CLONES void safety_sqrt(int n, const double* __restrict sxx, const do
   }
 }
 
+// The encoded safety factors of safety_sqrt() decoded in place (shear: -SF - 1), each mode recorded
+// (+infinity: none) and the floor applied to the others. Branch-free; cloned for AVX2.
+TALUS_SIMD_CLONES void decode_modes(int n, double* __restrict sf, FailureMode* __restrict mode) {
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int e = 0; e < n; ++e) {
+    const double raw = sf[e];
+    const bool shear = raw < 0.0;
+    const double v = shear ? -raw - 1.0 : raw;
+    const bool none = v == inf;
+    mode[e] = none ? FailureMode::kNone : shear ? FailureMode::kShear : FailureMode::kTensile;
+    sf[e] = none ? v : std::max(v, kSafetyFloor);
+  }
+}
+
+// The first element with the smallest SF (the one a scan with a strict `<` keeps), -1 if every SF is
+// infinite or NaN. New minima are rare in a scan, so the branch is well predicted.
+int first_smallest(int n, const double* sf) {
+  int first = -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (int e = 0; e < n; ++e) {
+    if (sf[e] < best) best = sf[e], first = e;
+  }
+  return first;
+}
+
 // Safety of every element, compression positive. Returns the index of the smallest SF (-1 if none).
 int evaluate_elements(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch) {
   const int ne = model.n_elements();
@@ -59,44 +86,43 @@ int evaluate_elements(const fem::BodyModel& model, const BreakageParams& params,
     safety_sqrt(ne, ws.sxx.data(), ws.syy.data(), ws.sxy.data(), strength.data(),
                 model.inverse_strength_factors().data(), rock.sigma_c, rock.m_b, rock.s, es.sigma1.data(),
                 es.sigma3.data(), es.sf.data());
-    // Decode the modes, apply the floor and find the smallest SF (through local pointers: writes through
-    // the vectors would make the compiler reload their data pointers every iteration), then collect the
-    // plastic elements in a second, cheap pass.
-    const double inf = std::numeric_limits<double>::infinity();
-    int first = -1;
-    double best = inf;
+    // Decode the modes and apply the floor (vectorised), then find the smallest SF, then collect the
+    // plastic elements, each in its own pass.
     double* __restrict sf = es.sf.data();
-    FailureMode* __restrict mode = es.mode.data();
-    for (int e = 0; e < ne; ++e) {
-      const double raw = sf[e];
-      const bool shear = raw < 0.0;
-      double v = shear ? -raw - 1.0 : raw;
-      const bool none = v == inf;
-      mode[e] = none ? FailureMode::kNone : shear ? FailureMode::kShear : FailureMode::kTensile;
-      v = none ? v : std::max(v, kSafetyFloor);
-      sf[e] = v;
-      if (v < best) best = v, first = e;
-    }
-    // Written through raw pointers into buffers sized for every element, then cut to the count (a
-    // push_back per plastic element reloads the vectors' ends every time).
-    const Vec2* __restrict centroids = model.centroids().data();
-    scratch.points.resize(ne);
-    scratch.weights.resize(ne);
-    scratch.plastic.resize(ne);
-    Vec2* __restrict points = scratch.points.data();
-    double* __restrict weights = scratch.weights.data();
-    int* __restrict plastic = scratch.plastic.data();
+    decode_modes(ne, sf, es.mode.data());
+    const int first = first_smallest(ne, sf);
+    // The plastic elements in ascending order: a branch-free pass marks them in a bit mask, and only
+    // the marked ones are visited (a branch per element mispredicts at every plastic one, and a
+    // branch-free compaction chains every store to the previous comparison).
+    const int nw = (ne + 63) / 64;
+    std::vector<std::uint64_t>& mask = scratch.plastic_mask;
+    mask.assign(static_cast<std::size_t>(nw), 0);
+    std::uint64_t* __restrict bits = mask.data();
     int n = 0;
-    for (int e = 0; e < ne; ++e) {
-      if (!(sf[e] < 1.0)) continue;
-      points[n] = centroids[e];
-      weights[n] = 1.0 / sf[e];
-      plastic[n] = e;
-      ++n;
+    for (int w = 0; w < nw; ++w) {
+      const int lo = 64 * w, hi = std::min(ne, lo + 64);
+      std::uint64_t m = 0;  // in a register: an |= into memory would chain every element to the last
+      for (int e = lo; e < hi; ++e) m |= static_cast<std::uint64_t>(sf[e] < 1.0) << (e - lo);
+      bits[w] = m;
+      n += std::popcount(m);
     }
     scratch.points.resize(n);
     scratch.weights.resize(n);
     scratch.plastic.resize(n);
+    const Vec2* __restrict centroids = model.centroids().data();
+    Vec2* __restrict points = scratch.points.data();
+    double* __restrict weights = scratch.weights.data();
+    int* __restrict plastic = scratch.plastic.data();
+    int k = 0;
+    for (int w = 0; w < nw; ++w) {
+      for (std::uint64_t m = bits[w]; m != 0; m &= m - 1) {
+        const int e = 64 * w + std::countr_zero(m);
+        points[k] = centroids[e];
+        weights[k] = 1.0 / sf[e];
+        plastic[k] = e;
+        ++k;
+      }
+    }
     return first;
   } else {
     HoekBrown hb = rock;
@@ -185,7 +211,11 @@ BreakageDecision decide(const fem::BodyModel& model, const BreakageParams& param
     const auto& t = model.mesh().elements[e];
     const double a = dist[t[0]], b = dist[t[1]], c = dist[t[2]];
     const double lo = std::min(a, std::min(b, c)), hi = std::max(a, std::max(b, c));
-    if (lo < 0.0 && hi > 0.0) ++d.n_crossed, crossed_area += areas[e];
+    // Arithmetic instead of a branch (about a tenth of the elements cross, unpredictably): 1 * area is
+    // the area, 0 * area is +0, which leaves the sum unchanged (it starts at +0).
+    const int crossed = static_cast<int>(lo < 0.0) & static_cast<int>(hi > 0.0);
+    d.n_crossed += crossed;
+    crossed_area += static_cast<double>(crossed) * areas[e];
   }
   if (d.n_crossed > 0)
     d.ind =
