@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -16,6 +15,7 @@
 #include <vector>
 
 #include "cli_helpers.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using talus_test::count_lines;
@@ -631,7 +631,7 @@ std::vector<Row> rows() {
 
 const fs::path& scratch_root() {
   static const fs::path root = [] {
-    const fs::path r = fs::temp_directory_path() / ("talus_bad_input_" + std::to_string(::getpid()));
+    const fs::path r = talus_test::scratch_path("talus_bad_input");
     fs::remove_all(r);
     fs::create_directories(r);
     return r;

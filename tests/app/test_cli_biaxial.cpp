@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cli_helpers.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using talus_test::slurp;
@@ -60,21 +61,25 @@ Table read_table(const fs::path& p) {
 class CliBiaxial : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / "talus_cli_biaxial";
+    dir_ = talus_test::scratch_path("talus_cli_biaxial");
     fs::remove_all(dir_);
     const std::string args =
         std::string("run ") + TALUS_EXAMPLES +
         "/demo.toml --quiet --set sample.n_particles=60 --set test.axial_strain_max=0.04 "
         "--set output.every=100 --out " +
         dir_.string();
-    rc_ = talus_test::talus(args, fs::temp_directory_path() / "talus_cli_biaxial.log");
+    rc_ = talus_test::talus(args, talus_test::scratch_path("talus_cli_biaxial.log"));
+  }
+  static void TearDownTestSuite() {
+    talus_test::remove_unless_failed(dir_);
+    talus_test::remove_unless_failed(talus_test::scratch_path("talus_cli_biaxial.log"));
   }
   static inline fs::path dir_;
   static inline int rc_ = -1;
 };
 
 TEST_F(CliBiaxial, WritesEveryCaseOutput) {
-  ASSERT_EQ(rc_, 0) << slurp(fs::temp_directory_path() / "talus_cli_biaxial.log");
+  ASSERT_EQ(rc_, 0) << slurp(talus_test::scratch_path("talus_cli_biaxial.log"));
   for (const char* f : {"config.resolved.toml", "history.csv", "summary.json", "breaks.csv",
                         "psd_initial.csv", "psd_final.csv", "particles_final.csv", "vtk/series.pvd"}) {
     EXPECT_TRUE(fs::exists(dir_ / f)) << f;

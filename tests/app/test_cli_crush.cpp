@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 
@@ -48,7 +49,7 @@ std::string slurp(const fs::path& p) {
 }  // namespace
 
 TEST(CliCrush, ResultFilesAgree) {
-  const fs::path out = fs::temp_directory_path() / "talus_cli_crush";
+  const fs::path out = talus_test::scratch_path("talus_cli_crush");
   fs::remove_all(out);
   const std::string cmd =
       std::string(TALUS_BIN) + " run " + TALUS_EXAMPLES +
@@ -98,4 +99,5 @@ TEST(CliCrush, ResultFilesAgree) {
   EXPECT_NEAR(std::stod(last[column(h, "breakage_percent")]),
               100.0 * static_cast<double>(broken_originals.size()) / 60.0, 1e-9);
   fs::remove_all(out);
+  fs::remove(out.string() + ".log");
 }

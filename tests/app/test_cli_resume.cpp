@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cli_helpers.hpp"
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using talus_test::slurp;
@@ -85,12 +86,13 @@ bool wait_for_shear_checkpoint(pid_t pid, const fs::path& out) {
 class CliResume : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    base_ = fs::temp_directory_path() / "talus_cli_resume";
+    base_ = talus_test::scratch_path("talus_cli_resume");
     fs::remove_all(base_);
     fs::create_directories(base_);
     // The reference: an uninterrupted run.
     ref_rc_ = wait_exit(spawn(case_args(base_ / "ref"), base_ / "ref.log"));
   }
+  static void TearDownTestSuite() { talus_test::remove_unless_failed(base_); }
   static void expect_same_results(const fs::path& dir) {
     for (const char* f : {"history.csv", "breaks.csv", "particles_final.csv", "psd_final.csv"}) {
       EXPECT_EQ(slurp(base_ / "ref" / f), slurp(dir / f)) << f << " differs from the uninterrupted run";

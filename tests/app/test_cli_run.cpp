@@ -10,6 +10,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using talus_test::count_lines;
@@ -25,7 +26,7 @@ long attribute(const std::string& xml, const std::string& name) {
   return std::stol(m[1]);
 }
 
-const fs::path kRoot = fs::temp_directory_path() / "talus_cli_run";
+const fs::path kRoot = talus_test::scratch_path("talus_cli_run");
 
 class CliRun : public ::testing::Test {
  protected:
@@ -38,6 +39,7 @@ class CliRun : public ::testing::Test {
     ASSERT_EQ(talus(base + "--out " + (kRoot / "a").string(), kRoot / "a.log"), 0) << slurp(kRoot / "a.log");
     ASSERT_EQ(talus(base + "--threads 2 --out " + (kRoot / "b").string(), kRoot / "b.log"), 0);
   }
+  static void TearDownTestSuite() { talus_test::remove_unless_failed(kRoot); }
 };
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using talus_test::count_lines;
@@ -24,7 +25,7 @@ using talus_test::talus;
 
 namespace {
 
-const fs::path kRoot = fs::temp_directory_path() / "talus_cli_sweep";
+const fs::path kRoot = talus_test::scratch_path("talus_cli_sweep");
 
 // Under a second a case: a loose 24-particle sample, short stages, 1 % axial strain; a checkpoint every
 // 2000 steps, so a killed sweep has something to resume.
@@ -95,6 +96,7 @@ class CliSweep : public ::testing::Test {
     write(kRoot / "sweep.toml", kSweep);
     ASSERT_EQ(talus(sweep_args("j1"), kRoot / "j1.log"), 0) << slurp(kRoot / "j1.log");
   }
+  static void TearDownTestSuite() { talus_test::remove_unless_failed(kRoot); }
   static std::string reference() { return without_wall_time(slurp(kRoot / "j1" / "sweep.csv")); }
 };
 

@@ -4,8 +4,6 @@
 
 #include "cli_helpers.hpp"
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -14,6 +12,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include "scratch.hpp"
 
 namespace fs = std::filesystem;
 using talus_test::count_lines;
@@ -25,7 +24,7 @@ namespace {
 // Every test process (ctest runs each case in its own) writes under its own folder, removed at the end
 // when every test passed, kept for a look when one failed.
 fs::path scratch_root() {
-  return fs::temp_directory_path() / ("talus_test_fea_" + std::to_string(::getpid()));
+  return talus_test::scratch_path("talus_test_fea");
 }
 
 class ScratchCleanup : public ::testing::Environment {

@@ -7,12 +7,13 @@
 #include "core/error.hpp"
 #include "io/checkpoint.hpp"
 #include "io/files.hpp"
+#include "scratch.hpp"
 
 using namespace talus;
 namespace fs = std::filesystem;
 
 TEST(Files, RefusesAFolderWithResultsUnlessForced) {
-  const fs::path dir = fs::temp_directory_path() / "talus_test_files";
+  const fs::path dir = talus_test::scratch_path("talus_test_files");
   fs::remove_all(dir);
   io::prepare_output_dir(dir, false);  // new folder: fine
   io::write_file_atomic(dir / "summary.json", "{}\n");
@@ -24,7 +25,7 @@ TEST(Files, RefusesAFolderWithResultsUnlessForced) {
 }
 
 TEST(Files, AtomicWriteLeavesNoTemporary) {
-  const fs::path dir = fs::temp_directory_path() / "talus_test_atomic";
+  const fs::path dir = talus_test::scratch_path("talus_test_atomic");
   fs::remove_all(dir);
   fs::create_directories(dir);
   io::write_file_atomic(dir / "a.txt", "one");
@@ -49,7 +50,7 @@ TEST(Files, DoublesRoundTrip) {
 TEST(Files, CheckpointsRotateAndLeaveNoTemporaryFile) {
   // Two checkpoints of different steps: the newest is state.bin, the one before state.prev.bin, and both
   // read back; no temporary file is left.
-  const fs::path dir = fs::temp_directory_path() / "talus_test_checkpoint_rotation";
+  const fs::path dir = talus_test::scratch_path("talus_test_checkpoint_rotation");
   fs::remove_all(dir);
   io::Checkpoint c;
   c.restart.step = 100;
@@ -63,4 +64,5 @@ TEST(Files, CheckpointsRotateAndLeaveNoTemporaryFile) {
   EXPECT_EQ(io::read_checkpoint(dir, &note).restart.step, 100);
   for (const auto& e : fs::directory_iterator(dir / "checkpoint"))
     EXPECT_NE(e.path().filename().string().front(), '.') << e.path();
+  fs::remove_all(dir);
 }

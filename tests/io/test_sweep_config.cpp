@@ -1,7 +1,6 @@
 // Sweep files: the cases a sweep gives (order, names, overrides), the columns of sweep.csv, the resolved
 // echo, and errors that point at the line of the sweep file.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -10,6 +9,7 @@
 #include "core/error.hpp"
 #include "io/case_config.hpp"
 #include "io/sweep_config.hpp"
+#include "scratch.hpp"
 
 using namespace talus;
 using namespace talus::io;
@@ -24,10 +24,9 @@ fs::path g_dir;
 class SweepConfig : public ::testing::Test {
  protected:
   void SetUp() override {
-    g_dir = fs::temp_directory_path() /
-            ("talus_test_sweep_config_" +
-             std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-             std::to_string(::getpid()));
+    g_dir = talus_test::scratch_path(
+        "talus_test_sweep_config_" +
+        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::create_directories(g_dir);
     std::ofstream(g_dir / "base.toml")
         << "name = \"base\"\n[sample]\nn_particles = 30\n[test]\nkind = \"biaxial\"\n";
