@@ -178,8 +178,11 @@ BreakageDecision decide(const fem::BodyModel& model, const BreakageParams& param
   const int first = evaluate_elements(model, params, scratch);
   d.first = describe_first(model, params, scratch, first);
   const auto areas = model.areas();
+  // Areas only when Rat and Ind count them (the sums are dependent additions, one per element).
+  const bool by_area = params.count_by_area;
   double plastic_area = 0.0;
-  for (int e : scratch.plastic) plastic_area += areas[e];
+  if (by_area)
+    for (int e : scratch.plastic) plastic_area += areas[e];
   d.n_plastic = static_cast<int>(scratch.points.size());
   d.rat =
       params.count_by_area ? plastic_area / model.area() : static_cast<double>(d.n_plastic) / d.n_elements;
@@ -215,7 +218,7 @@ BreakageDecision decide(const fem::BodyModel& model, const BreakageParams& param
     // the area, 0 * area is +0, which leaves the sum unchanged (it starts at +0).
     const int crossed = static_cast<int>(lo < 0.0) & static_cast<int>(hi > 0.0);
     d.n_crossed += crossed;
-    crossed_area += static_cast<double>(crossed) * areas[e];
+    if (by_area) crossed_area += static_cast<double>(crossed) * areas[e];  // hoisted out by the compiler
   }
   if (d.n_crossed > 0)
     d.ind =

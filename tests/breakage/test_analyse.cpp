@@ -284,3 +284,43 @@ TEST(Decide, OnePlasticElementGivesTheLineAlongItsFailureDirection) {
   EXPECT_NEAR(d.rat, 1.0 / ne, 1e-15);
   EXPECT_FALSE(d.breaks);  // Rat = 1/n < 0.4
 }
+
+TEST(Decide, RatAndIndByCountAndByAreaFromTheElements) {
+  // Rat and Ind recomputed here from decide()'s own element states and line, with crosses() per element:
+  // by count (the default) and by area. The two routes share nothing but the stresses.
+  const fem::BodyModel model(rectangle(0.01, 0.006), {});
+  Scratch s;
+  const int ne = model.n_elements();
+  Rng rng(5);
+  s.ws.sxx.resize(ne);
+  s.ws.syy.resize(ne);
+  s.ws.sxy.resize(ne);
+  s.ws.gb.assign(2 * model.n_boundary(), 0.0);
+  for (int e = 0; e < ne; ++e) {
+    // A tensile band across the middle (x near 0) and random moderate stresses elsewhere.
+    const bool band = std::abs(model.centroids()[e].x) < 0.0012;
+    s.ws.sxx[e] = band ? 20e6 : 4e6 * rng.uniform(-1, 1);
+    s.ws.syy[e] = 4e6 * rng.uniform(-1, 1);
+    s.ws.sxy[e] = 2e6 * rng.uniform(-1, 1);
+  }
+  for (const bool by_area : {false, true}) {
+    BreakageParams params;
+    params.count_by_area = by_area;
+    params.rat_f = 0.05;
+    const BreakageDecision d = decide(model, params, s);
+    ASSERT_TRUE(d.line);
+    int plastic = 0, crossed = 0;
+    double plastic_area = 0.0, crossed_area = 0.0;
+    for (int e = 0; e < ne; ++e) {
+      if (s.elements.sf[e] < 1.0) ++plastic, plastic_area += model.areas()[e];
+      if (crosses(model, e, *d.line)) ++crossed, crossed_area += model.areas()[e];
+    }
+    ASSERT_GT(plastic, 3) << by_area;
+    EXPECT_EQ(d.n_plastic, plastic) << by_area;
+    EXPECT_EQ(d.n_crossed, crossed) << by_area;
+    const double rat = by_area ? plastic_area / model.area() : static_cast<double>(plastic) / ne;
+    const double ind = by_area ? plastic_area / crossed_area : static_cast<double>(plastic) / crossed;
+    EXPECT_NEAR(d.rat, rat, 1e-12 * rat) << by_area;
+    EXPECT_NEAR(d.ind, ind, 1e-12 * ind) << by_area;
+  }
+}
