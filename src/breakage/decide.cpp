@@ -184,8 +184,7 @@ BreakageDecision decide(const fem::BodyModel& model, const BreakageParams& param
   if (by_area)
     for (int e : scratch.plastic) plastic_area += areas[e];
   d.n_plastic = static_cast<int>(scratch.points.size());
-  d.rat =
-      params.count_by_area ? plastic_area / model.area() : static_cast<double>(d.n_plastic) / d.n_elements;
+  d.rat = by_area ? plastic_area / model.area() : static_cast<double>(d.n_plastic) / d.n_elements;
   for (std::size_t i = 0; i < scratch.ws.gb.size(); i += 2)
     d.load_sum += Vec2{scratch.ws.gb[i], scratch.ws.gb[i + 1]};
   d.load_sum += model.body_force(scratch.ws);
@@ -218,11 +217,10 @@ BreakageDecision decide(const fem::BodyModel& model, const BreakageParams& param
     // the area, 0 * area is +0, which leaves the sum unchanged (it starts at +0).
     const int crossed = static_cast<int>(lo < 0.0) & static_cast<int>(hi > 0.0);
     d.n_crossed += crossed;
-    if (by_area) crossed_area += static_cast<double>(crossed) * areas[e];  // hoisted out by the compiler
+    if (by_area) crossed_area += static_cast<double>(crossed) * areas[e];
   }
   if (d.n_crossed > 0)
-    d.ind =
-        params.count_by_area ? plastic_area / crossed_area : static_cast<double>(d.n_plastic) / d.n_crossed;
+    d.ind = by_area ? plastic_area / crossed_area : static_cast<double>(d.n_plastic) / d.n_crossed;
   const bool by_rat = d.rat >= params.rat_f;
   const bool by_ind = d.ind >= params.ind_f;
   d.breaks = params.criterion == Criterion::kRat   ? by_rat
