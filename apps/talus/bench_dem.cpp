@@ -215,6 +215,7 @@ nlohmann::ordered_json run_dem_scaling_bench(int threads, int rounds) {
   // from run to run (this VM gave 1.3-2.1 M particle-steps/s for the same dem-dense-500 within minutes)
   // slows all chunks of a round alike, and their ratios are the measurement.
   const int parallel = std::max(threads, 2);
+  rounds = std::max(rounds, 1);
   const int sizes[] = {500, 2000, 5000};
   constexpr int kSizes = 3, kLargest = kSizes - 1;
   const double chunk = 150000.0;  // particle-steps
@@ -230,7 +231,7 @@ nlohmann::ordered_json run_dem_scaling_bench(int threads, int rounds) {
   // Time of every chunk: [size] on one thread, and [kSizes] for the largest in parallel. The first
   // round is not counted (buffers sized, caches and the thread pool warm).
   std::vector<double> total(kSizes + 1, 0.0);
-  std::vector<std::vector<double>> per_round(kSizes + 1);
+  std::vector<std::vector<double>> per_round(3);  // 5000 vs 500, 5000 vs 2000, speed-up
   for (int r = 0; r <= rounds; ++r) {
     double t[kSizes + 1];
     omp_set_num_threads(1);
