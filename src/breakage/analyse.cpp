@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "fem/stress.hpp"
@@ -84,7 +85,7 @@ void build_paper(const fem::BodyModel& model, std::span<const ContactLoad> conta
 
 bool crosses(const fem::BodyModel& model, int element, const Line& line) {
   const auto& tri = model.mesh().elements[element];
-  double lo = INFINITY, hi = -INFINITY;
+  double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
   for (int i : tri) {
     const double d = cross(line.direction, model.mesh().nodes[i] - line.point);
     lo = std::min(lo, d);

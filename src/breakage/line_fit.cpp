@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace talus::breakage {
 
@@ -48,7 +49,7 @@ double angle_between(Vec2 direction, double angle) {
 std::optional<Line> choose_fit(const Fits& fits, std::span<const double> failure_angles) {
   if (failure_angles.empty()) return std::nullopt;
   auto best_angle = [&](const Line& l) {
-    double best = INFINITY;
+    double best = std::numeric_limits<double>::infinity();
     for (double a : failure_angles) best = std::min(best, angle_between(l.direction, a));
     return best;
   };

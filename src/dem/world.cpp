@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/assert.hpp"
 #include "core/hash.hpp"
@@ -35,7 +36,7 @@ bool key_less(std::int64_t a0, std::int64_t a1, std::int64_t b0, std::int64_t b1
 }  // namespace
 
 double critical_time_step(const Particles& p, const DemParams& params) {
-  double m_min = INFINITY;
+  double m_min = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < p.size_n(); ++i) {
     if (p.motion[i] == Motion::kFree) m_min = std::min(m_min, p.mass[i]);
   }
@@ -124,7 +125,7 @@ bool World::refresh_geometry() {
 void World::rebuild_neighbour_list() {
   // Verlet skin: a tenth of the smallest bounding radius, so the list stays short and is rebuilt only
   // after a particle has moved by 5 % of the smallest particle's radius.
-  double r_min = INFINITY;
+  double r_min = std::numeric_limits<double>::infinity();
   for (double r : p_.radius) r_min = std::min(r_min, r);
   build_neighbour_list(p_, grid_, neighbours_, std::isfinite(r_min) ? 0.1 * r_min : 0.0);
 }
@@ -393,7 +394,7 @@ void World::hand_over_histories(const std::vector<SplitIds>& ids, std::span<cons
   // The fragment holding a contact point is the one on whose side of the cut the point lies; the
   // signed distance to each fragment's nearest edge line decides (largest, i.e. deepest inside, wins).
   auto inside_depth = [](const Polygon& poly, Vec2 x) {
-    double depth = INFINITY;
+    double depth = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < poly.size(); ++k) {
       const Vec2 a = poly[k];
       const Vec2 e = poly[(k + 1) % poly.size()] - a;

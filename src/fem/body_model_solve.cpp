@@ -3,6 +3,7 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "fem/body_model.hpp"
 #include "fem/simd.hpp"
@@ -32,7 +33,7 @@ double BodyModel::arc_position(Vec2 p) const {
   const Vec2* corners = corners_.data();
   const Vec2* edges = corner_edge_.data();
   const double* length2 = corner_length2_.data();
-  double best = INFINITY, t_best = 0.0;
+  double best = std::numeric_limits<double>::infinity(), t_best = 0.0;
   std::size_t k_best = nc;  // none yet
   for (std::size_t k = 0; k < nc; ++k) {
     const Vec2 a = corners[k];

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <stdexcept>
@@ -147,7 +148,7 @@ std::vector<int> boundary_loop(const Cdt& cdt, const std::map<Cdt::Vertex_handle
   }
   // Start at the node closest to the body's first vertex so the loop does not depend on CGAL's order.
   int first = next.begin()->first;
-  double best = INFINITY;
+  double best = std::numeric_limits<double>::infinity();
   for (const auto& entry : next) {
     const double d = length_squared(nodes[entry.first] - start);
     if (d < best) best = d, first = entry.first;
@@ -189,7 +190,7 @@ Mesh extract(const Cdt& cdt, const Polygon& body, const std::vector<WeakZone>& z
 }
 
 double smallest_angle(const std::vector<Vec2>& nodes, const std::array<int, 3>& t) {
-  double best = INFINITY;
+  double best = std::numeric_limits<double>::infinity();
   for (int i = 0; i < 3; ++i) {
     const Vec2 a = nodes[t[i]];
     const Vec2 u = nodes[t[(i + 1) % 3]] - a;
@@ -221,7 +222,7 @@ void smooth(Mesh& mesh, int sweeps) {
       if (fixed[i] || elems[i].empty()) continue;
       Vec2 sum{};
       int count = 0;
-      double before = INFINITY;
+      double before = std::numeric_limits<double>::infinity();
       for (int e : elems[i]) {
         before = std::min(before, smallest_angle(mesh.nodes, mesh.elements[e]));
         for (int j : mesh.elements[e])
@@ -229,7 +230,7 @@ void smooth(Mesh& mesh, int sweeps) {
       }
       const Vec2 old = mesh.nodes[i];
       mesh.nodes[i] = sum / count;  // each neighbour counted twice: still the plain mean
-      double after = INFINITY;
+      double after = std::numeric_limits<double>::infinity();
       for (int e : elems[i]) after = std::min(after, smallest_angle(mesh.nodes, mesh.elements[e]));
       if (after < before) mesh.nodes[i] = old;
     }
@@ -256,7 +257,7 @@ Mesh mesh_convex_polygon(std::span<const Vec2> body_in, const MeshOptions& optio
   const double equilateral = std::sqrt(4.0 * area(body) / (std::sqrt(3.0) * target));
   double size = 1.35 * equilateral;
   double best_size = size;
-  double best_err = INFINITY;
+  double best_err = std::numeric_limits<double>::infinity();
   double last_size = 0.0;
   for (int iter = 0; iter < 6; ++iter) {
     triangulate(outline, size, cdt);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace talus {
@@ -62,7 +63,7 @@ Aabb bounding_box(std::span<const Vec2> p) {
 
 double min_feret_width(std::span<const Vec2> p) {
   const std::size_t n = p.size();
-  double best = INFINITY;
+  double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 a = p[i];
     const Vec2 e = p[(i + 1) % n] - a;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -70,7 +71,7 @@ Splittable splittable(std::span<const Vec2> poly, double min_width, int max_eval
     const double t0 = std::numbers::pi * k / kAngles, t1 = std::numbers::pi * (k + 1) / kAngles;
     const double tm = 0.5 * (t0 + t1);
     const Vec2 n{std::cos(tm), std::sin(tm)};
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
     for (Vec2 v : poly) {
       lo = std::min(lo, dot(n, v - s.o));
       hi = std::max(hi, dot(n, v - s.o));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "analysis/rothenburg.hpp"
 #include "protocols/box.hpp"
@@ -13,7 +14,7 @@ std::vector<std::uint32_t> select_ring(const dem::World& w, double gap_fraction)
   const dem::Particles& p = w.particles();
   std::vector<std::uint32_t> ring;
   for (std::uint32_t i = 0; i < p.size_n(); ++i) {
-    double nearest = INFINITY;
+    double nearest = std::numeric_limits<double>::infinity();
     for (const dem::Wall& wall : w.walls()) {
       for (const Vec2 v : p.world(i)) nearest = std::min(nearest, dot(wall.normal, v - wall.point));
     }

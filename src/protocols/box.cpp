@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace talus::protocols {
 
@@ -63,7 +64,7 @@ bool compact_box(dem::World& w, const Compaction& c, CompactionState& st,
     w.step();
     ++st.steps;
     update_box_lengths(walls);
-    double lo = INFINITY;
+    double lo = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < walls.size(); ++k) {
       st.smooth[k] = keep * st.smooth[k] + (1.0 - keep) * dem::wall_stress(walls[k], t);
       lo = std::min(lo, st.smooth[k]);
