@@ -1,4 +1,4 @@
-# Warning and sanitizer flags shared by every Talus target (applied through talus_options).
+# Warning, floating-point and sanitizer flags shared by every Talus target (applied through talus_options).
 add_library(talus_options INTERFACE)
 target_compile_options(talus_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
@@ -6,6 +6,10 @@ target_compile_options(talus_options INTERFACE
   $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>
   -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
   -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+# Floating point: no fused multiply-add contraction. Results must not depend on which SIMD clone runs
+# (src/fem/simd.hpp: an AVX-512 clone has FMA, the AVX2 and baseline clones do not), i.e. on the machine;
+# with contraction on, the AVX-512 clone rounds differently and a run's breakage events diverge.
+target_compile_options(talus_options INTERFACE -ffp-contract=off)
 if(TALUS_WERROR)
   target_compile_options(talus_options INTERFACE -Werror)
 endif()
