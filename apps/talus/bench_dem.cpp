@@ -279,31 +279,39 @@ nlohmann::ordered_json run_dem_scaling_bench(int threads, int rounds) {
 
 namespace {
 
-struct CheckedSteps {
+// One sample stepped in chunks, with or without a breakage check after every step, its time summed over
+// the chunks.
+struct Stepped {
+  dem::World world;
+  protocols::Crusher* crusher = nullptr;  // none: DEM only
   double wall_s = 0.0;
   double cpu_s = 0.0;
-  std::int64_t analysed = 0;
-  std::int64_t screened = 0;
   std::int64_t events = 0;
-  std::uint64_t hash = 0;
+  std::int64_t analysed = 0;  // in the timed steps
+  std::int64_t screened = 0;
 };
 
-// `steps` DEM steps of `world`, each followed by a breakage check.
-CheckedSteps checked_steps(dem::World world, protocols::Crusher& crusher, int steps) {
-  CheckedSteps out;
-  const std::int64_t analysed0 = crusher.n_analysed(), screened0 = crusher.n_screened();
+// One untimed step of `s` (the other samples' chunks have evicted its data from the caches, which a run
+// that does not alternate would not see), then `steps` timed ones; returns their wall time.
+double chunk(Stepped& s, int steps) {
+  s.world.step();
+  if (s.crusher) s.events += static_cast<std::int64_t>(s.crusher->check(s.world, 0.0).size());
+  const std::int64_t analysed0 = s.crusher ? s.crusher->n_analysed() : 0;
+  const std::int64_t screened0 = s.crusher ? s.crusher->n_screened() : 0;
   const auto t0 = std::chrono::steady_clock::now();
   const double c0 = process_cpu_s();
-  for (int s = 0; s < steps; ++s) {
-    world.step();
-    out.events += static_cast<std::int64_t>(crusher.check(world, 0.0).size());
+  for (int k = 0; k < steps; ++k) {
+    s.world.step();
+    if (s.crusher) s.events += static_cast<std::int64_t>(s.crusher->check(s.world, 0.0).size());
   }
-  out.wall_s = seconds_since(t0);
-  out.cpu_s = process_cpu_s() - c0;
-  out.analysed = crusher.n_analysed() - analysed0;
-  out.screened = crusher.n_screened() - screened0;
-  out.hash = world.state_hash();
-  return out;
+  const double wall = seconds_since(t0);
+  s.wall_s += wall;
+  s.cpu_s += process_cpu_s() - c0;
+  if (s.crusher) {
+    s.analysed += s.crusher->n_analysed() - analysed0;
+    s.screened += s.crusher->n_screened() - screened0;
+  }
+  return wall;
 }
 
 }  // namespace
@@ -315,39 +323,50 @@ nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int step
   protocols::BreakageConfig b;
   b.enabled = true;
   b.model.elastic.thickness = world.params().thickness;
-  protocols::Crusher crusher(b);
-  crusher.check(world, 0.0);  // builds every loaded particle's FE model (not timed)
-  const std::size_t models = crusher.n_models();
-  // The same number of steps without checks, with checks (the breakage screen on, as in a run) and with
-  // every check a full analysis (the screen off), all from this state and with the same FE models.
-  dem::World without = world;
-  const auto t0 = std::chrono::steady_clock::now();
-  const double c0 = process_cpu_s();
-  for (int s = 0; s < steps; ++s) without.step();
-  const double dem_s = seconds_since(t0);
-  const double dem_cpu_s = process_cpu_s() - c0;
-  const CheckedSteps wb = checked_steps(world, crusher, steps);
-  dem::World again = world;
-  crusher.check(again, 0.0);  // models of any particle that split in the screened run (not timed)
-  crusher.set_screening(false);
-  const CheckedSteps exact = checked_steps(world, crusher, steps);
+  // Two crushers with their own FE models, built here (not timed): one screening as a run does, one
+  // analysing every check in full (the screen off).
+  protocols::Crusher screened(b), full(b);
+  screened.check(world, 0.0);
+  full.set_screening(false);
+  dem::World primed = world;
+  full.check(primed, 0.0);
+  const std::size_t models = screened.n_models();
+  // The same steps from the same state without checks and with screened checks, in alternating chunks
+  // of steps / rounds (each after one untimed step): a change of the machine's speed (this VM's swings by
+  // 1.5x within seconds) then hits both alike, and the per-round ratios show how much it moved them.
+  // Together they fit the L3 cache, as in a run (the screen reads a few kB of each model). The full
+  // analyses, which stream whole models (~0.25 MB each) and would evict the screen's data, run after,
+  // in one go.
+  Stepped dem_only{world}, with_screen{world, &screened}, exact{world, &full};
+  const int rounds = std::max(1, std::min(10, steps));
+  std::vector<double> ratio;
+  for (int r = 0; r < rounds; ++r) {
+    const int n = steps * (r + 1) / rounds - steps * r / rounds;
+    const double t_dem = chunk(dem_only, n);
+    ratio.push_back(chunk(with_screen, n) / t_dem);
+  }
+  for (int r = 0; r < rounds; ++r) chunk(exact, steps * (r + 1) / rounds - steps * r / rounds);
+  const std::int64_t analysed = with_screen.analysed;
   nlohmann::ordered_json j = bench_record("biaxial-wb-" + std::to_string(n_particles), n_particles, steps,
-                                          threads, wb.wall_s, wb.cpu_s);
-  j["checks_per_s"] = static_cast<double>(wb.analysed) / wb.wall_s;
-  j["dem_only_wall_s"] = dem_s;
-  j["step_cost_ratio"] = wb.wall_s / dem_s;
-  j["dem_only_cpu_s"] = dem_cpu_s;
-  j["step_cost_ratio_cpu"] = wb.cpu_s / dem_cpu_s;
-  j["analysed_per_step"] = static_cast<double>(wb.analysed) / steps;
+                                          threads, with_screen.wall_s, with_screen.cpu_s);
+  j["rounds"] = rounds;
+  j["checks_per_s"] = static_cast<double>(analysed) / with_screen.wall_s;
+  j["dem_only_wall_s"] = dem_only.wall_s;
+  j["step_cost_ratio"] = with_screen.wall_s / dem_only.wall_s;
+  j["step_cost_ratio_per_round"] = spread(ratio);
+  j["dem_only_cpu_s"] = dem_only.cpu_s;
+  j["step_cost_ratio_cpu"] = with_screen.cpu_s / dem_only.cpu_s;
+  j["analysed_per_step"] = static_cast<double>(analysed) / steps;
   j["screened_fraction"] =
-      static_cast<double>(wb.screened) / static_cast<double>(std::max<std::int64_t>(1, wb.analysed));
+      static_cast<double>(with_screen.screened) / static_cast<double>(std::max<std::int64_t>(1, analysed));
   j["exact_wall_s"] = exact.wall_s;
-  j["step_cost_ratio_exact"] = exact.wall_s / dem_s;
-  j["step_cost_ratio_exact_cpu"] = exact.cpu_s / dem_cpu_s;
-  j["screen_speedup_cpu"] = exact.cpu_s / wb.cpu_s;
-  j["same_result_with_and_without_screen"] = wb.hash == exact.hash && wb.events == exact.events;
+  j["step_cost_ratio_exact"] = exact.wall_s / dem_only.wall_s;
+  j["step_cost_ratio_exact_cpu"] = exact.cpu_s / dem_only.cpu_s;
+  j["screen_speedup_cpu"] = exact.cpu_s / with_screen.cpu_s;
+  j["same_result_with_and_without_screen"] =
+      with_screen.world.state_hash() == exact.world.state_hash() && with_screen.events == exact.events;
   j["fe_models"] = models;
-  j["break_events"] = wb.events;
+  j["break_events"] = with_screen.events;
   add_preparation(j, prep);
   return j;
 }

@@ -124,6 +124,19 @@ nlohmann::ordered_json run_fea_check_bench(int threads) {
                                                                                loads.begin() + 16);
   (void)measure(few, few_loads, 50, threads, breakage::Support::kPaper);
   const Measured cached = measure(few, few_loads, 4000, threads, breakage::Support::kPaper);
+  // The wording read literally, "a cached particle under new loads": each of those 16 analysed on
+  // its own, 4000 times in a row under its 32 load sets, so that its ~0.25 MB stay in the core's own L2
+  // (1 MB here) rather than in the shared L3 (16 models are ~4 MB). The rate over all 16 runs.
+  Measured single;
+  for (int p = 0; p < 16; ++p) {
+    std::vector<std::unique_ptr<fem::BodyModel>> one;
+    one.push_back(std::make_unique<fem::BodyModel>(*few[p]));
+    const std::vector<std::vector<std::vector<breakage::ContactLoad>>> one_loads(1, few_loads[p]);
+    (void)measure(one, one_loads, 50, 1, breakage::Support::kPaper);
+    const Measured m = measure(one, one_loads, 4000, 1, breakage::Support::kPaper);
+    single.wall_s += m.wall_s;
+    single.checks += m.checks;
+  }
   const double rate = paper.checks / paper.wall_s;
   const double first = first_total / n_particles;
   nlohmann::ordered_json j;
@@ -139,6 +152,7 @@ nlohmann::ordered_json run_fea_check_bench(int threads) {
   j["support"] = "paper";
   j["checks_per_s_equilibrium"] = equil.checks / equil.wall_s;
   j["checks_per_s_cache_resident"] = cached.checks / cached.wall_s;
+  j["checks_per_s_single_particle"] = single.checks / single.wall_s;  // one thread
   j["elements_per_particle"] = static_cast<double>(elements) / n_particles;
   j["first_analysis_s"] = first;
   // How many cached checks one thread does in the time of one first analysis.
