@@ -133,6 +133,17 @@ void BodyModel::support_blocks(const LoadCase& lc, Workspace& ws, SupportBlocks&
     }
     begin[a + 1] = static_cast<int>(nodes.size());
   }
+  // The rows read below are scattered through Dbb (~80 kB for 200 elements), which is in main memory for
+  // most checks of an assembly; asking for all their cache lines first lets the misses overlap instead
+  // of following one another.
+  for (const PatchEntry& ea : nodes) {
+    const double* dx = &dbb_[static_cast<std::size_t>(2 * ea.bnode) * m];
+    for (const double* row : {dx, dx + m}) {
+      for (std::size_t r = 0; r + 1 < ws.loaded_runs.size(); r += 2)
+        for (int j = ws.loaded_runs[r]; j < ws.loaded_runs[r + 1]; j += 8) __builtin_prefetch(row + j);
+      for (const PatchEntry& eb : nodes) __builtin_prefetch(row + 2 * eb.bnode);
+    }
+  }
   for (int a = 0; a < out.n; ++a) {
     for (int qa = begin[a]; qa < begin[a + 1]; ++qa) {
       const PatchEntry ea = nodes[qa];
