@@ -200,6 +200,7 @@ BreakageDecision analyse_screened(const fem::BodyModel& model, std::span<const C
                                   const BreakageParams& params, Scratch& scratch, ScreenReference& ref) {
   BreakageDecision d;
   d.n_elements = model.n_elements();
+  model.prefetch_boundary();
   if (!build_load_case(model, contacts, params, scratch)) return d;
   const bool applies = screen_applies(model, params);
   bool solved = false;

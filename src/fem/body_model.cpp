@@ -34,26 +34,29 @@ BodyModel::BodyModel(std::span<const Vec2> polygon, const BodyModelOptions& opti
   const int nb = n_boundary();
   bnode_of_node_.assign(n_nodes(), -1);
   arc_.assign(nb + 1, 0.0);
+  boundary_xy_.resize(nb);
   for (int k = 0; k < nb; ++k) {
     bnode_of_node_[mesh_.boundary[k]] = k;
-    const Vec2 a = mesh_.nodes[mesh_.boundary[k]];
+    boundary_xy_[k] = mesh_.nodes[mesh_.boundary[k]];
     const Vec2 b = mesh_.nodes[mesh_.boundary[(k + 1) % nb]];
-    arc_[k + 1] = arc_[k] + length(b - a);
+    arc_[k + 1] = arc_[k] + length(b - boundary_xy_[k]);
   }
   // Corners: the outline between two consecutive corners is one straight run of boundary edges, so the
   // arc length of a point is that of the corner plus its distance along the run.
   const Polygon ccw = make_ccw(Polygon(polygon.begin(), polygon.end()));
   for (const Vec2 v : ccw)
     for (int k = 0; k < nb; ++k)
-      if (mesh_.nodes[mesh_.boundary[k]] == v) {
-        corners_.push_back(v);
-        corner_arc_.push_back(arc_[k]);
+      if (boundary_xy_[k] == v) {
+        corners_.push_back({v, {}, 0.0, arc_[k], 0.0});
         break;
       }
   if (corners_.size() != ccw.size()) throw std::runtime_error("mesh lost a corner of the body");
-  for (std::size_t k = 0; k < corners_.size(); ++k) {
-    corner_edge_.push_back(corners_[(k + 1) % corners_.size()] - corners_[k]);
-    corner_length2_.push_back(length_squared(corner_edge_.back()));
+  const std::size_t nc = corners_.size();
+  for (std::size_t k = 0; k < nc; ++k) {
+    Corner& c = corners_[k];
+    c.edge = corners_[(k + 1) % nc].at - c.at;
+    c.length2 = length_squared(c.edge);
+    c.run = (k + 1 < nc ? corners_[k + 1].arc : corners_[0].arc + perimeter()) - c.arc;
   }
   build_matrices();
   build_smoothing();

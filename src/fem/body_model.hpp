@@ -183,6 +183,10 @@ class BodyModel {
   // Returns the patch index.
   int add_arc_patch(LoadCase& lc, double s0, double s1) const;
   int add_node_patch(LoadCase& lc, int bnode) const;
+  // A hint, no effect on any result: asks the memory system for the boundary data that placing contact
+  // patches reads (corners, arc lengths, boundary nodes), so that a check of a model in main memory
+  // waits for those cache misses together rather than one after another.
+  void prefetch_boundary() const;
 
   // Solves the load case: support reactions, body-force balance, element stresses (into ws).
   SolveStatus solve(const LoadCase& lc, Workspace& ws, SolvePath path = SolvePath::kAuto) const;
@@ -274,14 +278,21 @@ class BodyModel {
   std::vector<int> dof_;
   double d11_ = 0.0, d12_ = 0.0, d33_ = 0.0;
   double total_area_ = 0.0;
-  std::vector<double> arc_;             // arc length at boundary node k (size n_b + 1; last = perimeter)
-  std::vector<Vec2> corners_;           // the body's vertices (ccw), for O(n_vertices) projections
-  std::vector<double> corner_arc_;      // arc length of each corner
-  std::vector<Vec2> corner_edge_;       // corner k to corner k + 1
-  std::vector<double> corner_length2_;  // its squared length
-  std::vector<int> bnode_of_node_;      // boundary index of each node, -1 if interior
-  std::array<int, 3> fixed_dofs_{};     // the three rigid-body DOFs held at zero in K0
-  std::vector<int> reduced_;            // full DOF -> reduced index, -1 for fixed DOFs
+  std::vector<double> arc_;        // arc length at boundary node k (size n_b + 1; last = perimeter)
+  std::vector<Vec2> boundary_xy_;  // boundary node k's position (mesh_.nodes[mesh_.boundary[k]])
+  // The body's vertices (ccw), for O(n_vertices) projections; one array, so that a check whose model is
+  // in main memory waits for few cache lines.
+  struct Corner {
+    Vec2 at;
+    Vec2 edge;           // to the next corner
+    double length2 = 0;  // its squared length
+    double arc = 0;      // arc length of the corner
+    double run = 0;      // arc length from it to the next corner
+  };
+  std::vector<Corner> corners_;
+  std::vector<int> bnode_of_node_;               // boundary index of each node, -1 if interior
+  std::array<int, 3> fixed_dofs_{};              // the three rigid-body DOFs held at zero in K0
+  std::vector<int> reduced_;                     // full DOF -> reduced index, -1 for fixed DOFs
   std::array<std::vector<double>, 3> patterns_;  // body-force patterns, nodal forces per unit coefficient
   std::array<std::array<double, 3>, 3> pattern_totals_{};  // [pattern][fx, fy, moment about origin]
   std::shared_ptr<const Factor> factor_;

@@ -30,23 +30,32 @@ int BodyModel::edge_at(double s) const {
 
 double BodyModel::arc_position(Vec2 p) const {
   const std::size_t nc = corners_.size();
-  const Vec2* corners = corners_.data();
-  const Vec2* edges = corner_edge_.data();
-  const double* length2 = corner_length2_.data();
+  const Corner* corners = corners_.data();
   double best = std::numeric_limits<double>::infinity(), t_best = 0.0;
   std::size_t k_best = nc;  // none yet
   for (std::size_t k = 0; k < nc; ++k) {
-    const Vec2 a = corners[k];
-    const Vec2 e = edges[k];
-    const double t = std::clamp(dot(p - a, e) / length2[k], 0.0, 1.0);
-    const double d = length_squared(a + t * e - p);
+    const Corner& c = corners[k];
+    const double t = std::clamp(dot(p - c.at, c.edge) / c.length2, 0.0, 1.0);
+    const double d = length_squared(c.at + t * c.edge - p);
     if (d < best) best = d, t_best = t, k_best = k;
   }
   if (k_best == nc) return 0.0;
   // The arc position of the nearest point, once, for the run it lies on.
-  const double s_end = k_best + 1 < nc ? corner_arc_[k_best + 1] : corner_arc_[0] + perimeter();
-  const double run = s_end - corner_arc_[k_best];
-  return fmod_positive(corner_arc_[k_best] + t_best * run, perimeter());
+  return fmod_positive(corners[k_best].arc + t_best * corners[k_best].run, perimeter());
+}
+
+namespace {
+template <class T>
+void prefetch_all(const std::vector<T>& v) {
+  const char* p = reinterpret_cast<const char*>(v.data());
+  for (std::size_t b = 0; b < v.size() * sizeof(T); b += 64) __builtin_prefetch(p + b);
+}
+}  // namespace
+
+void BodyModel::prefetch_boundary() const {
+  prefetch_all(corners_);
+  prefetch_all(arc_);
+  prefetch_all(boundary_xy_);
 }
 
 Vec2 BodyModel::body_force(const Workspace& ws) const {
@@ -61,22 +70,22 @@ Vec2 BodyModel::boundary_point(double s) const {
   double local = fmod_positive(s, p);
   if (local < 0.0) local += p;
   const double xi = std::clamp((local - arc_[k]) / (arc_[k + 1] - arc_[k]), 0.0, 1.0);
-  const Vec2 a = mesh_.nodes[mesh_.boundary[k]];
-  const Vec2 b = mesh_.nodes[mesh_.boundary[(k + 1) % n_boundary()]];
+  const Vec2 a = boundary_xy_[k];
+  const Vec2 b = boundary_xy_[(k + 1) % n_boundary()];
   return a + xi * (b - a);
 }
 
 Vec2 BodyModel::boundary_tangent(double s) const {
   const int k = edge_at(s);
-  const Vec2 a = mesh_.nodes[mesh_.boundary[k]];
-  const Vec2 b = mesh_.nodes[mesh_.boundary[(k + 1) % n_boundary()]];
+  const Vec2 a = boundary_xy_[k];
+  const Vec2 b = boundary_xy_[(k + 1) % n_boundary()];
   return normalized(b - a);
 }
 
 int BodyModel::add_node_patch(LoadCase& lc, int bnode) const {
   const int begin = static_cast<int>(lc.entries.size());
   lc.entries.push_back({bnode, 1.0});
-  lc.patches.push_back({begin, begin + 1, mesh_.nodes[mesh_.boundary[bnode]]});
+  lc.patches.push_back({begin, begin + 1, boundary_xy_[bnode]});
   return static_cast<int>(lc.patches.size()) - 1;
 }
 
@@ -115,7 +124,7 @@ int BodyModel::add_arc_patch(LoadCase& lc, double s0, double s1) const {
   }
   Vec2 mean{};
   for (int i = begin; i < static_cast<int>(lc.entries.size()); ++i)
-    mean += lc.entries[i].weight * mesh_.nodes[mesh_.boundary[lc.entries[i].bnode]];
+    mean += lc.entries[i].weight * boundary_xy_[lc.entries[i].bnode];
   lc.patches.push_back({begin, static_cast<int>(lc.entries.size()), mean});
   return static_cast<int>(lc.patches.size()) - 1;
 }
