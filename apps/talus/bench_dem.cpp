@@ -332,8 +332,8 @@ nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int step
   full.check(primed, 0.0);
   const std::size_t models = screened.n_models();
   // The same steps from the same state without checks and with screened checks, in alternating chunks
-  // of steps / rounds (each after one untimed step): a change of the machine's speed (this VM's swings by
-  // 1.5x within seconds) then hits both alike, and the per-round ratios show how much it moved them.
+  // of steps / rounds (each after one untimed step): a change of the machine's speed (this VM's speed swings
+  // by 1.5x within seconds) then hits both alike, and the per-round ratios show how much it moved them.
   // Together they fit the L3 cache, as in a run (the screen reads a few kB of each model). The full
   // analyses, which stream whole models (~0.25 MB each) and would evict the screen's data, run after,
   // in one go.

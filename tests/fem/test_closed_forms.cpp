@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "fem/body_model.hpp"
@@ -57,7 +58,7 @@ BrazilianError brazilian(int elements, int segments, bool edge_smoothing = false
   const double s0 = 2 * p / (kPi * d * t);
   BrazilianError err{0, 0, 0, model.n_elements(), model.n_nodes()};
   double sum2 = 0.0, wsum = 0.0;
-  double nearest = INFINITY;
+  double nearest = std::numeric_limits<double>::infinity();
   for (int e = 0; e < model.n_elements(); ++e) {
     const Vec2 c = model.centroids()[e];
     const double rc = length(c);
@@ -250,7 +251,7 @@ TEST(BeamRecovery, DISABLED_Table) {
         }
         // Mid-span bottom fibre: sigma_max = 3 P L / (2 t h^2), against the element nearest (0, -h/2).
         int bottom = 0;
-        double best = INFINITY;
+        double best = std::numeric_limits<double>::infinity();
         for (int e = 0; e < model.n_elements(); ++e) {
           const double d = length(model.centroids()[e] - Vec2{0.0, -h / 2});
           if (d < best) best = d, bottom = e;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <set>
 
@@ -93,7 +94,7 @@ TEST(Mesh, ZoneOverABodyVertexMeshesCleanly) {
   const Mesh m = mesh_convex_polygon(body, opt);
   EXPECT_NEAR(mesh_area(m), area(body), 1e-12 * area(body));
   const std::size_t nb = m.boundary.size();
-  double shortest = INFINITY;
+  double shortest = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < nb; ++k)
     shortest = std::min(shortest, length(m.nodes[m.boundary[(k + 1) % nb]] - m.nodes[m.boundary[k]]));
   EXPECT_GT(shortest, 1e-6);  // m: no sliver edge on the outline

@@ -99,7 +99,7 @@ double distance_to_segment(Vec2 x, Vec2 s0, Vec2 s1) {
 }
 
 double distance_to_boundary(Vec2 x, std::span<const Vec2> p) {
-  double d = INFINITY;
+  double d = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < p.size(); ++i)
     d = std::min(d, distance_to_segment(x, p[i], p[(i + 1) % p.size()]));
   return d;
@@ -108,7 +108,7 @@ double distance_to_boundary(Vec2 x, std::span<const Vec2> p) {
 // Smallest distance from a vertex of either polygon to the other's boundary: when it is well above
 // round-off, the boundaries cross transversally and the crossing count is unambiguous.
 double vertex_clearance(std::span<const Vec2> a, std::span<const Vec2> b) {
-  double d = INFINITY;
+  double d = std::numeric_limits<double>::infinity();
   for (Vec2 v : a) d = std::min(d, distance_to_boundary(v, b));
   for (Vec2 v : b) d = std::min(d, distance_to_boundary(v, a));
   return d;
@@ -676,8 +676,8 @@ namespace {
 
 // Caliper width in direction u: the extent of the projections on u.
 double width_along(std::span<const Vec2> p, Vec2 u) {
-  double lo = INFINITY;
-  double hi = -INFINITY;
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -std::numeric_limits<double>::infinity();
   for (Vec2 v : p) {
     lo = std::min(lo, dot(v, u));
     hi = std::max(hi, dot(v, u));
@@ -723,7 +723,7 @@ TEST(Feret, AgainstRotationSampling) {
     const Polygon p = random_particle(rng, rng.uniform(0.1, 2.0), rng.uniform(0.01, 1.0),
                                       {rng.uniform(-5.0, 5.0), rng.uniform(-5.0, 5.0)});
     const double w = min_feret_width(p);
-    double sampled = INFINITY;
+    double sampled = std::numeric_limits<double>::infinity();
     for (int i = 0; i < kSamples; ++i) {
       const double th = kPi * i / kSamples;
       const double wi = width_along(p, {std::cos(th), std::sin(th)});

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -30,7 +31,7 @@ double best_cut(const Polygon& p, int angles, int offsets) {
   for (int a = 0; a < angles; ++a) {
     const double th = kPi * (a + 0.5) / angles;
     const Vec2 n{std::cos(th), std::sin(th)};
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = std::numeric_limits<double>::infinity(), hi = -std::numeric_limits<double>::infinity();
     for (Vec2 v : p) {
       lo = std::min(lo, dot(n, v - o));
       hi = std::max(hi, dot(n, v - o));

@@ -193,9 +193,11 @@ dem::World make_world(const CaseSpec& gc, Perturbation pert) {
   params.contact.viscous_damping = gc.damping == Damping::kViscous ? kViscousDamping : 0.0;
   params.local_damping = gc.damping == Damping::kLocal ? kLocalDamping : 0.0;
   params.target_dt = 2e-6;  // mass scaling, as the quasi-static tests use
-  if (pert == Perturbation::kStiffness) params.contact.kn = std::nextafter(params.contact.kn, INFINITY);
+  if (pert == Perturbation::kStiffness)
+    params.contact.kn = std::nextafter(params.contact.kn, std::numeric_limits<double>::infinity());
   dem::Particles p = tessellated_assembly(params.density, params.thickness);
-  if (pert == Perturbation::kFirstX) p.position[0].x = std::nextafter(p.position[0].x, INFINITY);
+  if (pert == Perturbation::kFirstX)
+    p.position[0].x = std::nextafter(p.position[0].x, std::numeric_limits<double>::infinity());
   std::vector<dem::Wall> walls = protocols::make_box_walls(0.0, kColumns * kPitch, 0.0, kRows * kRowHeight);
   walls[protocols::kTop].velocity = kTopSpeed;
   return dem::World(params, std::move(p), std::move(walls));

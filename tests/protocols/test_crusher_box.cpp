@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <set>
 
@@ -29,7 +30,7 @@ Case crush_case() {
 struct CrushRun {
   std::vector<BreakEvent> events;
   std::vector<std::int64_t> gone;
-  double min_size = INFINITY;
+  double min_size = std::numeric_limits<double>::infinity();
   double area0 = 0.0;
   RunOutcome outcome;
   std::uint64_t hash = 0;

@@ -19,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -141,7 +142,7 @@ struct Paired : Observer {
           const auto& sf = scratch.elements.sf;
           for (int e = 0; e < ms[m]->n_elements(); ++e) {
             if (!(sf[e] < 1.0)) continue;
-            double dm = INFINITY;
+            double dm = std::numeric_limits<double>::infinity();
             for (const auto& ld : per[i])
               dm = std::min(dm, seg_distance(ms[m]->centroids()[e], ld.zone_a, ld.zone_b));
             dm /= p.size[i];
@@ -358,7 +359,7 @@ TEST(EsfemExperiment, DISABLED_FeaCheckBodies) {
         int np = 0, nn = 0;
         for (int e = 0; e < ms[m]->n_elements(); ++e) {
           if (!(scratch.elements.sf[e] < 1.0)) continue;
-          double dm = INFINITY;
+          double dm = std::numeric_limits<double>::infinity();
           for (const auto& ld : cs)
             dm = std::min(dm, seg_distance(ms[m]->centroids()[e], ld.zone_a, ld.zone_b));
           ++np;
