@@ -130,7 +130,7 @@ nlohmann::ordered_json run_fea_check_bench(int threads) {
   Measured single;
   for (int p = 0; p < 16; ++p) {
     std::vector<std::unique_ptr<fem::BodyModel>> one;
-    one.push_back(std::make_unique<fem::BodyModel>(*few[p]));
+    one.push_back(std::move(few[p]));  // `few` is not used again
     const std::vector<std::vector<std::vector<breakage::ContactLoad>>> one_loads(1, few_loads[p]);
     (void)measure(one, one_loads, 50, 1, breakage::Support::kPaper);
     const Measured m = measure(one, one_loads, 4000, 1, breakage::Support::kPaper);

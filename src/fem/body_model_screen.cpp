@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "fem/body_model.hpp"
+#include "fem/prefetch.hpp"
 
 namespace talus::fem {
 namespace {
@@ -133,15 +134,15 @@ void BodyModel::support_blocks(const LoadCase& lc, Workspace& ws, SupportBlocks&
     }
     begin[a + 1] = static_cast<int>(nodes.size());
   }
-  // The rows read below are scattered through Dbb (~80 kB for 200 elements), which is in main memory for
-  // most checks of an assembly; asking for all their cache lines first lets the misses overlap instead
-  // of following one another.
+  // The pieces of Dbb (~80 kB for 200 elements) read below, asked for first (fem/prefetch.hpp): the
+  // loaded runs and the supported nodes' columns of each supported node's two rows.
   for (const PatchEntry& ea : nodes) {
     const double* dx = &dbb_[static_cast<std::size_t>(2 * ea.bnode) * m];
     for (const double* row : {dx, dx + m}) {
       for (std::size_t r = 0; r + 1 < ws.loaded_runs.size(); r += 2)
-        for (int j = ws.loaded_runs[r]; j < ws.loaded_runs[r + 1]; j += 8) __builtin_prefetch(row + j);
-      for (const PatchEntry& eb : nodes) __builtin_prefetch(row + 2 * eb.bnode);
+        prefetch_range(row + ws.loaded_runs[r],
+                       static_cast<std::size_t>(ws.loaded_runs[r + 1] - ws.loaded_runs[r]) * sizeof(double));
+      for (const PatchEntry& eb : nodes) prefetch_range(row + 2 * eb.bnode, 2 * sizeof(double));
     }
   }
   for (int a = 0; a < out.n; ++a) {

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "fem/body_model.hpp"
+#include "fem/prefetch.hpp"
 #include "fem/simd.hpp"
 
 namespace talus::fem {
@@ -44,18 +45,10 @@ double BodyModel::arc_position(Vec2 p) const {
   return fmod_positive(corners[k_best].arc + t_best * corners[k_best].run, perimeter());
 }
 
-namespace {
-template <class T>
-void prefetch_all(const std::vector<T>& v) {
-  const char* p = reinterpret_cast<const char*>(v.data());
-  for (std::size_t b = 0; b < v.size() * sizeof(T); b += 64) __builtin_prefetch(p + b);
-}
-}  // namespace
-
 void BodyModel::prefetch_boundary() const {
-  prefetch_all(corners_);
-  prefetch_all(arc_);
-  prefetch_all(boundary_xy_);
+  prefetch_range(corners_.data(), corners_.size() * sizeof(Corner));
+  prefetch_range(arc_.data(), arc_.size() * sizeof(double));
+  prefetch_range(boundary_xy_.data(), boundary_xy_.size() * sizeof(Vec2));
 }
 
 Vec2 BodyModel::body_force(const Workspace& ws) const {
