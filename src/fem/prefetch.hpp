@@ -13,7 +13,8 @@ inline void prefetch_range(const void* p, std::size_t bytes) {
   if (bytes == 0) return;
   const auto first = reinterpret_cast<std::uintptr_t>(p) & ~(kCacheLine - 1);
   const auto last = reinterpret_cast<std::uintptr_t>(p) + bytes - 1;
-  for (std::uintptr_t a = first; a <= last; a += kCacheLine) __builtin_prefetch(reinterpret_cast<const void*>(a));
+  for (std::uintptr_t a = first; a <= last; a += kCacheLine)
+    __builtin_prefetch(reinterpret_cast<const void*>(a));
 }
 
 }  // namespace talus::fem
