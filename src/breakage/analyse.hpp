@@ -66,6 +66,7 @@ struct Scratch {
   std::vector<double> change;
   std::vector<int> changed;
   std::vector<double> bound;
+  std::vector<float> sorted_slack;  // the reference's slacks, partly sorted (its budget slack)
 };
 
 struct FirstPlastic {

@@ -87,6 +87,31 @@ Budget plastic_budget(const fem::BodyModel& model, const BreakageParams& params)
   return b;
 }
 
+// The fewest elements that can weigh the budget: any n - 1 of them weigh less. By count that is the limit
+// itself; by area, n - 1 elements weigh at most n - 1 times the largest element area, so n is one more
+// than the largest j with j a_max below the limit (a bound: the true fewest may be more). ne + 1 or
+// more: no set of elements does.
+int fewest_for_budget(const fem::BodyModel& model, const Budget& b) {
+  const int ne = model.n_elements();
+  if (!b.by_area) return b.limit > ne ? ne + 1 : static_cast<int>(b.limit);
+  const auto areas = model.areas();
+  const double a_max = areas.empty() ? 0.0 : *std::max_element(areas.begin(), areas.end());
+  if (!(a_max > 0.0)) return 1;
+  int j = static_cast<int>(std::min(std::ceil(b.limit / a_max), static_cast<double>(ne) + 1.0));
+  while (j > 0 && !(j * a_max < b.limit)) --j;
+  return j + 1;
+}
+
+// The n-th smallest slack (NaN as -inf), +inf when there are fewer than n.
+float nth_smallest_slack(const std::vector<float>& slack, int n, std::vector<float>& tmp) {
+  if (n > static_cast<int>(slack.size())) return std::numeric_limits<float>::infinity();
+  tmp.resize(slack.size());
+  for (std::size_t e = 0; e < slack.size(); ++e)
+    tmp[e] = std::isnan(slack[e]) ? -std::numeric_limits<float>::infinity() : slack[e];
+  std::nth_element(tmp.begin(), tmp.begin() + (n - 1), tmp.end());
+  return tmp[static_cast<std::size_t>(n - 1)];
+}
+
 // How far the boundary nodal forces moved from the reference's: per node |f_k - f_ref,k| and the nodes
 // where it is not zero, into the scratch. Returns an upper bound on the stress scale of both states,
 // sum_k (|f_k| + |f_ref,k|) max_e b_ek, and sets b_max = sum_k |f_k - f_ref,k| max_e b_ek, which bounds
@@ -137,11 +162,11 @@ double possible_area(int n, const float* __restrict slack, const double* __restr
 }
 
 // Points 1-6 of screen.hpp: true when the current loads (scratch.load_case) provably leave fewer plastic
-// elements than a break needs. First the bound b_max of every element's change against the smallest
-// slack; then B_e of every element at once, from the columns b_.k of the nodes whose force changed
-// (summed in double: the rounding, a relative ~1e-15, is far inside the margin).
-// `solved` says whether scratch.ws then holds solve()'s own boundary forces (supports, no inertia), from
-// which a full analysis can go on.
+// elements than a break needs. First the bound b_max of every element's change against the budget slack
+// (every element whose slack covers b_max stays elastic, and the others are too few); then B_e of every
+// element at once, from the columns b_.k of the nodes whose force changed (summed in double: the rounding, a
+// relative ~1e-15, is far inside the margin). `solved` says whether scratch.ws then holds solve()'s own
+// boundary forces (supports, no inertia), from which a full analysis can go on.
 bool cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
                   const ScreenReference& ref, bool& solved) {
   if (!model.estimate_boundary_forces(scratch.load_case, scratch.ws)) return false;
@@ -150,7 +175,7 @@ bool cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scr
   const double scale = force_changes(model, ref, scratch, b_max);
   if (!std::isfinite(scale)) return false;
   const double margin = kRelativeMargin * scale;
-  if (static_cast<double>(ref.min_slack) - margin >= b_max) return true;
+  if (static_cast<double>(ref.budget_slack) - margin >= b_max) return true;
   const int ne = model.n_elements();
   std::vector<double>& bound = scratch.bound;
   bound.assign(ne, 0.0);
@@ -164,7 +189,7 @@ bool cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scr
   return possible < budget.limit;
 }
 
-void remember(const fem::BodyModel& model, const BreakageParams& params, const Scratch& scratch,
+void remember(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
               const BreakageDecision& d, ScreenReference& ref) {
   ref.valid = d.analysed;
   if (!d.analysed) return;
@@ -181,8 +206,9 @@ void remember(const fem::BodyModel& model, const BreakageParams& params, const S
     plastic = 0.0;
     for (int e = 0; e < ne; ++e) plastic += ref.slack[e] < 0.0F ? areas[e] : 0.0;
   }
-  ref.hopeless = plastic >= plastic_budget(model, params).limit;
-  ref.min_slack = ne > 0 ? *std::min_element(ref.slack.begin(), ref.slack.end()) : 0.0F;
+  const Budget budget = plastic_budget(model, params);
+  ref.hopeless = plastic >= budget.limit;
+  ref.budget_slack = nth_smallest_slack(ref.slack, fewest_for_budget(model, budget), scratch.sorted_slack);
 }
 
 }  // namespace

@@ -39,9 +39,10 @@
 //    (equal to round-off), and the criterion is evaluated in floating point; every B_e is increased by a
 //    margin of 1e-4 of the stress scales of both states plus 1e-6 sigma_c (tested: the stress error stays
 //    below 1e-5 of the scale).
-// Two levels keep it cheap: B_max = sum_k |f^_k - f_k| max_e b_ek bounds every B_e, so when the smallest
-// slack covers it no element needs its own B_e; otherwise B_e is summed for all elements at once over the
-// nodes whose force changed (the few loaded and supported ones).
+// Two levels keep it cheap: B_max = sum_k |f^_k - f_k| max_e b_ek bounds every B_e, so when fewer
+// elements than a break needs have a slack below B_max (it is below the reference's budget slack) no
+// element needs its own B_e; otherwise B_e is summed for all elements at once over the nodes whose force
+// changed (the few loaded and supported ones).
 #include <span>
 #include <vector>
 
@@ -59,7 +60,11 @@ struct ScreenReference {
   // change of the loads can make their slack cover it, so the screen cannot succeed from this
   // reference (a particle that broke, or whose split was vetoed), and is not tried.
   bool hopeless = false;
-  float min_slack = 0.0F;  // the smallest of `slack`
+  // The budget slack: the n-th smallest of `slack`, n the fewest elements that can weigh what a break
+  // needs (any n - 1 of them weigh less; +inf when no n does). When every element's stress change is
+  // below it (less the margin), only elements of smaller slack can have turned plastic, and they are
+  // too few for a break. With n = 1 (criterion "ind") it is the smallest slack. NaN slacks count as -inf.
+  float budget_slack = 0.0F;
 };
 
 // The largest spectral-norm change of an element's stress that cannot make it plastic (point 4 above;

@@ -4,6 +4,7 @@
 
 #include "random_body.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -256,4 +257,38 @@ TEST(Screen, AReferenceThatBrokeIsHopelessUntilTheLoadsFall) {
   EXPECT_TRUE(same(light, analyse(model, loads_of(model, cs), params, t)));
   EXPECT_FALSE(ref.hopeless);
   EXPECT_TRUE(analyse_screened(model, loads_of(model, cs), params, s, ref).screened);
+}
+
+TEST(Screen, BudgetSlackLeavesTooFewElementsBelowIt) {
+  // The first level of the screen compares the largest stress change with the reference's budget
+  // slack: the elements of smaller slack must be too few (or weigh too little) for a break, and it is
+  // the tightest such value by count. Checked against a full sort of the slacks, for each criterion.
+  Rng rng(61);
+  const fem::BodyModel model(random_body(rng), {});
+  const int ne = model.n_elements();
+  const std::vector<ContactLoad> loads = loads_of(model, random_contacts(model, rng, 2000.0));
+  for (int variant = 0; variant < 3; ++variant) {
+    BreakageParams params;
+    params.criterion = variant == 2 ? Criterion::kInd : Criterion::kRat;
+    params.count_by_area = variant == 1;
+    ScreenReference ref;
+    Scratch s;
+    (void)analyse_screened(model, loads, params, s, ref);
+    ASSERT_TRUE(ref.valid);
+    std::vector<float> sorted = ref.slack;
+    std::sort(sorted.begin(), sorted.end());
+    if (variant == 0) {
+      int n = 1;
+      while (!(static_cast<double>(n) / ne >= params.rat_f)) ++n;
+      EXPECT_EQ(ref.budget_slack, sorted[n - 1]);
+      EXPECT_GT(ref.budget_slack, sorted.front());
+    } else if (variant == 1) {
+      double below = 0.0;
+      for (int e = 0; e < ne; ++e) below += ref.slack[e] < ref.budget_slack ? model.areas()[e] : 0.0;
+      EXPECT_LT(below, params.rat_f * model.area());
+      EXPECT_GT(ref.budget_slack, sorted.front());
+    } else {
+      EXPECT_EQ(ref.budget_slack, sorted.front());
+    }
+  }
 }
