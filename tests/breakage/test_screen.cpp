@@ -149,20 +149,30 @@ void screen_history(const fem::BodyModel& model, int body, Rng& rng, ScreenTally
   }
 }
 
-TEST(Screen, ScreenedBodiesNeverBreakAndTheRestAreAnalysedExactly) {
-  // Random bodies under random load histories, with every criterion: whenever the screen skips, the full
-  // analysis agrees that the body does not break; otherwise the decision is the full analysis's.
-  Rng rng(23);
+// screen_history over n random bodies, with the model options that `options(body, rng)` gives.
+template <class Options>
+ScreenTally screen_histories(std::uint64_t seed, int n, Options options) {
+  Rng rng(seed);
   ScreenTally tally;
-  for (int body = 0; body < 24; ++body) {
+  for (int body = 0; body < n; ++body) {
     fem::BodyModelOptions o;
     o.mesh.target_elements = 150 + 25 * (body % 3);
     o.elastic.thickness = 0.01;
-    if (body % 4 == 1) o.mesh.zones.push_back({rectangle(0.003, 0.02), 0.25});
+    options(body, rng, o);
     const fem::BodyModel model(random_body(rng), o);
     screen_history(model, body, rng, tally);
-    if (::testing::Test::HasFatalFailure()) return;
+    if (::testing::Test::HasFatalFailure()) break;
   }
+  return tally;
+}
+
+TEST(Screen, ScreenedBodiesNeverBreakAndTheRestAreAnalysedExactly) {
+  // Random bodies under random load histories, with every criterion: whenever the screen skips, the full
+  // analysis agrees that the body does not break; otherwise the decision is the full analysis's.
+  const ScreenTally tally = screen_histories(23, 24, [](int body, Rng&, fem::BodyModelOptions& o) {
+    if (body % 4 == 1) o.mesh.zones.push_back({rectangle(0.003, 0.02), 0.25});
+  });
+  if (HasFatalFailure()) return;
   EXPECT_GT(tally.breaks, 100) << "too few breaks: the test would prove little";
   EXPECT_GT(tally.screened, tally.checks / 4) << "the screen hardly ever works";
   RecordProperty("screened_fraction",
@@ -174,12 +184,7 @@ TEST(Screen, ScreenedBodiesNeverBreakAndTheRestAreAnalysedExactly) {
 TEST(Screen, HoldsForTheEdgeSmoothedRecovery) {
   // Random bodies under random load histories, with every criterion: whenever the screen skips, the full
   // analysis agrees that the body does not break; otherwise the decision is the full analysis's.
-  Rng rng(29);
-  ScreenTally tally;
-  for (int body = 0; body < 12; ++body) {
-    fem::BodyModelOptions o;
-    o.mesh.target_elements = 150 + 25 * (body % 3);
-    o.elastic.thickness = 0.01;
+  const ScreenTally tally = screen_histories(29, 12, [](int body, Rng& rng, fem::BodyModelOptions& o) {
     o.edge_smoothing = true;
     o.stress_recovery =
         body % 2 == 0 ? fem::StressRecovery::kEdgeMean : fem::StressRecovery::kEdgeAreaWeighted;
@@ -187,12 +192,10 @@ TEST(Screen, HoldsForTheEdgeSmoothedRecovery) {
     // duplicated a few ulps off: fixed in fem/mesh.cpp, tested by Mesh.ZoneOverABodyVertexMeshesCleanly.)
     if (body % 4 == 1)
       o.mesh.zones.push_back({rectangle(0.003, 0.02, {rng.uniform(-0.002, 0.002), 0.0}), 0.25});
-    const fem::BodyModel model(random_body(rng), o);
-    screen_history(model, body, rng, tally);
-    if (::testing::Test::HasFatalFailure()) return;
-  }
+  });
+  if (HasFatalFailure()) return;
   EXPECT_GT(tally.breaks, 50) << "too few breaks: the test would prove little";
-  // 1072 of 3600 here (2026-12-13).
+  // 975 of 3600 here (2026-12-14).
   EXPECT_GT(tally.screened, tally.checks / 8) << "the screen hardly ever works";
   std::printf("screened %ld of %ld checks\n", tally.screened, tally.checks);
 }

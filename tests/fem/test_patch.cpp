@@ -34,6 +34,31 @@ BodyModelOptions options(int elements) {
   return o;
 }
 
+// The influence path and a direct solve of one load case with loads (one wrapping past boundary node 0,
+// one a point force) and three constraints give the same stresses, to `tol` of the largest |syy|.
+void expect_influence_matches_direct(const BodyModel& model, double tol) {
+  LoadCase lc;
+  const double s = model.perimeter();
+  const int p0 = model.add_arc_patch(lc, 0.9 * s, 1.03 * s);  // wraps past node 0
+  const int p1 = model.add_arc_patch(lc, 0.3 * s, 0.3 * s);   // point force
+  const int p2 = model.add_arc_patch(lc, 0.55 * s, 0.6 * s);
+  lc.loads.push_back({p0, {500.0, 1200.0}});
+  lc.loads.push_back({p1, {-100.0, -700.0}});
+  lc.constraints.push_back({p2, {1.0, 0.0}});
+  lc.constraints.push_back({p2, {0.0, 1.0}});
+  lc.constraints.push_back({p1, normalized(Vec2{0.3, 1.0})});
+  Workspace a, b;
+  ASSERT_EQ(model.solve(lc, a, SolvePath::kInfluence), SolveStatus::kOk);
+  ASSERT_EQ(model.solve(lc, b, SolvePath::kDirect), SolveStatus::kOk);
+  double smax = 0.0;
+  for (int e = 0; e < model.n_elements(); ++e) smax = std::max(smax, std::abs(b.syy[e]));
+  for (int e = 0; e < model.n_elements(); ++e) {
+    EXPECT_NEAR(a.sxx[e], b.sxx[e], tol * smax);
+    EXPECT_NEAR(a.syy[e], b.syy[e], tol * smax);
+    EXPECT_NEAR(a.sxy[e], b.sxy[e], tol * smax);
+  }
+}
+
 }  // namespace
 
 class PatchTest : public ::testing::TestWithParam<bool> {};
@@ -161,26 +186,7 @@ TEST(Equilibrium, InfluenceAndDirectPathsAgree) {
     const BodyModel model(body, o);
     // single precision: ~1e-7 relative for S, ~1e-6 for U (stresses are differences of displacements)
     const double tol = precision == 1 ? 1e-6 : precision == 3 ? 2e-5 : 1e-9;
-    LoadCase lc;
-    const double s = model.perimeter();
-    const int p0 = model.add_arc_patch(lc, 0.9 * s, 1.03 * s);  // wraps past node 0
-    const int p1 = model.add_arc_patch(lc, 0.3 * s, 0.3 * s);   // point force
-    const int p2 = model.add_arc_patch(lc, 0.55 * s, 0.6 * s);
-    lc.loads.push_back({p0, {500.0, 1200.0}});
-    lc.loads.push_back({p1, {-100.0, -700.0}});
-    lc.constraints.push_back({p2, {1.0, 0.0}});
-    lc.constraints.push_back({p2, {0.0, 1.0}});
-    lc.constraints.push_back({p1, normalized(Vec2{0.3, 1.0})});
-    Workspace a, b;
-    ASSERT_EQ(model.solve(lc, a, SolvePath::kInfluence), SolveStatus::kOk);
-    ASSERT_EQ(model.solve(lc, b, SolvePath::kDirect), SolveStatus::kOk);
-    double smax = 0.0;
-    for (int e = 0; e < model.n_elements(); ++e) smax = std::max(smax, std::abs(b.syy[e]));
-    for (int e = 0; e < model.n_elements(); ++e) {
-      EXPECT_NEAR(a.sxx[e], b.sxx[e], tol * smax);
-      EXPECT_NEAR(a.syy[e], b.syy[e], tol * smax);
-      EXPECT_NEAR(a.sxy[e], b.sxy[e], tol * smax);
-    }
+    expect_influence_matches_direct(model, tol);
   }
 }
 
@@ -276,25 +282,6 @@ TEST(SmoothedRecovery, PatchTestAndPathsAgree) {
           }
         }
       }
-      LoadCase lc;
-      const double s = model.perimeter();
-      const int p0 = model.add_arc_patch(lc, 0.9 * s, 1.03 * s);
-      const int p1 = model.add_arc_patch(lc, 0.3 * s, 0.3 * s);
-      const int p2 = model.add_arc_patch(lc, 0.55 * s, 0.6 * s);
-      lc.loads.push_back({p0, {500.0, 1200.0}});
-      lc.loads.push_back({p1, {-100.0, -700.0}});
-      lc.constraints.push_back({p2, {1.0, 0.0}});
-      lc.constraints.push_back({p2, {0.0, 1.0}});
-      lc.constraints.push_back({p1, normalized(Vec2{0.3, 1.0})});
-      Workspace a, b;
-      ASSERT_EQ(model.solve(lc, a, SolvePath::kInfluence), SolveStatus::kOk);
-      ASSERT_EQ(model.solve(lc, b, SolvePath::kDirect), SolveStatus::kOk);
-      double smax = 0.0;
-      for (int e = 0; e < model.n_elements(); ++e) smax = std::max(smax, std::abs(b.syy[e]));
-      for (int e = 0; e < model.n_elements(); ++e) {
-        EXPECT_NEAR(a.sxx[e], b.sxx[e], tol * smax);
-        EXPECT_NEAR(a.syy[e], b.syy[e], tol * smax);
-        EXPECT_NEAR(a.sxy[e], b.sxy[e], tol * smax);
-      }
+      expect_influence_matches_direct(model, tol);
     }
 }
