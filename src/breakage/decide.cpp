@@ -68,7 +68,63 @@ int first_smallest(int n, const double* sf) {
   return first;
 }
 
-// Safety of every element, compression positive. Returns the index of the smallest SF (-1 if none).
+// The plastic elements (SF < 1) in ascending order, with their centroids and weights 1 / SF: a
+// branch-free pass marks them in a bit mask, and only the marked ones are visited (a branch per element
+// mispredicts at every plastic one, and a branch-free compaction chains every store to the previous
+// comparison).
+void collect_plastic(const fem::BodyModel& model, const double* __restrict sf, Scratch& scratch) {
+  const int ne = model.n_elements();
+  const int nw = (ne + 63) / 64;
+  std::vector<std::uint64_t>& mask = scratch.plastic_mask;
+  mask.assign(static_cast<std::size_t>(nw), 0);
+  std::uint64_t* __restrict bits = mask.data();
+  int n = 0;
+  for (int w = 0; w < nw; ++w) {
+    const int lo = 64 * w, hi = std::min(ne, lo + 64);
+    std::uint64_t m = 0;  // in a register: an |= into memory would chain every element to the last
+    for (int e = lo; e < hi; ++e) m |= static_cast<std::uint64_t>(sf[e] < 1.0) << (e - lo);
+    bits[w] = m;
+    n += std::popcount(m);
+  }
+  scratch.points.resize(n);
+  scratch.weights.resize(n);
+  scratch.plastic.resize(n);
+  const Vec2* __restrict centroids = model.centroids().data();
+  Vec2* __restrict points = scratch.points.data();
+  double* __restrict weights = scratch.weights.data();
+  int* __restrict plastic = scratch.plastic.data();
+  int k = 0;
+  for (int w = 0; w < nw; ++w) {
+    for (std::uint64_t m = bits[w]; m != 0; m &= m - 1) {
+      const int e = 64 * w + std::countr_zero(m);
+      points[k] = centroids[e];
+      weights[k] = 1.0 / sf[e];
+      plastic[k] = e;
+      ++k;
+    }
+  }
+}
+
+// Safety of every element when a != 0.5 (no closed form for the branch-free kernel): one element at a
+// time through safety().
+void safety_general(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch) {
+  const auto& ws = scratch.ws;
+  const auto strength = model.strength_factors();
+  ElementState& es = scratch.elements;
+  HoekBrown hb = params.rock;
+  for (int e = 0; e < model.n_elements(); ++e) {
+    hb.sigma_c = params.rock.sigma_c * strength[e];
+    const fem::Principal p = fem::principal_compression_positive(ws.sxx[e], ws.syy[e], ws.sxy[e]);
+    es.sigma1[e] = p.sigma1;
+    es.sigma3[e] = p.sigma3;
+    const ElementSafety s = safety(hb, p.sigma1, p.sigma3);
+    es.mode[e] = s.mode;
+    es.sf[e] = s.sf;
+  }
+}
+
+// Safety of every element, compression positive, and the plastic ones collected. Returns the index of
+// the smallest SF (-1 if none).
 int evaluate_elements(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch) {
   const int ne = model.n_elements();
   ElementState& es = scratch.elements;
@@ -76,76 +132,20 @@ int evaluate_elements(const fem::BodyModel& model, const BreakageParams& params,
   es.sigma3.resize(ne);
   es.mode.resize(ne);
   es.sf.resize(ne);
-  scratch.points.clear();
-  scratch.weights.clear();
-  scratch.plastic.clear();
   const auto& ws = scratch.ws;
-  const auto strength = model.strength_factors();
   const HoekBrown& rock = params.rock;
   if (rock.a == 0.5) {
-    safety_sqrt(ne, ws.sxx.data(), ws.syy.data(), ws.sxy.data(), strength.data(),
+    safety_sqrt(ne, ws.sxx.data(), ws.syy.data(), ws.sxy.data(), model.strength_factors().data(),
                 model.inverse_strength_factors().data(), rock.sigma_c, rock.m_b, rock.s, es.sigma1.data(),
                 es.sigma3.data(), es.sf.data());
-    // Decode the modes and apply the floor (vectorised), then find the smallest SF, then collect the
-    // plastic elements, each in its own pass.
-    double* __restrict sf = es.sf.data();
-    decode_modes(ne, sf, es.mode.data());
-    const int first = first_smallest(ne, sf);
-    // The plastic elements in ascending order: a branch-free pass marks them in a bit mask, and only
-    // the marked ones are visited (a branch per element mispredicts at every plastic one, and a
-    // branch-free compaction chains every store to the previous comparison).
-    const int nw = (ne + 63) / 64;
-    std::vector<std::uint64_t>& mask = scratch.plastic_mask;
-    mask.assign(static_cast<std::size_t>(nw), 0);
-    std::uint64_t* __restrict bits = mask.data();
-    int n = 0;
-    for (int w = 0; w < nw; ++w) {
-      const int lo = 64 * w, hi = std::min(ne, lo + 64);
-      std::uint64_t m = 0;  // in a register: an |= into memory would chain every element to the last
-      for (int e = lo; e < hi; ++e) m |= static_cast<std::uint64_t>(sf[e] < 1.0) << (e - lo);
-      bits[w] = m;
-      n += std::popcount(m);
-    }
-    scratch.points.resize(n);
-    scratch.weights.resize(n);
-    scratch.plastic.resize(n);
-    const Vec2* __restrict centroids = model.centroids().data();
-    Vec2* __restrict points = scratch.points.data();
-    double* __restrict weights = scratch.weights.data();
-    int* __restrict plastic = scratch.plastic.data();
-    int k = 0;
-    for (int w = 0; w < nw; ++w) {
-      for (std::uint64_t m = bits[w]; m != 0; m &= m - 1) {
-        const int e = 64 * w + std::countr_zero(m);
-        points[k] = centroids[e];
-        weights[k] = 1.0 / sf[e];
-        plastic[k] = e;
-        ++k;
-      }
-    }
-    return first;
+    // Decode the modes and apply the floor (vectorised).
+    decode_modes(ne, es.sf.data(), es.mode.data());
   } else {
-    HoekBrown hb = rock;
-    for (int e = 0; e < ne; ++e) {
-      hb.sigma_c = rock.sigma_c * strength[e];
-      const fem::Principal p = fem::principal_compression_positive(ws.sxx[e], ws.syy[e], ws.sxy[e]);
-      es.sigma1[e] = p.sigma1;
-      es.sigma3[e] = p.sigma3;
-      const ElementSafety s = safety(hb, p.sigma1, p.sigma3);
-      es.mode[e] = s.mode;
-      es.sf[e] = s.sf;
-    }
+    safety_general(model, params, scratch);
   }
-  int first = -1;
-  double best = std::numeric_limits<double>::infinity();
-  for (int e = 0; e < ne; ++e) {
-    if (es.sf[e] < best) best = es.sf[e], first = e;
-    if (es.sf[e] < 1.0) {
-      scratch.points.push_back(model.centroids()[e]);
-      scratch.weights.push_back(1.0 / es.sf[e]);
-      scratch.plastic.push_back(e);
-    }
-  }
+  // Then the smallest SF, then the plastic elements, each in its own pass.
+  const int first = first_smallest(ne, es.sf.data());
+  collect_plastic(model, es.sf.data(), scratch);
   return first;
 }
 

@@ -12,6 +12,67 @@ struct BodyModel::Factor {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
 };
 
+namespace {
+
+// The CST's element matrix t A B^T D B, entry by entry into the global DOFs.
+template <class Add>
+void add_cst_stiffness(const std::array<int, 3>& tri, const CstGeometry& geo, const Mat3& dmat, double t,
+                       Add& add) {
+  const Mat6 k = local_stiffness(geo, dmat, t);
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) add(2 * tri[r / 2] + r % 2, 2 * tri[c / 2] + c % 2, k[r][c]);
+}
+
+// An edge's smoothing domain (ES-FEM): a third of each of its triangles, its area A_k, and the smoothed
+// shape-function gradients of its (up to four) nodes, sum_tri (A/3) grad N / sum_tri (A/3).
+struct SmoothingDomain {
+  std::array<int, 4> node{};
+  std::array<double, 4> gx{}, gy{};  // 1/m
+  int nk = 0;
+  double area = 0.0;  // m^2
+};
+
+SmoothingDomain smoothing_domain(const Mesh& mesh, const std::vector<CstGeometry>& geo,
+                                 const MeshEdge& edge) {
+  SmoothingDomain d;
+  const int tris[2] = {edge.e0, edge.e1};
+  for (const int e : tris)
+    if (e >= 0) d.area += geo[e].area / 3.0;
+  for (const int e : tris) {
+    if (e < 0) continue;
+    const double w = geo[e].area / 3.0 / d.area;
+    for (int c = 0; c < 3; ++c) {
+      const int n = mesh.elements[e][c];
+      int slot = 0;
+      while (slot < d.nk && d.node[slot] != n) ++slot;
+      if (slot == d.nk) d.node[d.nk++] = n;
+      d.gx[slot] += w * geo[e].dndx[c];
+      d.gy[slot] += w * geo[e].dndy[c];
+    }
+  }
+  return d;
+}
+
+// The domain's matrix t A_k B_k^T D B_k, B_k's node columns [[gx, 0], [0, gy], [gy, gx]].
+template <class Add>
+void add_domain_stiffness(const SmoothingDomain& d, const Mat3& dmat, double t, Add& add) {
+  for (int r = 0; r < d.nk; ++r) {
+    const double br[2][3] = {{d.gx[r], 0.0, d.gy[r]}, {0.0, d.gy[r], d.gx[r]}};
+    for (int c = 0; c < d.nk; ++c) {
+      const double bc[2][3] = {{d.gx[c], 0.0, d.gy[c]}, {0.0, d.gy[c], d.gx[c]}};
+      for (int dr = 0; dr < 2; ++dr)
+        for (int dc = 0; dc < 2; ++dc) {
+          double v = 0.0;
+          for (int p = 0; p < 3; ++p)
+            for (int q = 0; q < 3; ++q) v += br[dr][p] * dmat[p][q] * bc[dc][q];
+          add(2 * d.node[r] + dr, 2 * d.node[c] + dc, t * d.area * v);
+        }
+    }
+  }
+}
+
+}  // namespace
+
 BodyModel::BodyModel(std::span<const Vec2> polygon, const BodyModelOptions& options) : options_(options) {
   if (!(options.elastic.youngs > 0.0) || !(options.elastic.poisson > -1.0 && options.elastic.poisson < 0.5) ||
       !(options.elastic.thickness > 0.0))
@@ -69,26 +130,12 @@ void BodyModel::build_smoothing() {
   smooth_w_.clear();
   if (options_.stress_recovery == StressRecovery::kCompatible) return;
   const int ne = n_elements();
-  // Edges as (smaller node, larger node, element), sorted: an edge's one or two triangles are adjacent.
-  std::vector<std::array<int, 3>> half;
-  half.reserve(3 * static_cast<std::size_t>(ne));
-  for (int e = 0; e < ne; ++e)
-    for (int k = 0; k < 3; ++k) {
-      const int a = mesh_.elements[e][k], b = mesh_.elements[e][(k + 1) % 3];
-      half.push_back({std::min(a, b), std::max(a, b), e});
-    }
-  std::sort(half.begin(), half.end());
-  // Per element: its three edges' (neighbour or -1).
+  // Per element: its three edges' neighbour (or -1), in the edges' sorted order.
   std::vector<std::array<int, 3>> nbr(ne, {-1, -1, -1});
   std::vector<int> fill(ne, 0);
-  for (std::size_t i = 0; i < half.size();) {
-    std::size_t j = i + 1;
-    while (j < half.size() && half[j][0] == half[i][0] && half[j][1] == half[i][1]) ++j;
-    const int e0 = half[i][2];
-    const int e1 = j - i > 1 ? half[i + 1][2] : -1;
-    nbr[e0][fill[e0]++] = e1;
-    if (e1 >= 0) nbr[e1][fill[e1]++] = e0;
-    i = j;
+  for (const MeshEdge& edge : mesh_edges(mesh_)) {
+    nbr[edge.e0][fill[edge.e0]++] = edge.e1;
+    if (edge.e1 >= 0) nbr[edge.e1][fill[edge.e1]++] = edge.e0;
   }
   smooth_ptr_.push_back(0);
   for (int e = 0; e < ne; ++e) {
@@ -138,10 +185,44 @@ void BodyModel::smooth_stresses(double* sxx, double* syy, double* sxy, std::vect
 }
 
 void BodyModel::build_matrices() {
+  // 1. The three rigid-body DOFs held in K0, and the reduced numbering of the others.
+  const int nr = hold_rigid_body_dofs();
+  // 2. Element geometry, D B, and the check's compact per-element data.
+  const Mat3 dmat = constitutive(options_.elastic);
+  const std::vector<CstGeometry> geo = build_element_data(dmat);
+  // 3. Assembly of the full K and of K0 (the held DOFs' rows and columns left out), from the CST's
+  //    element matrices or the smoothing domains of the edges.
+  const double t = options_.elastic.thickness;
+  std::vector<Eigen::Triplet<double>> full, red;
+  auto add = [&](int gr, int gc, double v) {
+    full.emplace_back(gr, gc, v);
+    if (reduced_[gr] >= 0 && reduced_[gc] >= 0) red.emplace_back(reduced_[gr], reduced_[gc], v);
+  };
+  if (!options_.edge_smoothing) {
+    for (int e = 0; e < n_elements(); ++e) add_cst_stiffness(mesh_.elements[e], geo[e], dmat, t, add);
+  } else {
+    for (const MeshEdge& edge : mesh_edges(mesh_))
+      add_domain_stiffness(smoothing_domain(mesh_, geo, edge), dmat, t, add);
+  }
+  // 4. K kept for checks; K0 factorised once.
+  const int nn = n_nodes();
+  auto kfull = std::make_shared<Eigen::SparseMatrix<double>>(2 * nn, 2 * nn);
+  kfull->setFromTriplets(full.begin(), full.end());
+  stiffness_ = kfull;
+  Eigen::SparseMatrix<double> kred(nr, nr);
+  kred.setFromTriplets(red.begin(), red.end());
+  auto factor = std::make_shared<Factor>();
+  factor->ldlt.compute(kred);
+  if (factor->ldlt.info() != Eigen::Success) throw std::runtime_error("stiffness factorisation failed");
+  factor_ = factor;
+  build_patterns();
+}
+
+int BodyModel::hold_rigid_body_dofs() {
   const int nn = n_nodes();
   const int nb = n_boundary();
-  // Rigid-body DOFs: both at boundary node a, and at the boundary node b farthest from a the component
-  // most nearly perpendicular to a-b (so that it stops the rotation about a well).
+  // Both DOFs at boundary node a, and at the boundary node b farthest from a the component most nearly
+  // perpendicular to a-b (so that it stops the rotation about a well).
   int ia = 0, ib = 1;
   double far = -1.0;
   for (int i = 0; i < nb; ++i)
@@ -157,17 +238,13 @@ void BodyModel::build_matrices() {
   int nr = 0;
   for (int d = 0; d < 2 * nn; ++d)
     if (reduced_[d] == 0) reduced_[d] = nr++;
+  return nr;
+}
 
-  const Mat3 dmat = constitutive(options_.elastic);
-  const double t = options_.elastic.thickness;
-  std::vector<Eigen::Triplet<double>> full, red;
-  auto add = [&](int gr, int gc, double v) {
-    full.emplace_back(gr, gc, v);
-    if (reduced_[gr] >= 0 && reduced_[gc] >= 0) red.emplace_back(reduced_[gr], reduced_[gc], v);
-  };
+std::vector<CstGeometry> BodyModel::build_element_data(const Mat3& dmat) {
   const int ne = n_elements();
-  db_.resize(ne);
   std::vector<CstGeometry> geo(ne);
+  db_.resize(ne);
   gx_.resize(3 * mesh_.elements.size());
   gy_.resize(3 * mesh_.elements.size());
   dof_.resize(3 * mesh_.elements.size());
@@ -182,72 +259,7 @@ void BodyModel::build_matrices() {
       dof_[3 * e + i] = 2 * tri[i];
     }
   }
-  if (!options_.edge_smoothing) {
-    for (int e = 0; e < ne; ++e) {
-      const auto& tri = mesh_.elements[e];
-      const Mat6 k = local_stiffness(geo[e], dmat, t);
-      for (int r = 0; r < 6; ++r)
-        for (int c = 0; c < 6; ++c) add(2 * tri[r / 2] + r % 2, 2 * tri[c / 2] + c % 2, k[r][c]);
-    }
-  } else {
-    // Edges as (smaller node, larger node, element), sorted: the one or two triangles of each edge are
-    // adjacent in the list (deterministic order).
-    std::vector<std::array<int, 3>> half;
-    half.reserve(3 * mesh_.elements.size());
-    for (int e = 0; e < ne; ++e)
-      for (int k = 0; k < 3; ++k) {
-        const int a = mesh_.elements[e][k], b = mesh_.elements[e][(k + 1) % 3];
-        half.push_back({std::min(a, b), std::max(a, b), e});
-      }
-    std::sort(half.begin(), half.end());
-    for (std::size_t i = 0; i < half.size();) {
-      std::size_t j = i + 1;
-      while (j < half.size() && half[j][0] == half[i][0] && half[j][1] == half[i][1]) ++j;
-      // Smoothed shape-function gradients over the edge's domain: sum_tri (A/3) grad N / sum_tri (A/3).
-      std::array<int, 4> node{};
-      std::array<double, 4> gx{}, gy{};
-      int nk = 0;
-      double ak = 0.0;
-      for (std::size_t q = i; q < j; ++q) ak += geo[half[q][2]].area / 3.0;
-      for (std::size_t q = i; q < j; ++q) {
-        const int e = half[q][2];
-        const double w = geo[e].area / 3.0 / ak;
-        for (int c = 0; c < 3; ++c) {
-          const int n = mesh_.elements[e][c];
-          int slot = 0;
-          while (slot < nk && node[slot] != n) ++slot;
-          if (slot == nk) node[nk++] = n;
-          gx[slot] += w * geo[e].dndx[c];
-          gy[slot] += w * geo[e].dndy[c];
-        }
-      }
-      // K_k = t A_k Bk^T D Bk with Bk's node columns [[gx, 0], [0, gy], [gy, gx]].
-      for (int r = 0; r < nk; ++r) {
-        const double br[2][3] = {{gx[r], 0.0, gy[r]}, {0.0, gy[r], gx[r]}};
-        for (int c = 0; c < nk; ++c) {
-          const double bc[2][3] = {{gx[c], 0.0, gy[c]}, {0.0, gy[c], gx[c]}};
-          for (int dr = 0; dr < 2; ++dr)
-            for (int dc = 0; dc < 2; ++dc) {
-              double v = 0.0;
-              for (int p = 0; p < 3; ++p)
-                for (int q = 0; q < 3; ++q) v += br[dr][p] * dmat[p][q] * bc[dc][q];
-              add(2 * node[r] + dr, 2 * node[c] + dc, t * ak * v);
-            }
-        }
-      }
-      i = j;
-    }
-  }
-  auto kfull = std::make_shared<Eigen::SparseMatrix<double>>(2 * nn, 2 * nn);
-  kfull->setFromTriplets(full.begin(), full.end());
-  stiffness_ = kfull;
-  Eigen::SparseMatrix<double> kred(nr, nr);
-  kred.setFromTriplets(red.begin(), red.end());
-  auto factor = std::make_shared<Factor>();
-  factor->ldlt.compute(kred);
-  if (factor->ldlt.info() != Eigen::Success) throw std::runtime_error("stiffness factorisation failed");
-  factor_ = factor;
-  build_patterns();
+  return geo;
 }
 
 void BodyModel::build_patterns() {

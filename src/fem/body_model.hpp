@@ -233,6 +233,8 @@ class BodyModel {
  private:
   struct Factor;
   void build_matrices();
+  int hold_rigid_body_dofs();  // fixed_dofs_, reduced_; returns the number of reduced DOFs
+  std::vector<CstGeometry> build_element_data(const Mat3& dmat);  // db_, gx_, gy_, dof_, d11_...
   void build_patterns();
   void build_influence();
   void build_screen_bounds();

@@ -15,6 +15,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "core/assert.hpp"
 #include "geometry/intersection.hpp"
 
 namespace talus::fem {
@@ -285,6 +286,29 @@ double min_angle(const Mesh& mesh) {
     }
   }
   return best;
+}
+
+std::vector<MeshEdge> mesh_edges(const Mesh& mesh) {
+  // Half-edges as (smaller node, larger node, element), sorted: an edge's elements are adjacent, in
+  // ascending element order.
+  std::vector<std::array<int, 3>> half;
+  half.reserve(3 * mesh.elements.size());
+  for (std::size_t e = 0; e < mesh.elements.size(); ++e)
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.elements[e][k], b = mesh.elements[e][(k + 1) % 3];
+      half.push_back({std::min(a, b), std::max(a, b), static_cast<int>(e)});
+    }
+  std::sort(half.begin(), half.end());
+  std::vector<MeshEdge> edges;
+  edges.reserve(half.size() / 2 + 1);
+  for (std::size_t i = 0; i < half.size();) {
+    std::size_t j = i + 1;
+    while (j < half.size() && half[j][0] == half[i][0] && half[j][1] == half[i][1]) ++j;
+    TALUS_ASSERT(j - i <= 2);  // a valid triangulation: at most two triangles per edge
+    edges.push_back({half[i][0], half[i][1], half[i][2], j - i > 1 ? half[i + 1][2] : -1});
+    i = j;
+  }
+  return edges;
 }
 
 }  // namespace talus::fem

@@ -38,4 +38,14 @@ Mesh mesh_convex_polygon(std::span<const Vec2> body, const MeshOptions& options)
 // Element quality: smallest interior angle (rad) of every element.
 double min_angle(const Mesh& mesh);
 
+// An edge of the mesh, a < b, with its one or two elements (e0 < e1; e1 = -1 on the boundary).
+struct MeshEdge {
+  int a = 0, b = 0;
+  int e0 = -1, e1 = -1;
+};
+
+// Every edge once, sorted by (a, b): a deterministic order (ES-FEM's smoothing domains and the
+// edge-mean stress recovery).
+std::vector<MeshEdge> mesh_edges(const Mesh& mesh);
+
 }  // namespace talus::fem

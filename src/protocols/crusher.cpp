@@ -10,6 +10,40 @@
 #include "geometry/splittable.hpp"
 
 namespace talus::protocols {
+namespace {
+
+// Whether a cut may replace its parent: both parts at least the comminution limit wide and within the
+// vertex cap (METHOD.md section 9).
+bool cut_allowed(const std::optional<SplitResult>& cut, const BreakageConfig& config) {
+  return cut && min_feret_width(cut->left) >= config.min_fragment_size &&
+         min_feret_width(cut->right) >= config.min_fragment_size &&
+         static_cast<int>(cut->left.size()) <= config.max_vertices &&
+         static_cast<int>(cut->right.size()) <= config.max_vertices;
+}
+
+// The breaks.csv row of particle i cut along the line (point, dir) into `cut` (world frame); the
+// daughters' ids are set once the split is applied.
+BreakEvent break_event(const dem::World& world, std::uint32_t i, double axial_strain,
+                       const breakage::BreakageDecision& d, Vec2 point, Vec2 dir, const SplitResult& cut) {
+  const dem::Particles& p = world.particles();
+  BreakEvent e;
+  e.step = world.step_count();
+  e.axial_strain = axial_strain;
+  e.parent_id = p.id[i];
+  e.generation = p.generation[i];
+  e.rat = d.rat;
+  e.ind = d.ind;
+  e.first_mode = d.first.mode;
+  e.first_sf = d.first.sf;
+  e.line_point = point;
+  e.line_direction = dir;
+  e.area_parent = p.area[i];
+  e.area_a = area(cut.left);
+  e.area_b = area(cut.right);
+  return e;
+}
+
+}  // namespace
 
 Crusher::Crusher(const BreakageConfig& config) : config_(config) {}
 
@@ -151,32 +185,14 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
     const Vec2 point = rotate(d.line->point, c, s) + p.position[i];
     const Vec2 dir = rotate(d.line->direction, c, s);
     auto cut = split_by_line(p.world(i), point, dir);
-    const bool ok = cut && min_feret_width(cut->left) >= config_.min_fragment_size &&
-                    min_feret_width(cut->right) >= config_.min_fragment_size &&
-                    static_cast<int>(cut->left.size()) <= config_.max_vertices &&
-                    static_cast<int>(cut->right.size()) <= config_.max_vertices;
-    if (!ok) {
+    if (!cut_allowed(cut, config_)) {
       // A vetoed particle stays whole and is analysed again at the next check (unless no cut could ever
       // split it: never_splits, in gather); it is counted once.
       ++last_.vetoed;
       if (vetoed_ids_.insert(p.id[i]).second) ++n_vetoed_;
       continue;
     }
-    BreakEvent e;
-    e.step = world.step_count();
-    e.axial_strain = axial_strain;
-    e.parent_id = p.id[i];
-    e.generation = p.generation[i];
-    e.rat = d.rat;
-    e.ind = d.ind;
-    e.first_mode = d.first.mode;
-    e.first_sf = d.first.sf;
-    e.line_point = point;
-    e.line_direction = dir;
-    e.area_parent = p.area[i];
-    e.area_a = area(cut->left);
-    e.area_b = area(cut->right);
-    events.push_back(e);
+    events.push_back(break_event(world, i, axial_strain, d, point, dir, *cut));
     splits.push_back({i, std::move(cut->left), std::move(cut->right)});
   }
   n_analysed_ += last_.analysed;

@@ -1,6 +1,7 @@
 // Mesh quality, element count, weak zones and the boundary loop.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -122,4 +123,40 @@ TEST(Mesh, Deterministic) {
 TEST(Mesh, RejectsNonConvex) {
   const Polygon dart{{0, 0}, {1, 0.5}, {0, 1}, {0.3, 0.5}};
   EXPECT_THROW(mesh_convex_polygon(dart, {}), std::invalid_argument);
+}
+
+TEST(Mesh, EdgesAreListedOnceWithTheirElements) {
+  // Euler for a triangulated disc: V - E + F = 1. Each boundary segment is an edge with one element,
+  // every other edge has two, and each element owns its three edges.
+  const Polygon body{{0.0, 0.0}, {0.03, -0.004}, {0.041, 0.015}, {0.02, 0.03}, {-0.005, 0.018}};
+  MeshOptions opt;
+  opt.target_elements = 200;
+  const Mesh m = mesh_convex_polygon(body, opt);
+  const std::vector<MeshEdge> edges = mesh_edges(m);
+  EXPECT_EQ(m.nodes.size() - edges.size() + m.elements.size(), 1U);
+  std::set<std::pair<int, int>> boundary;
+  const std::size_t nb = m.boundary.size();
+  for (std::size_t k = 0; k < nb; ++k) {
+    const int a = m.boundary[k], b = m.boundary[(k + 1) % nb];
+    boundary.insert({std::min(a, b), std::max(a, b)});
+  }
+  std::vector<int> owned(m.elements.size(), 0);
+  for (std::size_t i = 0; i < edges.size(); ++i) {
+    const MeshEdge& e = edges[i];
+    ASSERT_LT(e.a, e.b);
+    if (i > 0) {
+      EXPECT_TRUE(std::pair(edges[i - 1].a, edges[i - 1].b) < std::pair(e.a, e.b));
+    }
+    EXPECT_EQ(e.e1 < 0, boundary.count({e.a, e.b}) == 1);
+    if (e.e1 >= 0) {
+      EXPECT_LT(e.e0, e.e1);
+    }
+    for (const int el : {e.e0, e.e1}) {
+      if (el < 0) continue;
+      const auto& t = m.elements[el];
+      EXPECT_TRUE((t[0] == e.a || t[1] == e.a || t[2] == e.a) && (t[0] == e.b || t[1] == e.b || t[2] == e.b));
+      ++owned[el];
+    }
+  }
+  for (const int n : owned) EXPECT_EQ(n, 3);
 }
