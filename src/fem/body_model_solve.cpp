@@ -363,13 +363,31 @@ void BodyModel::stresses_from_influence(Workspace& ws) const {
     ws.uacc.assign(nd, 0.0);
     double* u = ws.uacc.data();
     // Boundary node k's two DOF columns are adjacent: one pass over both (the columns stream from memory).
-    for (std::size_t k = 0; k + 1 < ws.gb.size(); k += 2) {
+    // While one node's columns are summed, the next loaded node's are asked for (fem/prefetch.hpp): each
+    // pair is a separate ~2 kB stretch of a model that is usually in main memory.
+    const std::size_t m = ws.gb.size();
+    auto loaded = [&](std::size_t k) { return ws.gb[k] != 0.0 || ws.gb[k + 1] != 0.0; };
+    auto next_loaded = [&](std::size_t k) {
+      while (k + 1 < m && !loaded(k)) k += 2;
+      return k;
+    };
+    const std::size_t bytes =
+        2 * static_cast<std::size_t>(nd) * (u_float_.empty() ? sizeof(double) : sizeof(float));
+    auto columns = [&](std::size_t k) -> const void* {
+      return u_float_.empty() ? static_cast<const void*>(&u_[k * nd])
+                              : static_cast<const void*>(&u_float_[k * nd]);
+    };
+    std::size_t k = next_loaded(0);
+    if (k + 1 < m) prefetch_range(columns(k), bytes);
+    while (k + 1 < m) {
+      const std::size_t next = next_loaded(k + 2);
+      if (next + 1 < m) prefetch_range(columns(next), bytes);
       const double fx = ws.gb[k], fy = ws.gb[k + 1];
-      if (fx == 0.0 && fy == 0.0) continue;
       if (!u_float_.empty())
         axpy2f(nd, &u_float_[k * nd], fx, fy, u);
       else
         axpy2d(nd, &u_[k * nd], fx, fy, u);
+      k = next;
     }
     for (std::size_t p = 0; p < 3; ++p)
       if (ws.body[p] != 0.0) axpyd(nd, &u_body_[p * nd], ws.body[p], u);
