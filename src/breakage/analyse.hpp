@@ -87,6 +87,9 @@ struct BreakageDecision {
   // The breakage screen proved that the body cannot break (breakage/screen.hpp); only `analysed`,
   // `breaks` (false) and `n_elements` are then filled in.
   bool screened = false;
+  // Which level of the screen's proof settled it: 1 the budget slack, 2 the per-element bounds (0: not
+  // screened). Work, not result: it tells where the checks' time goes.
+  int screen_level = 0;
   int n_elements = 0;
   int n_plastic = 0;  // elements with SF < 1
   int n_crossed = 0;  // elements the breakage line passes through

@@ -166,16 +166,17 @@ double possible_area(int n, const float* __restrict slack, const double* __restr
 // (every element whose slack covers b_max stays elastic, and the others are too few); then B_e of every
 // element at once, from the columns b_.k of the nodes whose force changed (summed in double: the rounding, a
 // relative ~1e-15, is far inside the margin). `solved` says whether scratch.ws then holds solve()'s own
-// boundary forces (supports, no inertia), from which a full analysis can go on.
-bool cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
-                  const ScreenReference& ref, bool& solved) {
-  if (!model.estimate_boundary_forces(scratch.load_case, scratch.ws)) return false;
+// boundary forces (supports, no inertia), from which a full analysis can go on. Returns the level that
+// proved it (1 or 2), 0 when neither did.
+int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
+                 const ScreenReference& ref, bool& solved) {
+  if (!model.estimate_boundary_forces(scratch.load_case, scratch.ws)) return 0;
   solved = !scratch.load_case.inertia;
   double b_max = 0.0;
   const double scale = force_changes(model, ref, scratch, b_max);
-  if (!std::isfinite(scale)) return false;
+  if (!std::isfinite(scale)) return 0;
   const double margin = kRelativeMargin * scale;
-  if (static_cast<double>(ref.budget_slack) - margin >= b_max) return true;
+  if (static_cast<double>(ref.budget_slack) - margin >= b_max) return 1;
   const int ne = model.n_elements();
   std::vector<double>& bound = scratch.bound;
   bound.assign(ne, 0.0);
@@ -186,7 +187,7 @@ bool cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scr
   const double possible =
       budget.by_area ? possible_area(ne, ref.slack.data(), bound.data(), margin, model.areas().data())
                      : possible_count(ne, ref.slack.data(), bound.data(), margin);
-  return possible < budget.limit;
+  return possible < budget.limit ? 2 : 0;
 }
 
 void remember(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
@@ -230,9 +231,12 @@ BreakageDecision analyse_screened(const fem::BodyModel& model, std::span<const C
   if (!build_load_case(model, contacts, params, scratch)) return d;
   const bool applies = screen_applies(model, params);
   bool solved = false;
-  if (applies && ref.valid && !ref.hopeless && cannot_break(model, params, scratch, ref, solved)) {
+  const int level =
+      applies && ref.valid && !ref.hopeless ? cannot_break(model, params, scratch, ref, solved) : 0;
+  if (level > 0) {
     d.analysed = true;
     d.screened = true;
+    d.screen_level = level;
     return d;
   }
   // The screen's boundary forces are solve()'s own (fem::BodyModel::estimate_boundary_forces), so the

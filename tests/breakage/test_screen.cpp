@@ -119,6 +119,7 @@ TEST(Screen, SlackIsTheLargestSafeChange) {
 // agrees that the body does not break; otherwise the decision is the full analysis's.
 struct ScreenTally {
   long checks = 0, screened = 0, breaks = 0;
+  long first_level = 0;  // screened by the budget slack alone
 };
 void screen_history(const fem::BodyModel& model, int body, Rng& rng, ScreenTally& t) {
   BreakageParams params;
@@ -140,10 +141,13 @@ void screen_history(const fem::BodyModel& model, int body, Rng& rng, ScreenTally
     t.breaks += full.breaks;
     if (screened_d.screened) {
       ++t.screened;
+      ASSERT_TRUE(screened_d.screen_level == 1 || screened_d.screen_level == 2);
+      t.first_level += screened_d.screen_level == 1 ? 1 : 0;
       ASSERT_FALSE(full.breaks) << body << " " << step;
       ASSERT_TRUE(full.analysed);
       ASSERT_TRUE(screened_d.analysed && !screened_d.breaks);
     } else {
+      ASSERT_EQ(screened_d.screen_level, 0);
       ASSERT_TRUE(same(screened_d, full)) << body << " " << step;
     }
   }
@@ -175,6 +179,9 @@ TEST(Screen, ScreenedBodiesNeverBreakAndTheRestAreAnalysedExactly) {
   if (HasFatalFailure()) return;
   EXPECT_GT(tally.breaks, 100) << "too few breaks: the test would prove little";
   EXPECT_GT(tally.screened, tally.checks / 4) << "the screen hardly ever works";
+  // Both levels of the proof are exercised.
+  EXPECT_GT(tally.first_level, 0);
+  EXPECT_LT(tally.first_level, tally.screened);
   RecordProperty("screened_fraction",
                  std::to_string(static_cast<double>(tally.screened) / static_cast<double>(tally.checks)));
 }
