@@ -131,6 +131,16 @@ TEST(Brazilian, DISABLED_ConvergenceTable) {
     }
 }
 
+// The CST at the default 200 elements with other boundary segmentations (docs/validation.md):
+//   build/bin/test_fem --gtest_also_run_disabled_tests --gtest_filter='Brazilian.DISABLED_SegmentsTable'
+TEST(Brazilian, DISABLED_SegmentsTable) {
+  for (int segments : {20, 24, 28, 32, 36, 40, 48}) {
+    const BrazilianError e = brazilian(200, segments);
+    std::printf("| %d | %d | %d | %.2f %% | %.2f %% | %.2f %% |\n", segments, e.elements, e.nodes,
+                100 * e.centre_sxx, 100 * e.centre_syy, 100 * e.rms);
+  }
+}
+
 const char* recovery_name(StressRecovery r) {
   return r == StressRecovery::kCompatible ? "D B u"
          : r == StressRecovery::kEdgeMean ? "edge mean"
