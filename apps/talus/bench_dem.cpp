@@ -289,7 +289,7 @@ struct Stepped {
   std::int64_t events = 0;
   std::int64_t analysed = 0;  // in the timed steps
   std::int64_t screened = 0;
-  std::int64_t screened_first = 0;  // by the screen's first level
+  std::int64_t screened_level[3] = {0, 0, 0};  // by each level of the screen (statics, budget, per element)
 };
 
 // One untimed step of `s` (the other samples' chunks have evicted its data from the caches, which a run
@@ -299,7 +299,8 @@ double chunk(Stepped& s, int steps) {
   if (s.crusher) s.events += static_cast<std::int64_t>(s.crusher->check(s.world, 0.0).size());
   const std::int64_t analysed0 = s.crusher ? s.crusher->n_analysed() : 0;
   const std::int64_t screened0 = s.crusher ? s.crusher->n_screened() : 0;
-  const std::int64_t first0 = s.crusher ? s.crusher->n_screened_first_level() : 0;
+  std::int64_t level0[3] = {0, 0, 0};
+  for (int l = 0; l < 3 && s.crusher; ++l) level0[l] = s.crusher->n_screened_at_level(l + 1);
   const auto t0 = std::chrono::steady_clock::now();
   const double c0 = process_cpu_s();
   for (int k = 0; k < steps; ++k) {
@@ -312,7 +313,7 @@ double chunk(Stepped& s, int steps) {
   if (s.crusher) {
     s.analysed += s.crusher->n_analysed() - analysed0;
     s.screened += s.crusher->n_screened() - screened0;
-    s.screened_first += s.crusher->n_screened_first_level() - first0;
+    for (int l = 0; l < 3; ++l) s.screened_level[l] += s.crusher->n_screened_at_level(l + 1) - level0[l];
   }
   return wall;
 }
@@ -362,9 +363,12 @@ nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int step
   j["analysed_per_step"] = static_cast<double>(analysed) / steps;
   j["screened_fraction"] =
       static_cast<double>(with_screen.screened) / static_cast<double>(std::max<std::int64_t>(1, analysed));
-  // Of the screened checks, those that the first level (the budget slack) settled.
-  j["screened_first_level_fraction"] = static_cast<double>(with_screen.screened_first) /
-                                       static_cast<double>(std::max<std::int64_t>(1, with_screen.screened));
+  // Of the screened checks, the shares that each level settled: statics (two pins, no support solve),
+  // the budget slack on the solved forces, the per-element bounds.
+  auto& levels = j["screened_level_fractions"] = nlohmann::ordered_json::array();
+  for (std::int64_t c : with_screen.screened_level)
+    levels.push_back(static_cast<double>(c) /
+                     static_cast<double>(std::max<std::int64_t>(1, with_screen.screened)));
   j["exact_wall_s"] = exact.wall_s;
   j["step_cost_ratio_exact"] = exact.wall_s / dem_only.wall_s;
   j["step_cost_ratio_exact_cpu"] = exact.cpu_s / dem_only.cpu_s;

@@ -66,7 +66,8 @@ struct Scratch {
   std::vector<double> change;
   std::vector<int> changed;
   std::vector<double> bound;
-  std::vector<float> sorted_slack;  // the reference's slacks, partly sorted (its budget slack)
+  std::vector<float> sorted_slack;             // the reference's slacks, partly sorted (its budget slack)
+  std::vector<double> statics_f, statics_tie;  // the statics level's forces and tie (screen_statics.hpp)
 };
 
 struct FirstPlastic {
@@ -87,8 +88,9 @@ struct BreakageDecision {
   // The breakage screen proved that the body cannot break (breakage/screen.hpp); only `analysed`,
   // `breaks` (false) and `n_elements` are then filled in.
   bool screened = false;
-  // Which level of the screen's proof settled it: 1 the budget slack, 2 the per-element bounds (0: not
-  // screened). Work, not result: it tells where the checks' time goes.
+  // Which level of the screen's proof settled it: 1 statics (two pins, no support solve), 2 the budget
+  // slack on the solved forces, 3 the per-element bounds (0: not screened). Work, not result: it tells
+  // where the checks' time goes.
   int screen_level = 0;
   int n_elements = 0;
   int n_plastic = 0;  // elements with SF < 1

@@ -162,21 +162,29 @@ double possible_area(int n, const float* __restrict slack, const double* __restr
 }
 
 // Points 1-6 of screen.hpp: true when the current loads (scratch.load_case) provably leave fewer plastic
-// elements than a break needs. First the bound b_max of every element's change against the budget slack
+// elements than a break needs. First, with two pins, the statics level's bound (screen_statics.hpp)
+// against the budget slack; then the bound b_max of every element's change against the budget slack
 // (every element whose slack covers b_max stays elastic, and the others are too few); then B_e of every
 // element at once, from the columns b_.k of the nodes whose force changed (summed in double: the rounding, a
 // relative ~1e-15, is far inside the margin). `solved` says whether scratch.ws then holds solve()'s own
 // boundary forces (supports, no inertia), from which a full analysis can go on. Returns the level that
-// proved it (1 or 2), 0 when neither did.
+// proved it (1, 2 or 3), 0 when none did.
 int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
                  const ScreenReference& ref, bool& solved) {
-  if (!model.estimate_boundary_forces(scratch.load_case, scratch.ws)) return 0;
+  const fem::LoadCase& lc = scratch.load_case;
+  if (ref.pins.valid && two_pins(lc) && model.pinned_route_applies(lc)) {
+    double b0 = 0.0, scale0 = 0.0;
+    if (tie_bound(model, lc, ref.gb, ref.pins, scratch.statics_f, scratch.statics_tie, b0, scale0) &&
+        static_cast<double>(ref.budget_slack) - kRelativeMargin * scale0 >= b0)
+      return 1;
+  }
+  if (!model.estimate_boundary_forces(lc, scratch.ws)) return 0;
   solved = !scratch.load_case.inertia;
   double b_max = 0.0;
   const double scale = force_changes(model, ref, scratch, b_max);
   if (!std::isfinite(scale)) return 0;
   const double margin = kRelativeMargin * scale;
-  if (static_cast<double>(ref.budget_slack) - margin >= b_max) return 1;
+  if (static_cast<double>(ref.budget_slack) - margin >= b_max) return 2;
   const int ne = model.n_elements();
   std::vector<double>& bound = scratch.bound;
   bound.assign(ne, 0.0);
@@ -187,7 +195,7 @@ int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scra
   const double possible =
       budget.by_area ? possible_area(ne, ref.slack.data(), bound.data(), margin, model.areas().data())
                      : possible_count(ne, ref.slack.data(), bound.data(), margin);
-  return possible < budget.limit ? 2 : 0;
+  return possible < budget.limit ? 3 : 0;
 }
 
 void remember(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
@@ -210,6 +218,7 @@ void remember(const fem::BodyModel& model, const BreakageParams& params, Scratch
   const Budget budget = plastic_budget(model, params);
   ref.hopeless = plastic >= budget.limit;
   ref.budget_slack = nth_smallest_slack(ref.slack, fewest_for_budget(model, budget), scratch.sorted_slack);
+  remember_pins(model, scratch.load_case, ref.gb, ref.pins);
 }
 
 }  // namespace

@@ -39,7 +39,9 @@
 //    (equal to round-off), and the criterion is evaluated in floating point; every B_e is increased by a
 //    margin of 1e-4 of the stress scales of both states plus 1e-6 sigma_c (tested: the stress error stays
 //    below 1e-5 of the scale).
-// Two levels keep it cheap: B_max = sum_k |f^_k - f_k| max_e b_ek bounds every B_e, so when fewer
+// Three levels keep it cheap. First, for a body held by two pins, the statics level (screen_statics.hpp)
+// bounds the current forces without solving for the reactions, and compares its B_max with the budget
+// slack. Then, on the solved forces, B_max = sum_k |f^_k - f_k| max_e b_ek bounds every B_e, so when fewer
 // elements than a break needs have a slack below B_max (it is below the reference's budget slack) no
 // element needs its own B_e; otherwise B_e is summed for all elements at once over the nodes whose force
 // changed (the few loaded and supported ones).
@@ -47,6 +49,7 @@
 #include <vector>
 
 #include "breakage/analyse.hpp"
+#include "breakage/screen_statics.hpp"
 
 namespace talus::breakage {
 
@@ -65,6 +68,8 @@ struct ScreenReference {
   // below it (less the margin), only elements of smaller slack can have turned plastic, and they are
   // too few for a break. With n = 1 (criterion "ind") it is the smallest slack. NaN slacks count as -inf.
   float budget_slack = 0.0F;
+  // The reference's pins, when it was analysed with two (the statics level, screen_statics.hpp).
+  PinnedReference pins;
 };
 
 // The largest spectral-norm change of an element's stress that cannot make it plastic (point 4 above;

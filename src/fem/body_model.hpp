@@ -213,6 +213,16 @@ class BodyModel {
   double stress_bound_scale(int k) const { return bound_scale_[k]; }  // Pa/N per level
   double stress_bound(int k, int e) const { return bound_scale_[k] * stress_bound_column(k)[e]; }  // Pa/N
   std::span<const double> node_stress_bounds() const { return bound_node_; }
+  // An upper bound on a^T D a / |a|^2 over the self-equilibrated boundary nodal force vectors a (D the
+  // boundary flexibility, m/N): the largest eigenvalue of D on that subspace, plus a margin for its
+  // rounding. The breakage screen's statics level bounds the work a small change does with it. 0 without
+  // screen bounds.
+  double equilibrated_flexibility_bound() const { return flex_bound_; }
+  // u = D f, m, for a boundary nodal force vector f (2 n_b, N), from the rows of D at f's non-zero DOFs.
+  void boundary_displacements(const std::vector<double>& f, std::vector<double>& u) const;
+  // Whether solve_forces() takes the fixed-size pinned route for this load case (estimate_boundary_forces
+  // with supports): influence data, no inertia, one to four constraints, well posed.
+  bool pinned_route_applies(const LoadCase& lc) const;
   // The boundary nodal forces ws.gb (loads + support reactions) of a load case for the breakage screen.
   // With supports it is solve_forces() itself, bit for bit, whenever solve() takes the fixed-size route
   // (solve_supports_small: up to four constraints, well posed), so that a check the screen cannot skip
@@ -238,6 +248,7 @@ class BodyModel {
   void build_patterns();
   void build_influence();
   void build_screen_bounds();
+  void build_flexibility_bound();
   struct SupportBlocks {
     int n = 0;                  // supported patches
     int slot[4] = {};           // per constraint: its patch among them
@@ -312,6 +323,7 @@ class BodyModel {
   std::vector<std::uint16_t> bound_;  // n_b x n_e: screen bounds b_ek in levels, node-major
   std::vector<double> bound_scale_;   // n_b: Pa/N per level
   std::vector<double> bound_node_;    // n_b: max over the elements, Pa/N
+  double flex_bound_ = 0.0;           // equilibrated_flexibility_bound(), m/N
 };
 
 }  // namespace talus::fem

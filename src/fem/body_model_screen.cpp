@@ -221,6 +221,47 @@ void BodyModel::build_screen_bounds() {
   }
 }
 
+void BodyModel::build_flexibility_bound() {
+  // P D P with P the orthogonal projector onto the self-equilibrated nodal force vectors (orthogonal to
+  // the rigid motions: the two translations and the rotation (-y, x) at each boundary node), then its
+  // largest eigenvalue. The symmetric eigensolver is backward stable (error ~ eps |PDP|_2), so 1e-10
+  // |PDP|_F on top covers it and the rounding of forming P D P many times over.
+  const int m = 2 * n_boundary();
+  Eigen::MatrixXd rigid = Eigen::MatrixXd::Zero(m, 3);
+  for (int k = 0; k < n_boundary(); ++k) {
+    rigid(2 * k, 0) = 1.0;
+    rigid(2 * k + 1, 1) = 1.0;
+    rigid(2 * k, 2) = -boundary_xy_[k].y;
+    rigid(2 * k + 1, 2) = boundary_xy_[k].x;
+  }
+  const Eigen::MatrixXd q = rigid.householderQr().householderQ() * Eigen::MatrixXd::Identity(m, 3);
+  const Eigen::Map<const Eigen::MatrixXd> d(dbb_.data(), m, m);
+  const Eigen::MatrixXd dq = d * q;
+  // P D P = D - Q (Q^T D) - (D Q) Q^T + Q (Q^T D Q) Q^T, with D symmetrised (it is, up to rounding).
+  Eigen::MatrixXd pdp = 0.5 * (d + d.transpose());
+  pdp -= q * dq.transpose() + dq * q.transpose();
+  pdp += q * (q.transpose() * dq) * q.transpose();
+  pdp = 0.5 * (pdp + pdp.transpose()).eval();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(pdp, Eigen::EigenvaluesOnly);
+  flex_bound_ = std::max(eig.eigenvalues().maxCoeff(), 0.0) + 1e-10 * pdp.norm();
+}
+
+void BodyModel::boundary_displacements(const std::vector<double>& f, std::vector<double>& u) const {
+  const std::size_t m = 2 * static_cast<std::size_t>(n_boundary());
+  u.assign(m, 0.0);
+  // D is symmetric: column j of D (what f_j contributes) is row j of dbb_, contiguous.
+  for (std::size_t j = 0; j < m; ++j) {
+    if (f[j] == 0.0) continue;
+    const double* row = &dbb_[j * m];
+    for (std::size_t i = 0; i < m; ++i) u[i] += f[j] * row[i];
+  }
+}
+
+bool BodyModel::pinned_route_applies(const LoadCase& lc) const {
+  const std::size_t n = lc.constraints.size();
+  return !dbb_.empty() && !lc.inertia && n >= 1 && n <= 4 && supports_well_posed(lc, std::sqrt(total_area_));
+}
+
 bool BodyModel::estimate_boundary_forces(const LoadCase& lc, Workspace& ws) const {
   if (dbb_.empty()) return false;
   if (!lc.inertia) return solve_supports_small(lc, ws);
@@ -234,7 +275,7 @@ bool BodyModel::estimate_boundary_forces(const LoadCase& lc, Workspace& ws) cons
 bool BodyModel::solve_supports_small(const LoadCase& lc, Workspace& ws) const {
   const int n = static_cast<int>(lc.constraints.size());
   const double size = std::sqrt(total_area_);
-  if (dbb_.empty() || lc.inertia || n == 0 || n > 4 || !supports_well_posed(lc, size)) return false;
+  if (!pinned_route_applies(lc)) return false;
   const std::size_t m = 2 * static_cast<std::size_t>(n_boundary());
   ws.gb.assign(m, 0.0);
   double tot[3] = {0.0, 0.0, 0.0};

@@ -177,7 +177,7 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
     const breakage::BreakageDecision& d = decisions_[k];
     last_.analysed += d.analysed ? 1 : 0;
     last_.screened += d.screened ? 1 : 0;
-    last_.screened_first_level += d.screen_level == 1 ? 1 : 0;
+    if (d.screen_level > 0) ++last_.screened_level[d.screen_level - 1];
     if (!d.breaks || !d.line) continue;
     ++last_.breaking;
     const std::uint32_t i = candidates_[k].index;
@@ -198,7 +198,7 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
   }
   n_analysed_ += last_.analysed;
   n_screened_ += last_.screened;
-  n_screened_first_ += last_.screened_first_level;
+  for (int l = 0; l < 3; ++l) n_screened_level_[l] += last_.screened_level[l];
   // 4. Topology change after the loop that found it.
   const std::vector<dem::SplitIds> ids = world.apply_splits(splits);
   for (std::size_t k = 0; k < ids.size(); ++k) {

@@ -39,12 +39,14 @@ struct BreakEvent {
 };
 
 struct CheckStats {
-  int analysed = 0;              // particles analysed in the last check (including the screened ones)
-  int screened = 0;              // of which the breakage screen proved that they cannot break
-  int screened_first_level = 0;  // of which its first level (the budget slack) proved it
-  int breaking = 0;              // that met the criterion
-  int vetoed = 0;                // whose split was vetoed (comminution limit, sliver, vertex cap, no cut)
-  int mesh_failures = 0;         // that could not be meshed (counted, left whole)
+  int analysed = 0;  // particles analysed in the last check (including the screened ones)
+  int screened = 0;  // of which the breakage screen proved that they cannot break
+  // of which each level of the screen's proof settled (breakage::BreakageDecision::screen_level 1, 2, 3:
+  // statics, budget slack, per element)
+  int screened_level[3] = {0, 0, 0};
+  int breaking = 0;       // that met the criterion
+  int vetoed = 0;         // whose split was vetoed (comminution limit, sliver, vertex cap, no cut)
+  int mesh_failures = 0;  // that could not be meshed (counted, left whole)
 };
 
 class Crusher {
@@ -67,7 +69,7 @@ class Crusher {
   // Totals over every check: particles analysed, and of those screened.
   std::int64_t n_analysed() const { return n_analysed_; }
   std::int64_t n_screened() const { return n_screened_; }
-  std::int64_t n_screened_first_level() const { return n_screened_first_; }
+  std::int64_t n_screened_at_level(int level) const { return n_screened_level_[level - 1]; }  // 1, 2, 3
   // Particles whose split was vetoed at least once (each counted once, however often it is re-analysed).
   std::int64_t n_vetoed() const { return n_vetoed_; }
   std::int64_t n_mesh_failures() const { return n_mesh_failures_; }
@@ -120,7 +122,7 @@ class Crusher {
   std::int64_t n_mesh_failures_ = 0;
   std::int64_t n_analysed_ = 0;
   std::int64_t n_screened_ = 0;
-  std::int64_t n_screened_first_ = 0;
+  std::int64_t n_screened_level_[3] = {0, 0, 0};
 };
 
 }  // namespace talus::protocols

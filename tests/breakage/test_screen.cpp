@@ -2,6 +2,7 @@
 // never breaks under the full analysis, over many random bodies, load histories and criteria.
 #include <gtest/gtest.h>
 
+#include "contact_loads.hpp"
 #include "random_body.hpp"
 
 #include <algorithm>
@@ -35,21 +36,8 @@ fem::Principal perturbed(double s1, double s3, double theta, double dxx, double 
   return fem::principal_compression_positive(sxx + dxx, syy + dyy, sxy + dxy);
 }
 
-// Contacts as the DEM gives them: a zone around a boundary point, the force pressing inward.
-struct Contact {
-  double s, half;  // arc position and half-width of the zone, m
-  Vec2 force;      // N
-};
-
-std::vector<ContactLoad> loads_of(const fem::BodyModel& m, const std::vector<Contact>& cs) {
-  std::vector<ContactLoad> out;
-  for (const Contact& c : cs) {
-    const Vec2 a = m.boundary_point(c.s - c.half), b = m.boundary_point(c.s + c.half);
-    const Vec2 inward = c.half > 0.0 ? perp(normalized(b - a)) : perp(m.boundary_tangent(c.s));
-    out.push_back({0.5 * (a + b) + 1e-6 * inward, c.force, a, b});
-  }
-  return out;
-}
+using Contact = talus_test::BoundaryContact;
+using talus_test::loads_of;
 
 std::vector<Contact> random_contacts(const fem::BodyModel& m, Rng& rng, double force) {
   const int n = rng.uniform_int(2, 6);
@@ -119,7 +107,7 @@ TEST(Screen, SlackIsTheLargestSafeChange) {
 // agrees that the body does not break; otherwise the decision is the full analysis's.
 struct ScreenTally {
   long checks = 0, screened = 0, breaks = 0;
-  long first_level = 0;  // screened by the budget slack alone
+  long level[3] = {0, 0, 0};  // screened by statics, by the budget slack, by the per-element bounds
 };
 void screen_history(const fem::BodyModel& model, int body, Rng& rng, ScreenTally& t) {
   BreakageParams params;
@@ -141,8 +129,8 @@ void screen_history(const fem::BodyModel& model, int body, Rng& rng, ScreenTally
     t.breaks += full.breaks;
     if (screened_d.screened) {
       ++t.screened;
-      ASSERT_TRUE(screened_d.screen_level == 1 || screened_d.screen_level == 2);
-      t.first_level += screened_d.screen_level == 1 ? 1 : 0;
+      ASSERT_TRUE(screened_d.screen_level >= 1 && screened_d.screen_level <= 3);
+      ++t.level[screened_d.screen_level - 1];
       ASSERT_FALSE(full.breaks) << body << " " << step;
       ASSERT_TRUE(full.analysed);
       ASSERT_TRUE(screened_d.analysed && !screened_d.breaks);
@@ -179,9 +167,12 @@ TEST(Screen, ScreenedBodiesNeverBreakAndTheRestAreAnalysedExactly) {
   if (HasFatalFailure()) return;
   EXPECT_GT(tally.breaks, 100) << "too few breaks: the test would prove little";
   EXPECT_GT(tally.screened, tally.checks / 4) << "the screen hardly ever works";
-  // Both levels of the proof are exercised.
-  EXPECT_GT(tally.first_level, 0);
-  EXPECT_LT(tally.first_level, tally.screened);
+  // Every level of the proof is exercised.
+  EXPECT_GT(tally.level[0], 0);
+  EXPECT_GT(tally.level[1], 0);
+  EXPECT_GT(tally.level[2], 0);
+  std::printf("screened %ld of %ld checks: %ld by statics, %ld by the budget slack, %ld per element\n",
+              tally.screened, tally.checks, tally.level[0], tally.level[1], tally.level[2]);
   RecordProperty("screened_fraction",
                  std::to_string(static_cast<double>(tally.screened) / static_cast<double>(tally.checks)));
 }

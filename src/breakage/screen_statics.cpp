@@ -1,0 +1,128 @@
+// The breakage screen's statics level (the proof is in screen_statics.hpp).
+#include "breakage/screen_statics.hpp"
+
+#include <cmath>
+
+namespace talus::breakage {
+namespace {
+
+void spread(const fem::LoadCase& lc, int patch, Vec2 f, std::vector<double>& g) {
+  const fem::Patch& pa = lc.patches[patch];
+  for (int i = pa.begin; i < pa.end; ++i) {
+    g[2 * lc.entries[i].bnode] += lc.entries[i].weight * f.x;
+    g[2 * lc.entries[i].bnode + 1] += lc.entries[i].weight * f.y;
+  }
+}
+
+// The tie's nodal forces: +e over the first pin's patch, -e over the second's, e the unit vector from
+// the first patch mean to the second. False when the means are closer than 1e-9 of the body's size.
+bool tie_of(const fem::BodyModel& model, const fem::LoadCase& lc, std::vector<double>& tie, Vec2& e) {
+  const int p1 = lc.constraints[0].patch, p2 = lc.constraints[2].patch;
+  const Vec2 d = lc.patches[p2].mean - lc.patches[p1].mean;
+  const double len = length(d);
+  if (!(len > 1e-9 * std::sqrt(model.area()))) return false;
+  e = d / len;
+  tie.assign(2 * static_cast<std::size_t>(model.n_boundary()), 0.0);
+  spread(lc, p1, e, tie);
+  spread(lc, p2, -e, tie);
+  return true;
+}
+
+// Loads plus one statically admissible set of pin reactions (point 1): moments about the first pin give
+// the second's component across the pin line, the net force the first's; along the line each takes half.
+void loads_and_particular_reactions(const fem::LoadCase& lc, Vec2 e, std::vector<double>& f) {
+  Vec2 total{};
+  double moment = 0.0;  // about the origin, N m
+  for (const auto& ld : lc.loads) {
+    spread(lc, ld.patch, ld.force, f);
+    total += ld.force;
+    moment += cross(lc.patches[ld.patch].mean, ld.force);
+  }
+  const int p1 = lc.constraints[0].patch, p2 = lc.constraints[2].patch;
+  const Vec2 m1 = lc.patches[p1].mean;
+  const double len = length(lc.patches[p2].mean - m1);
+  const Vec2 n = perp(e);
+  // m1 x r1 + m2 x r2 = m1 x (r1 + r2) + len (e x r2) = -m1 x total + len (r2 . n) = -moment.
+  const double r2n = (cross(m1, total) - moment) / len;
+  const double r1n = -dot(total, n) - r2n;
+  const double along = -0.5 * dot(total, e);
+  spread(lc, p1, along * e + r1n * n, f);
+  spread(lc, p2, along * e + r2n * n, f);
+}
+
+}  // namespace
+
+bool two_pins(const fem::LoadCase& lc) {
+  if (lc.inertia || lc.constraints.size() != 4) return false;
+  const auto& c = lc.constraints;
+  const Vec2 x{1.0, 0.0}, y{0.0, 1.0};
+  return c[0].patch == c[1].patch && c[2].patch == c[3].patch && c[0].patch != c[2].patch &&
+         c[0].direction == x && c[1].direction == y && c[2].direction == x && c[3].direction == y;
+}
+
+void remember_pins(const fem::BodyModel& model, const fem::LoadCase& lc, const std::vector<double>& gb,
+                   PinnedReference& ref) {
+  Vec2 e;
+  ref.valid = model.equilibrated_flexibility_bound() > 0.0 && two_pins(lc) && tie_of(model, lc, ref.tie, e);
+  if (!ref.valid) return;
+  model.boundary_displacements(ref.tie, ref.tie_disp);
+  model.boundary_displacements(gb, ref.force_disp);
+  ref.tie_work = 0.0;
+  ref.tie_energy = 0.0;
+  for (std::size_t i = 0; i < gb.size(); ++i) {
+    ref.tie_work += ref.tie[i] * ref.force_disp[i];
+    ref.tie_energy += ref.tie[i] * ref.tie_disp[i];
+  }
+  ref.valid = ref.tie_energy > 0.0;
+}
+
+bool tie_bound(const fem::BodyModel& model, const fem::LoadCase& lc, const std::vector<double>& f_ref,
+               const PinnedReference& ref, std::vector<double>& f, std::vector<double>& tie, double& b_max,
+               double& scale) {
+  Vec2 e;
+  if (!ref.valid || !two_pins(lc) || !tie_of(model, lc, tie, e)) return false;
+  const std::size_t m = tie.size();
+  f.assign(m, 0.0);
+  loads_and_particular_reactions(lc, e, f);
+  // Point 3: a0 + t a1 = the first three terms of <T^, f~> with t the tie amount added to f; `size` sums
+  // their magnitudes for the rounding allowance.
+  double a0 = ref.tie_work, a1 = 0.0, du = 0.0, dt2 = 0.0, size = std::abs(ref.tie_work);
+  for (std::size_t i = 0; i < m; ++i) {
+    const double dt = tie[i] - ref.tie[i];
+    const double t1 = ref.tie_disp[i] * (f[i] - f_ref[i]), t2 = dt * ref.force_disp[i];
+    a0 += t1 + t2;
+    a1 += ref.tie_disp[i] * tie[i];
+    du += dt * ref.tie_disp[i];
+    dt2 += dt * dt;
+    size += std::abs(t1) + std::abs(t2);
+  }
+  const double energy_low = ref.tie_energy + 2.0 * du;  // <= <T^, T^>
+  if (!(energy_low >= 0.5 * ref.tie_energy) || !(a1 > 0.0)) return false;
+  const double t = -a0 / a1;
+  const auto top = model.node_stress_bounds();
+  double df2 = 0.0, near = 0.0, spread_tie = 0.0;
+  scale = 0.0;
+  for (std::size_t k = 0; 2 * k < m; ++k) {
+    const double tx = tie[2 * k], ty = tie[2 * k + 1];
+    if (f[2 * k] == 0.0 && f[2 * k + 1] == 0.0 && tx == 0.0 && ty == 0.0 && f_ref[2 * k] == 0.0 &&
+        f_ref[2 * k + 1] == 0.0)
+      continue;  // untouched in both states
+    const double fx = f[2 * k] + t * tx, fy = f[2 * k + 1] + t * ty;
+    const double dx = fx - f_ref[2 * k], dy = fy - f_ref[2 * k + 1];
+    const double tk = std::sqrt(tx * tx + ty * ty);
+    df2 += dx * dx + dy * dy;
+    near += std::sqrt(dx * dx + dy * dy) * top[k];
+    spread_tie += tk * top[k];
+    scale += (std::abs(fx) + std::abs(fy) + std::abs(f_ref[2 * k]) + std::abs(f_ref[2 * k + 1])) * top[k];
+    size += std::abs(t * ref.tie_disp[2 * k] * tx) + std::abs(t * ref.tie_disp[2 * k + 1] * ty);
+  }
+  // The residual of the cancellation is rounding: 1e-12 of the terms' magnitudes covers it many times.
+  const double work = model.equilibrated_flexibility_bound() * std::sqrt(dt2) * std::sqrt(df2) + 1e-12 * size;
+  // (1 + 1e-9): room for the rounding of the norms and sums above.
+  const double tau_max = work / energy_low * (1.0 + 1e-9);
+  b_max = near + tau_max * spread_tie;
+  scale += tau_max * spread_tie;
+  return std::isfinite(b_max) && std::isfinite(scale);
+}
+
+}  // namespace talus::breakage

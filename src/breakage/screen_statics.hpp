@@ -1,0 +1,63 @@
+#pragma once
+// The breakage screen's statics level: the current boundary nodal forces of a body held by two pins
+// (`paper` support with three or more contacts), bounded without solving for the support reactions.
+//
+// Why it is sound (vectors are boundary nodal forces, 2 n_b; <a, b> = a^T D b with D the boundary
+// flexibility, symmetric and positive semi-definite; hats: the current state, r: the reference).
+// 1. Statics. Two pins hold four reaction components against three equations of equilibrium, so every
+//    statically admissible set of reactions is one particular set plus a multiple of the tie: equal and
+//    opposite forces along the line e between the pins' patch means (it is self-equilibrated: net force
+//    e - e = 0, net moment (m1 - m2) x e = 0). With T^ the tie's nodal forces (+e spread over the first
+//    pin's patch, -e over the second's) and f~ = loads + any admissible reactions, the solved forces are
+//    f^ = f~ + tau T^ for one number tau.
+// 2. Compatibility. The pinned solve (fem::BodyModel::solve_supports_small) holds each pin's patch mean at
+//    a common rigid motion; T^ is self-equilibrated, so it does no work on a rigid motion:
+//    <T^, f^> = 0, hence tau = -<T^, f~> / <T^, T^>.
+// 3. Expansion about the reference. With dT = T^ - T_r and df = f~ - f_r (f_r: the reference's solved
+//    forces, u_T = D T_r and u_f = D f_r stored with it), exactly
+//      <T^, f~> = <T_r, f_r> + u_T . df + dT . u_f + <dT, df>,
+//      <T^, T^> = <T_r, T_r> + 2 u_T . dT + <dT, dT>  >=  <T_r, T_r> + 2 u_T . dT.
+//    The tie amount of f~ is chosen so that the first three terms of <T^, f~> cancel (they are linear in
+//    it), leaving <dT, df>. dT and df are self-equilibrated, so by Cauchy-Schwarz and the bound Lambda of
+//    fem::BodyModel::equilibrated_flexibility_bound, |<dT, df>| <= Lambda |dT| |df|, and
+//      |tau| <= (Lambda |dT| |df| + rounding) / (<T_r, T_r> + 2 u_T . dT)
+//    when the denominator stays above half <T_r, T_r> (else the level does not apply). The bound is
+//    second order in the changes: a few steps after the reference it is tiny.
+// 4. Per boundary node k, |f^_k - f_r,k| <= |f~_k - f_r,k| + tau_max |T^_k|: the screen's first bound
+//    (screen.hpp, point 1) applies with these in place of the solved forces' changes.
+// The level applies only where solve() itself takes the pinned route (fem::BodyModel::
+// pinned_route_applies), so the analysis it stands in for is the pinned one.
+#include <vector>
+
+#include "fem/body_model.hpp"
+
+namespace talus::breakage {
+
+// What the statics level keeps of a reference analysed with two pins.
+struct PinnedReference {
+  bool valid = false;
+  std::vector<double> tie;         // T_r, N per N of tie force
+  std::vector<double> tie_disp;    // D T_r, m per N
+  std::vector<double> force_disp;  // D f_r, m
+  double tie_work = 0.0;           // T_r . D f_r, m (0 up to the rounding of the solve)
+  double tie_energy = 0.0;         // T_r . D T_r, m/N
+};
+
+// Whether the load case holds the body by two pins: four constraints, x and y on one patch, then x and y
+// on another (as build_load_case makes them), no inertia.
+bool two_pins(const fem::LoadCase& lc);
+
+// Records the reference: `lc` (two pins) and its solved boundary forces `gb`.
+void remember_pins(const fem::BodyModel& model, const fem::LoadCase& lc, const std::vector<double>& gb,
+                   PinnedReference& ref);
+
+// Points 1-4 for the current load case `lc` (two pins, pinned_route_applies) against the reference
+// forces `f_ref`: b_max = sum_k (|f~_k - f_r,k| + tau_max |T^_k|) max_e b_ek, which bounds every element's
+// stress change (Pa), and the stress scale of both states sum_k (|f^_k| + |f_r,k|) max_e b_ek (Pa, for
+// the rounding margin). Returns false when the level does not apply (no reference pins, pins too close,
+// the tie's energy not bounded away from 0). `f` and `tie` are scratch.
+bool tie_bound(const fem::BodyModel& model, const fem::LoadCase& lc, const std::vector<double>& f_ref,
+               const PinnedReference& ref, std::vector<double>& f, std::vector<double>& tie, double& b_max,
+               double& scale);
+
+}  // namespace talus::breakage

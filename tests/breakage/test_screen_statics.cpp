@@ -1,0 +1,108 @@
+// The breakage screen's statics level against the pinned solve it stands in for: over random bodies and
+// slowly drifting loads, its per-node bound of the force change always covers the solved forces' change
+// (an independent route: the saddle-point solve of fem::BodyModel), and it stays close to it.
+#include <gtest/gtest.h>
+
+#include "contact_loads.hpp"
+#include "random_body.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "breakage/analyse.hpp"
+#include "breakage/screen_statics.hpp"
+#include "core/rng.hpp"
+
+using namespace talus;
+using namespace talus::breakage;
+
+namespace {
+
+using Contact = talus_test::BoundaryContact;
+using talus_test::loads_of;
+
+// sum_k |f_k - f_ref,k| max_e b_ek from the solved forces: what the statics bound must cover.
+double solved_change(const fem::BodyModel& m, const std::vector<double>& f, const std::vector<double>& ref) {
+  const auto top = m.node_stress_bounds();
+  double b = 0.0;
+  for (int k = 0; k < m.n_boundary(); ++k)
+    b += std::hypot(f[2 * k] - ref[2 * k], f[2 * k + 1] - ref[2 * k + 1]) * top[k];
+  return b;
+}
+
+}  // namespace
+
+TEST(ScreenStatics, BoundCoversTheSolvedForcesAndStaysClose) {
+  Rng rng(41);
+  BreakageParams params;  // paper supports: the two weakest contacts pinned
+  int applied = 0, early = 0, tight = 0;
+  for (int body = 0; body < 12; ++body) {
+    const fem::BodyModel model(talus_test::random_body(rng), {});
+    ASSERT_GT(model.equilibrated_flexibility_bound(), 0.0);
+    const int n = rng.uniform_int(3, 6);
+    std::vector<Contact> cs;
+    for (int k = 0; k < n; ++k)
+      cs.push_back({model.perimeter() * (k + rng.uniform(0.2, 0.8)) / n, 0.01 * model.perimeter(),
+                    rng.uniform(200.0, 3000.0) * Vec2{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)}});
+    Scratch ref_scratch, now;
+    ASSERT_TRUE(build_load_case(model, loads_of(model, cs), params, ref_scratch));
+    ASSERT_EQ(model.solve_forces(ref_scratch.load_case, ref_scratch.ws), fem::SolveStatus::kOk);
+    const std::vector<double> f_ref = ref_scratch.ws.gb;
+    PinnedReference pins;
+    remember_pins(model, ref_scratch.load_case, f_ref, pins);
+    ASSERT_TRUE(pins.valid);
+    // Drifts from 1e-4 to 3e-2 of each force and of the perimeter for the zones, compounding.
+    for (int step = 0; step < 60; ++step) {
+      const double rel = std::pow(10.0, rng.uniform(-4.0, -1.5));
+      for (Contact& c : cs) {
+        c.force += rel * length(c.force) * Vec2{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)};
+        c.s += rel * 0.1 * model.perimeter() * rng.uniform(-1.0, 1.0);
+      }
+      ASSERT_TRUE(build_load_case(model, loads_of(model, cs), params, now));
+      const fem::LoadCase& lc = now.load_case;
+      if (!two_pins(lc) || !model.pinned_route_applies(lc)) continue;
+      std::vector<double> f, tie;
+      double b_max = 0.0, scale = 0.0;
+      if (!tie_bound(model, lc, f_ref, pins, f, tie, b_max, scale)) continue;
+      ASSERT_EQ(model.solve_forces(lc, now.ws), fem::SolveStatus::kOk);
+      const double exact = solved_change(model, now.ws.gb, f_ref);
+      // The solve rounds at ~1e-16 of the forces: 1e-12 of the scale is room for it, nothing more.
+      EXPECT_LE(exact, b_max + 1e-12 * scale) << body << " " << step;
+      ++applied;
+      // Within ten steps of the reference the changes are small and the bound, second order in them,
+      // should add little to the solved change.
+      if (step < 10) {
+        ++early;
+        tight += b_max <= 1.5 * exact + 1e-12 * scale ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(applied, 300) << "the statics level hardly applied: the test would prove little";
+  // 97 of 120 here (2026-12-14).
+  EXPECT_GT(tight, 7 * early / 10) << "the bound is far looser than the solved change";
+  std::printf("applied %d times; in the first ten steps %d times, within 1.5x of the solved change %d\n",
+              applied, early, tight);
+}
+
+TEST(ScreenStatics, OnlyForTwoPins) {
+  Rng rng(43);
+  const fem::BodyModel model(talus_test::random_body(rng), {});
+  BreakageParams params;
+  // Two contacts: a pin and a roller (three constraints), not two pins.
+  std::vector<Contact> cs = {{0.1 * model.perimeter(), 1e-4, {1000.0, 0.0}},
+                             {0.6 * model.perimeter(), 1e-4, {-1000.0, 0.0}}};
+  Scratch s;
+  ASSERT_TRUE(build_load_case(model, loads_of(model, cs), params, s));
+  EXPECT_FALSE(two_pins(s.load_case));
+  PinnedReference pins;
+  remember_pins(model, s.load_case, std::vector<double>(2 * model.n_boundary(), 0.0), pins);
+  EXPECT_FALSE(pins.valid);
+  cs.push_back({0.85 * model.perimeter(), 1e-4, {0.0, 500.0}});
+  ASSERT_TRUE(build_load_case(model, loads_of(model, cs), params, s));
+  EXPECT_TRUE(two_pins(s.load_case));
+  // Equilibrium support never pins.
+  params.support = Support::kEquilibrium;
+  ASSERT_TRUE(build_load_case(model, loads_of(model, cs), params, s));
+  EXPECT_FALSE(two_pins(s.load_case));
+}
