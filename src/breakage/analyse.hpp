@@ -15,6 +15,7 @@
 
 #include "breakage/hoek_brown.hpp"
 #include "breakage/line_fit.hpp"
+#include "breakage/screen_statics.hpp"
 #include "core/vec2.hpp"
 #include "fem/body_model.hpp"
 
@@ -66,8 +67,8 @@ struct Scratch {
   std::vector<double> change;
   std::vector<int> changed;
   std::vector<double> bound;
-  std::vector<float> sorted_slack;             // the reference's slacks, partly sorted (its budget slack)
-  std::vector<double> statics_f, statics_tie;  // the statics level's forces and tie (screen_statics.hpp)
+  std::vector<float> sorted_slack;  // the reference's slacks, partly sorted (its budget slack)
+  StaticsScratch statics;           // the screen's statics level (screen_statics.hpp)
 };
 
 struct FirstPlastic {

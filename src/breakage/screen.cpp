@@ -174,7 +174,7 @@ int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scra
   const fem::LoadCase& lc = scratch.load_case;
   if (ref.pins.valid && two_pins(lc) && model.pinned_route_applies(lc)) {
     double b0 = 0.0, scale0 = 0.0;
-    if (tie_bound(model, lc, ref.gb, ref.pins, scratch.statics_f, scratch.statics_tie, b0, scale0) &&
+    if (tie_bound(model, lc, ref.gb, ref.pins, scratch.statics, b0, scale0) &&
         static_cast<double>(ref.budget_slack) - kRelativeMargin * scale0 >= b0)
       return 1;
   }

@@ -73,40 +73,49 @@ void remember_pins(const fem::BodyModel& model, const fem::LoadCase& lc, const s
     ref.tie_work += ref.tie[i] * ref.force_disp[i];
     ref.tie_energy += ref.tie[i] * ref.tie_disp[i];
   }
+  ref.nodes.clear();
+  for (std::size_t k = 0; 2 * k < gb.size(); ++k)
+    if (gb[2 * k] != 0.0 || gb[2 * k + 1] != 0.0 || ref.tie[2 * k] != 0.0 || ref.tie[2 * k + 1] != 0.0)
+      ref.nodes.push_back(static_cast<int>(k));
   ref.valid = ref.tie_energy > 0.0;
 }
 
 bool tie_bound(const fem::BodyModel& model, const fem::LoadCase& lc, const std::vector<double>& f_ref,
-               const PinnedReference& ref, std::vector<double>& f, std::vector<double>& tie, double& b_max,
-               double& scale) {
+               const PinnedReference& ref, StaticsScratch& ws, double& b_max, double& scale) {
   Vec2 e;
+  std::vector<double>&f = ws.f, &tie = ws.tie;
   if (!ref.valid || !two_pins(lc) || !tie_of(model, lc, tie, e)) return false;
   const std::size_t m = tie.size();
   f.assign(m, 0.0);
   loads_and_particular_reactions(lc, e, f);
+  // Every other node has f~, T^ and f_r zero: their terms vanish.
+  ws.mark.resize(m / 2, 0);
+  for (int k : ref.nodes) ws.mark[k] = 1;
+  for (const fem::PatchEntry& en : lc.entries) ws.mark[en.bnode] = 1;
+  ws.nodes.clear();
+  for (std::size_t k = 0; 2 * k < m; ++k)
+    if (ws.mark[k]) ws.nodes.push_back(static_cast<int>(k)), ws.mark[k] = 0;
   // Point 3: a0 + t a1 = the first three terms of <T^, f~> with t the tie amount added to f; `size` sums
   // their magnitudes for the rounding allowance.
   double a0 = ref.tie_work, a1 = 0.0, du = 0.0, dt2 = 0.0, size = std::abs(ref.tie_work);
-  for (std::size_t i = 0; i < m; ++i) {
-    const double dt = tie[i] - ref.tie[i];
-    const double t1 = ref.tie_disp[i] * (f[i] - f_ref[i]), t2 = dt * ref.force_disp[i];
-    a0 += t1 + t2;
-    a1 += ref.tie_disp[i] * tie[i];
-    du += dt * ref.tie_disp[i];
-    dt2 += dt * dt;
-    size += std::abs(t1) + std::abs(t2);
-  }
+  for (int k : ws.nodes)
+    for (std::size_t i = 2 * static_cast<std::size_t>(k); i < 2 * static_cast<std::size_t>(k) + 2; ++i) {
+      const double dt = tie[i] - ref.tie[i];
+      const double t1 = ref.tie_disp[i] * (f[i] - f_ref[i]), t2 = dt * ref.force_disp[i];
+      a0 += t1 + t2;
+      a1 += ref.tie_disp[i] * tie[i];
+      du += dt * ref.tie_disp[i];
+      dt2 += dt * dt;
+      size += std::abs(t1) + std::abs(t2);
+    }
   const double energy_low = ref.tie_energy + 2.0 * du;  // <= <T^, T^>
   if (!(energy_low >= 0.5 * ref.tie_energy) || !(a1 > 0.0)) return false;
   const double t = -a0 / a1;
   const auto top = model.node_stress_bounds();
   double df2 = 0.0, near = 0.0, spread_tie = 0.0;
   scale = 0.0;
-  for (std::size_t k = 0; 2 * k < m; ++k) {
+  for (int k : ws.nodes) {
     const double tx = tie[2 * k], ty = tie[2 * k + 1];
-    if (f[2 * k] == 0.0 && f[2 * k + 1] == 0.0 && tx == 0.0 && ty == 0.0 && f_ref[2 * k] == 0.0 &&
-        f_ref[2 * k + 1] == 0.0)
-      continue;  // untouched in both states
     const double fx = f[2 * k] + t * tx, fy = f[2 * k + 1] + t * ty;
     const double dx = fx - f_ref[2 * k], dy = fy - f_ref[2 * k + 1];
     const double tk = std::sqrt(tx * tx + ty * ty);

@@ -27,6 +27,7 @@
 //    (screen.hpp, point 1) applies with these in place of the solved forces' changes.
 // The level applies only where solve() itself takes the pinned route (fem::BodyModel::
 // pinned_route_applies), so the analysis it stands in for is the pinned one.
+#include <cstdint>
 #include <vector>
 
 #include "fem/body_model.hpp"
@@ -41,6 +42,14 @@ struct PinnedReference {
   std::vector<double> force_disp;  // D f_r, m
   double tie_work = 0.0;           // T_r . D f_r, m (0 up to the rounding of the solve)
   double tie_energy = 0.0;         // T_r . D T_r, m/N
+  std::vector<int> nodes;          // the boundary nodes where f_r or T_r is not zero, ascending
+};
+
+// The statics level's work space (one per thread, in breakage::Scratch).
+struct StaticsScratch {
+  std::vector<double> f, tie;      // f~ and T^, 2 n_b
+  std::vector<std::uint8_t> mark;  // n_b, all 0 between calls
+  std::vector<int> nodes;          // the nodes either state touches, ascending
 };
 
 // Whether the load case holds the body by two pins: four constraints, x and y on one patch, then x and y
@@ -55,9 +64,9 @@ void remember_pins(const fem::BodyModel& model, const fem::LoadCase& lc, const s
 // forces `f_ref`: b_max = sum_k (|f~_k - f_r,k| + tau_max |T^_k|) max_e b_ek, which bounds every element's
 // stress change (Pa), and the stress scale of both states sum_k (|f^_k| + |f_r,k|) max_e b_ek (Pa, for
 // the rounding margin). Returns false when the level does not apply (no reference pins, pins too close,
-// the tie's energy not bounded away from 0). `f` and `tie` are scratch.
+// the tie's energy not bounded away from 0). Only the nodes that either state touches are visited, in
+// ascending order (the sums are those of a loop over every node).
 bool tie_bound(const fem::BodyModel& model, const fem::LoadCase& lc, const std::vector<double>& f_ref,
-               const PinnedReference& ref, std::vector<double>& f, std::vector<double>& tie, double& b_max,
-               double& scale);
+               const PinnedReference& ref, StaticsScratch& ws, double& b_max, double& scale);
 
 }  // namespace talus::breakage

@@ -46,6 +46,7 @@ TEST(ScreenStatics, BoundCoversTheSolvedForcesAndStaysClose) {
       cs.push_back({model.perimeter() * (k + rng.uniform(0.2, 0.8)) / n, 0.01 * model.perimeter(),
                     rng.uniform(200.0, 3000.0) * Vec2{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)}});
     Scratch ref_scratch, now;
+    StaticsScratch statics;
     ASSERT_TRUE(build_load_case(model, loads_of(model, cs), params, ref_scratch));
     ASSERT_EQ(model.solve_forces(ref_scratch.load_case, ref_scratch.ws), fem::SolveStatus::kOk);
     const std::vector<double> f_ref = ref_scratch.ws.gb;
@@ -62,9 +63,8 @@ TEST(ScreenStatics, BoundCoversTheSolvedForcesAndStaysClose) {
       ASSERT_TRUE(build_load_case(model, loads_of(model, cs), params, now));
       const fem::LoadCase& lc = now.load_case;
       if (!two_pins(lc) || !model.pinned_route_applies(lc)) continue;
-      std::vector<double> f, tie;
       double b_max = 0.0, scale = 0.0;
-      if (!tie_bound(model, lc, f_ref, pins, f, tie, b_max, scale)) continue;
+      if (!tie_bound(model, lc, f_ref, pins, statics, b_max, scale)) continue;
       ASSERT_EQ(model.solve_forces(lc, now.ws), fem::SolveStatus::kOk);
       const double exact = solved_change(model, now.ws.gb, f_ref);
       // The solve rounds at ~1e-16 of the forces: 1e-12 of the scale is room for it, nothing more.
