@@ -218,7 +218,11 @@ void remember(const fem::BodyModel& model, const BreakageParams& params, Scratch
   const Budget budget = plastic_budget(model, params);
   ref.hopeless = plastic >= budget.limit;
   ref.budget_slack = nth_smallest_slack(ref.slack, fewest_for_budget(model, budget), scratch.sorted_slack);
-  remember_pins(model, scratch.load_case, ref.gb, ref.pins);
+  // A hopeless reference is never screened from: its pins are not needed.
+  if (ref.hopeless)
+    ref.pins.valid = false;
+  else
+    remember_pins(model, scratch.load_case, ref.gb, ref.pins);
 }
 
 }  // namespace

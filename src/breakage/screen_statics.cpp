@@ -63,8 +63,9 @@ bool two_pins(const fem::LoadCase& lc) {
 void remember_pins(const fem::BodyModel& model, const fem::LoadCase& lc, const std::vector<double>& gb,
                    PinnedReference& ref) {
   Vec2 e;
-  ref.valid = model.equilibrated_flexibility_bound() > 0.0 && two_pins(lc) && tie_of(model, lc, ref.tie, e);
+  ref.valid = two_pins(lc) && tie_of(model, lc, ref.tie, e);
   if (!ref.valid) return;
+  if (ref.flex_bound == 0.0) ref.flex_bound = model.equilibrated_flexibility_bound();
   model.boundary_displacements(ref.tie, ref.tie_disp);
   model.boundary_displacements(gb, ref.force_disp);
   ref.tie_work = 0.0;
@@ -77,7 +78,7 @@ void remember_pins(const fem::BodyModel& model, const fem::LoadCase& lc, const s
   for (std::size_t k = 0; 2 * k < gb.size(); ++k)
     if (gb[2 * k] != 0.0 || gb[2 * k + 1] != 0.0 || ref.tie[2 * k] != 0.0 || ref.tie[2 * k + 1] != 0.0)
       ref.nodes.push_back(static_cast<int>(k));
-  ref.valid = ref.tie_energy > 0.0;
+  ref.valid = ref.tie_energy > 0.0 && ref.flex_bound > 0.0;
 }
 
 bool tie_bound(const fem::BodyModel& model, const fem::LoadCase& lc, const std::vector<double>& f_ref,
@@ -126,7 +127,7 @@ bool tie_bound(const fem::BodyModel& model, const fem::LoadCase& lc, const std::
     size += std::abs(t * ref.tie_disp[2 * k] * tx) + std::abs(t * ref.tie_disp[2 * k + 1] * ty);
   }
   // The residual of the cancellation is rounding: 1e-12 of the terms' magnitudes covers it many times.
-  const double work = model.equilibrated_flexibility_bound() * std::sqrt(dt2) * std::sqrt(df2) + 1e-12 * size;
+  const double work = ref.flex_bound * std::sqrt(dt2) * std::sqrt(df2) + 1e-12 * size;
   // (1 + 1e-9): room for the rounding of the norms and sums above.
   const double tau_max = work / energy_low * (1.0 + 1e-9);
   b_max = near + tau_max * spread_tie;

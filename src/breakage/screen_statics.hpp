@@ -42,6 +42,7 @@ struct PinnedReference {
   std::vector<double> force_disp;  // D f_r, m
   double tie_work = 0.0;           // T_r . D f_r, m (0 up to the rounding of the solve)
   double tie_energy = 0.0;         // T_r . D T_r, m/N
+  double flex_bound = 0.0;         // the body's equilibrated_flexibility_bound(), m/N (0: not yet asked)
   std::vector<int> nodes;          // the boundary nodes where f_r or T_r is not zero, ascending
 };
 
@@ -56,7 +57,8 @@ struct StaticsScratch {
 // on another (as build_load_case makes them), no inertia.
 bool two_pins(const fem::LoadCase& lc);
 
-// Records the reference: `lc` (two pins) and its solved boundary forces `gb`.
+// Records the reference: `lc` (two pins) and its solved boundary forces `gb`; the body's flexibility
+// bound is computed at its first pinned reference and kept.
 void remember_pins(const fem::BodyModel& model, const fem::LoadCase& lc, const std::vector<double>& gb,
                    PinnedReference& ref);
 

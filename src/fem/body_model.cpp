@@ -348,10 +348,7 @@ void BodyModel::build_influence() {
       smooth_stresses(sc, sc + ne, sc + 2 * ne, tmp);
     }
   }
-  if (options_.screen_bounds) {
-    build_screen_bounds();
-    build_flexibility_bound();
-  }
+  if (options_.screen_bounds) build_screen_bounds();
   if (options_.influence_displacement) {
     std::vector<double>().swap(s_);
     std::vector<double>().swap(s_body_);

@@ -215,9 +215,10 @@ class BodyModel {
   std::span<const double> node_stress_bounds() const { return bound_node_; }
   // An upper bound on a^T D a / |a|^2 over the self-equilibrated boundary nodal force vectors a (D the
   // boundary flexibility, m/N): the largest eigenvalue of D on that subspace, plus a margin for its
-  // rounding. The breakage screen's statics level bounds the work a small change does with it. 0 without
-  // screen bounds.
-  double equilibrated_flexibility_bound() const { return flex_bound_; }
+  // rounding. The breakage screen's statics level bounds the work a small change does with it. Computed
+  // at each call (one 2 n_b symmetric eigenproblem, ~0.5 ms for 200 elements): the screen asks once per
+  // body, and only for bodies it can screen. 0 without influence data.
+  double equilibrated_flexibility_bound() const;
   // u = D f, m, for a boundary nodal force vector f (2 n_b, N), from the rows of D at f's non-zero DOFs.
   void boundary_displacements(const std::vector<double>& f, std::vector<double>& u) const;
   // Whether solve_forces() takes the fixed-size pinned route for this load case (estimate_boundary_forces
@@ -248,7 +249,6 @@ class BodyModel {
   void build_patterns();
   void build_influence();
   void build_screen_bounds();
-  void build_flexibility_bound();
   struct SupportBlocks {
     int n = 0;                  // supported patches
     int slot[4] = {};           // per constraint: its patch among them
@@ -323,7 +323,6 @@ class BodyModel {
   std::vector<std::uint16_t> bound_;  // n_b x n_e: screen bounds b_ek in levels, node-major
   std::vector<double> bound_scale_;   // n_b: Pa/N per level
   std::vector<double> bound_node_;    // n_b: max over the elements, Pa/N
-  double flex_bound_ = 0.0;           // equilibrated_flexibility_bound(), m/N
 };
 
 }  // namespace talus::fem

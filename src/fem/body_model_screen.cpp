@@ -221,11 +221,12 @@ void BodyModel::build_screen_bounds() {
   }
 }
 
-void BodyModel::build_flexibility_bound() {
+double BodyModel::equilibrated_flexibility_bound() const {
   // P D P with P the orthogonal projector onto the self-equilibrated nodal force vectors (orthogonal to
   // the rigid motions: the two translations and the rotation (-y, x) at each boundary node), then its
   // largest eigenvalue. The symmetric eigensolver is backward stable (error ~ eps |PDP|_2), so 1e-10
   // |PDP|_F on top covers it and the rounding of forming P D P many times over.
+  if (dbb_.empty()) return 0.0;
   const int m = 2 * n_boundary();
   Eigen::MatrixXd rigid = Eigen::MatrixXd::Zero(m, 3);
   for (int k = 0; k < n_boundary(); ++k) {
@@ -243,7 +244,7 @@ void BodyModel::build_flexibility_bound() {
   pdp += q * (q.transpose() * dq) * q.transpose();
   pdp = 0.5 * (pdp + pdp.transpose()).eval();
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(pdp, Eigen::EigenvaluesOnly);
-  flex_bound_ = std::max(eig.eigenvalues().maxCoeff(), 0.0) + 1e-10 * pdp.norm();
+  return std::max(eig.eigenvalues().maxCoeff(), 0.0) + 1e-10 * pdp.norm();
 }
 
 void BodyModel::boundary_displacements(const std::vector<double>& f, std::vector<double>& u) const {
