@@ -6,13 +6,7 @@
 namespace talus::breakage {
 namespace {
 
-void spread(const fem::LoadCase& lc, int patch, Vec2 f, std::vector<double>& g) {
-  const fem::Patch& pa = lc.patches[patch];
-  for (int i = pa.begin; i < pa.end; ++i) {
-    g[2 * lc.entries[i].bnode] += lc.entries[i].weight * f.x;
-    g[2 * lc.entries[i].bnode + 1] += lc.entries[i].weight * f.y;
-  }
-}
+using fem::spread;
 
 // The tie's nodal forces: +e over the first pin's patch, -e over the second's, e the unit vector from
 // the first patch mean to the second. False when the means are closer than 1e-9 of the body's size.

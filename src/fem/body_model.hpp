@@ -123,6 +123,16 @@ struct LoadCase {
   }
 };
 
+// Adds the consistent nodal forces of a resultant f (N) on patch `patch` to a boundary force vector g
+// (2 n_b, N): each entry's weight times f at its node.
+inline void spread(const LoadCase& lc, int patch, Vec2 f, std::vector<double>& g) {
+  const Patch& pa = lc.patches[patch];
+  for (int i = pa.begin; i < pa.end; ++i) {
+    g[2 * lc.entries[i].bnode] += lc.entries[i].weight * f.x;
+    g[2 * lc.entries[i].bnode + 1] += lc.entries[i].weight * f.y;
+  }
+}
+
 enum class SolveStatus {
   kOk,
   kUnbalanced,  // no supports, no inertia and the loads are not self-equilibrated

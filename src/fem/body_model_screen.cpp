@@ -26,14 +26,6 @@ double pair_norm_bound(const double a[3], const double b[3]) {
   return std::hypot(ca, cb) + h;
 }
 
-void spread_force(const LoadCase& lc, int patch, Vec2 f, std::vector<double>& gb) {
-  const Patch& pa = lc.patches[patch];
-  for (int i = pa.begin; i < pa.end; ++i) {
-    gb[2 * lc.entries[i].bnode] += lc.entries[i].weight * f.x;
-    gb[2 * lc.entries[i].bnode + 1] += lc.entries[i].weight * f.y;
-  }
-}
-
 // The rigid motions the supports hold: rows E_k = (d_x, d_y, (x_k x d) / size) of the saddle-point
 // system. The system is regular when E has full column rank (the flexibility block A is positive definite
 // on independent constraints); demand a smallest eigenvalue of E^T E of at least 1e-3 (E's entries are
@@ -269,7 +261,7 @@ bool BodyModel::estimate_boundary_forces(const LoadCase& lc, Workspace& ws) cons
   if (!lc.constraints.empty()) return false;
   // The loads alone: the body force that balances them is implied by the inertia-relief bounds.
   ws.gb.assign(2 * static_cast<std::size_t>(n_boundary()), 0.0);
-  for (const auto& ld : lc.loads) spread_force(lc, ld.patch, ld.force, ws.gb);
+  for (const auto& ld : lc.loads) spread(lc, ld.patch, ld.force, ws.gb);
   return true;
 }
 
@@ -281,7 +273,7 @@ bool BodyModel::solve_supports_small(const LoadCase& lc, Workspace& ws) const {
   ws.gb.assign(m, 0.0);
   double tot[3] = {0.0, 0.0, 0.0};
   for (const auto& ld : lc.loads) {
-    spread_force(lc, ld.patch, ld.force, ws.gb);
+    spread(lc, ld.patch, ld.force, ws.gb);
     tot[0] += ld.force.x;
     tot[1] += ld.force.y;
     tot[2] += cross(lc.patches[ld.patch].mean, ld.force);
@@ -326,7 +318,7 @@ bool BodyModel::solve_supports_small(const LoadCase& lc, Workspace& ws) const {
   ws.reactions.assign(n, 0.0);
   for (int k = 0; k < n; ++k) {
     ws.reactions[k] = sol[k];
-    spread_force(lc, lc.constraints[k].patch, sol[k] * lc.constraints[k].direction, ws.gb);
+    spread(lc, lc.constraints[k].patch, sol[k] * lc.constraints[k].direction, ws.gb);
   }
   ws.body = {0.0, 0.0, 0.0};
   ws.rigid = {sol[n] / kappa, sol[n + 1] / kappa, sol[n + 2] / (kappa * size)};

@@ -141,15 +141,6 @@ Eigen::VectorXd BodyModel::internal_forces(const Eigen::VectorXd& u) const {
 
 namespace {
 
-// Adds the patch's nodal forces for a resultant f to the boundary force vector.
-void spread(const LoadCase& lc, int patch, Vec2 f, std::vector<double>& gb) {
-  const Patch& pa = lc.patches[patch];
-  for (int i = pa.begin; i < pa.end; ++i) {
-    gb[2 * lc.entries[i].bnode] += lc.entries[i].weight * f.x;
-    gb[2 * lc.entries[i].bnode + 1] += lc.entries[i].weight * f.y;
-  }
-}
-
 // v_k . field, with v_k the boundary vector of constraint k (its patch weights times its direction).
 template <class Field>
 double constraint_dot(const LoadCase& lc, int k, const Field& field) {
