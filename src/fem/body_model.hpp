@@ -226,7 +226,8 @@ class BodyModel {
   // An upper bound on a^T D a / |a|^2 over the self-equilibrated boundary nodal force vectors a (D the
   // boundary flexibility, m/N): the largest eigenvalue of D on that subspace, plus a margin for its
   // rounding. The breakage screen's statics level bounds the work a small change does with it. Computed
-  // at each call (one 2 n_b symmetric eigenproblem, ~0.5 ms for 200 elements): the screen asks once per
+  // at each call (one 2 n_b symmetric eigenproblem, ~1.8 M instructions for 200 elements, ~9 %
+  // of building the model; docs/performance.md): the screen asks once per
   // body, and only for bodies it can screen. 0 without influence data.
   double equilibrated_flexibility_bound() const;
   // u = D f, m, for a boundary nodal force vector f (2 n_b, N), from the rows of D at f's non-zero DOFs.
