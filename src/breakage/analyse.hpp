@@ -62,8 +62,8 @@ struct Scratch {
   std::vector<int> plastic;                 // their element indices
   std::vector<std::uint64_t> plastic_mask;  // bit e: element e is plastic (decide's collection pass)
   std::vector<int> order;
-  // The breakage screen's (breakage/screen.hpp): per boundary node |f - f_ref| (N) and the nodes where it
-  // is not zero; per element the bound B_e of its stress change (Pa).
+  // The breakage screen's (breakage/screen.hpp): the boundary nodes where f - f_ref is not zero and, for
+  // each of them, |f - f_ref| (N); per element the bound B_e of its stress change (Pa).
   std::vector<double> change;
   std::vector<int> changed;
   std::vector<double> bound;
@@ -82,6 +82,9 @@ struct FirstPlastic {
 
 enum class LineSource { kNone, kFit, kSingleElement };
 
+// How many levels the screen's proof has (BreakageDecision::screen_level 1 .. kScreenLevels).
+inline constexpr int kScreenLevels = 4;
+
 struct BreakageDecision {
   bool analysed = false;  // false: no loads, or fewer than two contacts with `paper` support
   bool breaks = false;
@@ -89,9 +92,10 @@ struct BreakageDecision {
   // The breakage screen proved that the body cannot break (breakage/screen.hpp); only `analysed`,
   // `breaks` (false) and `n_elements` are then filled in.
   bool screened = false;
-  // Which level of the screen's proof settled it: 1 statics (two pins, no support solve), 2 the budget
-  // slack on the solved forces, 3 the per-element bounds (0: not screened). Work, not result: it tells
-  // where the checks' time goes.
+  // Which level of the screen's proof settled it (0: not screened; breakage/screen.hpp): 1 the statics
+  // bound against the budget slack, 2 the statics bounds per element (both for two pins, without a support
+  // solve), 3 the budget slack on the solved forces, 4 the per-element bounds of the solved forces. Work,
+  // not result: it tells where the checks' time goes.
   int screen_level = 0;
   int n_elements = 0;
   int n_plastic = 0;  // elements with SF < 1

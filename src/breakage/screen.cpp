@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 
+#include "fem/prefetch.hpp"
 #include "fem/simd.hpp"
 
 namespace talus::breakage {
@@ -112,16 +113,16 @@ float nth_smallest_slack(const std::vector<float>& slack, int n, std::vector<flo
   return tmp[static_cast<std::size_t>(n - 1)];
 }
 
-// How far the boundary nodal forces moved from the reference's: per node |f_k - f_ref,k| and the nodes
-// where it is not zero, into the scratch. Returns an upper bound on the stress scale of both states,
-// sum_k (|f_k| + |f_ref,k|) max_e b_ek, and sets b_max = sum_k |f_k - f_ref,k| max_e b_ek, which bounds
-// every element's stress change.
+// How far the boundary nodal forces moved from the reference's: the nodes where f_k - f_ref,k is not zero
+// and, for each, |f_k - f_ref,k|, into the scratch. Returns an upper bound on the stress scale of both
+// states, sum_k (|f_k| + |f_ref,k|) max_e b_ek, and sets b_max = sum_k |f_k - f_ref,k| max_e b_ek, which
+// bounds every element's stress change.
 double force_changes(const fem::BodyModel& model, const ScreenReference& ref, Scratch& scratch,
                      double& b_max) {
   const std::vector<double>& g = scratch.ws.gb;
   const auto top = model.node_stress_bounds();
   const int nb = model.n_boundary();
-  scratch.change.resize(nb);
+  scratch.change.clear();
   scratch.changed.clear();
   b_max = 0.0;
   double scale = 0.0;
@@ -132,7 +133,7 @@ double force_changes(const fem::BodyModel& model, const ScreenReference& ref, Sc
     scale += (std::abs(fx) + std::abs(fy) + std::abs(rx) + std::abs(ry)) * top[k];
     const double d = std::sqrt((fx - rx) * (fx - rx) + (fy - ry) * (fy - ry));
     if (!(d > 0.0)) continue;
-    scratch.change[k] = d;
+    scratch.change.push_back(d);
     scratch.changed.push_back(k);
     b_max += d * top[k];
   }
@@ -161,22 +162,44 @@ double possible_area(int n, const float* __restrict slack, const double* __restr
   return a;
 }
 
+// Point 5 of screen.hpp with per-element bounds: true when fewer elements than a break needs (or less
+// area) have a slack, less the margin, below B_e = sum_k change_k b_ek, the sum over the given nodes and
+// their bounds on |f^_k - f_r,k| (summed in double from the 16-bit columns: the rounding, a relative
+// ~1e-15, is far inside the margin).
+bool too_few_possible(const fem::BodyModel& model, const BreakageParams& params, const ScreenReference& ref,
+                      std::span<const int> nodes, std::span<const double> change, double margin,
+                      std::vector<double>& bound) {
+  const int ne = model.n_elements();
+  bound.assign(ne, 0.0);
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    if (change[i] > 0.0)
+      add_scaled(ne, model.stress_bound_column(nodes[i]).data(),
+                 change[i] * model.stress_bound_scale(nodes[i]), bound.data());
+  const Budget budget = plastic_budget(model, params);
+  const double possible =
+      budget.by_area ? possible_area(ne, ref.slack.data(), bound.data(), margin, model.areas().data())
+                     : possible_count(ne, ref.slack.data(), bound.data(), margin);
+  return possible < budget.limit;
+}
+
 // Points 1-6 of screen.hpp: true when the current loads (scratch.load_case) provably leave fewer plastic
-// elements than a break needs. First, with two pins, the statics level's bound (screen_statics.hpp)
-// against the budget slack; then the bound b_max of every element's change against the budget slack
-// (every element whose slack covers b_max stays elastic, and the others are too few); then B_e of every
-// element at once, from the columns b_.k of the nodes whose force changed (summed in double: the rounding, a
-// relative ~1e-15, is far inside the margin). `solved` says whether scratch.ws then holds solve()'s own
-// boundary forces (supports, no inertia), from which a full analysis can go on. Returns the level that
-// proved it (1, 2 or 3), 0 when none did.
+// elements than a break needs. Levels, cheapest first: with two pins, the statics level's bounds
+// (screen_statics.hpp), first their B_max against the budget slack (level 1: every element whose slack
+// covers B_max stays elastic, and the others are too few), then B_e of every element (level 2); without
+// them, or when they do not settle it, the same two tests on the solved forces (levels 3 and 4). `solved`
+// says whether scratch.ws then holds solve()'s own boundary forces (supports, no inertia), from which a
+// full analysis can go on. Returns the level that proved it, 0 when none did.
 int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
                  const ScreenReference& ref, bool& solved) {
   const fem::LoadCase& lc = scratch.load_case;
   if (ref.pins.valid && two_pins(lc) && model.pinned_route_applies(lc)) {
     double b0 = 0.0, scale0 = 0.0;
-    if (tie_bound(model, lc, ref.gb, ref.pins, scratch.statics, b0, scale0) &&
-        static_cast<double>(ref.budget_slack) - kRelativeMargin * scale0 >= b0)
-      return 1;
+    StaticsScratch& st = scratch.statics;
+    if (tie_bound(model, lc, ref.gb, ref.pins, st, b0, scale0)) {
+      const double margin0 = kRelativeMargin * scale0;
+      if (static_cast<double>(ref.budget_slack) - margin0 >= b0) return 1;
+      if (too_few_possible(model, params, ref, st.nodes, st.change, margin0, scratch.bound)) return 2;
+    }
   }
   if (!model.estimate_boundary_forces(lc, scratch.ws)) return 0;
   solved = !scratch.load_case.inertia;
@@ -184,18 +207,8 @@ int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scra
   const double scale = force_changes(model, ref, scratch, b_max);
   if (!std::isfinite(scale)) return 0;
   const double margin = kRelativeMargin * scale;
-  if (static_cast<double>(ref.budget_slack) - margin >= b_max) return 2;
-  const int ne = model.n_elements();
-  std::vector<double>& bound = scratch.bound;
-  bound.assign(ne, 0.0);
-  for (int k : scratch.changed)
-    add_scaled(ne, model.stress_bound_column(k).data(), scratch.change[k] * model.stress_bound_scale(k),
-               bound.data());
-  const Budget budget = plastic_budget(model, params);
-  const double possible =
-      budget.by_area ? possible_area(ne, ref.slack.data(), bound.data(), margin, model.areas().data())
-                     : possible_count(ne, ref.slack.data(), bound.data(), margin);
-  return possible < budget.limit ? 3 : 0;
+  if (static_cast<double>(ref.budget_slack) - margin >= b_max) return 3;
+  return too_few_possible(model, params, ref, scratch.changed, scratch.change, margin, scratch.bound) ? 4 : 0;
 }
 
 void remember(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
@@ -226,6 +239,18 @@ void remember(const fem::BodyModel& model, const BreakageParams& params, Scratch
 }
 
 }  // namespace
+
+void prefetch_screen(const fem::BodyModel& model, const ScreenReference& ref) {
+  model.prefetch_boundary();
+  if (!ref.valid || ref.hopeless) return;
+  auto ask = [](const auto& v) { fem::prefetch_range(v.data(), v.size() * sizeof(v[0])); };
+  ask(ref.gb);
+  if (!ref.pins.valid) return;
+  ask(ref.pins.tie);
+  ask(ref.pins.tie_disp);
+  ask(ref.pins.force_disp);
+  ask(ref.pins.nodes);
+}
 
 double element_slack(const HoekBrown& rock, double strength_factor, double sigma1, double sigma3) {
   const double sc = rock.sigma_c * strength_factor;

@@ -39,12 +39,12 @@
 //    (equal to round-off), and the criterion is evaluated in floating point; every B_e is increased by a
 //    margin of 1e-4 of the stress scales of both states plus 1e-6 sigma_c (tested: the stress error stays
 //    below 1e-5 of the scale).
-// Three levels keep it cheap. First, for a body held by two pins, the statics level (screen_statics.hpp)
-// bounds the current forces without solving for the reactions, and compares its B_max with the budget
-// slack. Then, on the solved forces, B_max = sum_k |f^_k - f_k| max_e b_ek bounds every B_e, so when fewer
-// elements than a break needs have a slack below B_max (it is below the reference's budget slack) no
-// element needs its own B_e; otherwise B_e is summed for all elements at once over the nodes whose force
-// changed (the few loaded and supported ones).
+// Four levels keep it cheap. For a body held by two pins, the statics level (screen_statics.hpp) bounds
+// the change of every node's force without solving for the reactions. B_max = sum_k |f^_k - f_k| max_e
+// b_ek bounds every B_e, so when it is below the reference's budget slack only elements of smaller slack
+// can turn plastic, and they are too few (level 1); otherwise B_e of every element is summed at once over
+// the nodes the loads and pins touch (level 2). Without two pins, or when neither settles it, the
+// reactions are solved and the same two tests run on the solved forces (levels 3 and 4).
 #include <span>
 #include <vector>
 
@@ -79,6 +79,11 @@ double element_slack(const HoekBrown& rock, double strength_factor, double sigma
 // Whether the screen can work for this body and these parameters: the body has the screen's bounds and
 // the criterion has a = 0.5.
 bool screen_applies(const fem::BodyModel& model, const BreakageParams& params);
+
+// A hint, no effect on any result: asks the memory system for what a screened check of this body reads
+// first (fem::BodyModel::prefetch_boundary, the reference's forces and its statics data). Called for the
+// next body while one is being checked, its cache misses overlap with that check's work.
+void prefetch_screen(const fem::BodyModel& model, const ScreenReference& ref);
 
 // Breakage analysis with the screen in front: analyse()'s decision, except that when `ref` proves that
 // the body cannot break the decision is {analysed, no break, screened} and nothing else is computed.

@@ -109,13 +109,20 @@ bool tie_bound(const fem::BodyModel& model, const fem::LoadCase& lc, const std::
   const auto top = model.node_stress_bounds();
   double df2 = 0.0, near = 0.0, spread_tie = 0.0;
   scale = 0.0;
-  for (int k : ws.nodes) {
+  // ws.change holds |f~_k - f_r,k| until tau_max is known, tie_norm |T^_k|.
+  ws.change.resize(ws.nodes.size());
+  ws.tie_norm.resize(ws.nodes.size());
+  for (std::size_t i = 0; i < ws.nodes.size(); ++i) {
+    const int k = ws.nodes[i];
     const double tx = tie[2 * k], ty = tie[2 * k + 1];
     const double fx = f[2 * k] + t * tx, fy = f[2 * k + 1] + t * ty;
     const double dx = fx - f_ref[2 * k], dy = fy - f_ref[2 * k + 1];
     const double tk = std::sqrt(tx * tx + ty * ty);
+    const double dk = std::sqrt(dx * dx + dy * dy);
+    ws.change[i] = dk;
+    ws.tie_norm[i] = tk;
     df2 += dx * dx + dy * dy;
-    near += std::sqrt(dx * dx + dy * dy) * top[k];
+    near += dk * top[k];
     spread_tie += tk * top[k];
     scale += (std::abs(fx) + std::abs(fy) + std::abs(f_ref[2 * k]) + std::abs(f_ref[2 * k + 1])) * top[k];
     size += std::abs(t * ref.tie_disp[2 * k] * tx) + std::abs(t * ref.tie_disp[2 * k + 1] * ty);
@@ -126,6 +133,7 @@ bool tie_bound(const fem::BodyModel& model, const fem::LoadCase& lc, const std::
   const double tau_max = work / energy_low * (1.0 + 1e-9);
   b_max = near + tau_max * spread_tie;
   scale += tau_max * spread_tie;
+  for (std::size_t i = 0; i < ws.nodes.size(); ++i) ws.change[i] += tau_max * ws.tie_norm[i];
   return std::isfinite(b_max) && std::isfinite(scale);
 }
 

@@ -51,6 +51,8 @@ struct StaticsScratch {
   std::vector<double> f, tie;      // f~ and T^, 2 n_b
   std::vector<std::uint8_t> mark;  // n_b, all 0 between calls
   std::vector<int> nodes;          // the nodes either state touches, ascending
+  std::vector<double> change;      // per entry of `nodes`: the bound on |f^_k - f_r,k| of point 4, N
+  std::vector<double> tie_norm;    // per entry of `nodes`: |T^_k|, N per N
 };
 
 // Whether the load case holds the body by two pins: four constraints, x and y on one patch, then x and y
@@ -63,8 +65,9 @@ void remember_pins(const fem::BodyModel& model, const fem::LoadCase& lc, const s
                    PinnedReference& ref);
 
 // Points 1-4 for the current load case `lc` (two pins, pinned_route_applies) against the reference
-// forces `f_ref`: b_max = sum_k (|f~_k - f_r,k| + tau_max |T^_k|) max_e b_ek, which bounds every element's
-// stress change (Pa), and the stress scale of both states sum_k (|f^_k| + |f_r,k|) max_e b_ek (Pa, for
+// forces `f_ref`: per touched node the bound |f~_k - f_r,k| + tau_max |T^_k| on its force change (into
+// ws.nodes and ws.change); b_max = the sum of those bounds times max_e b_ek, which bounds every element's
+// stress change (Pa); and the stress scale of both states sum_k (|f^_k| + |f_r,k|) max_e b_ek (Pa, for
 // the rounding margin). Returns false when the level does not apply (no reference pins, pins too close,
 // the tie's energy not bounded away from 0). Only the nodes that either state touches are visited, in
 // ascending order (the sums are those of a loop over every node).

@@ -77,10 +77,13 @@ void Crusher::gather(const dem::World& world) {
   for (std::size_t i = 0; i < n; ++i) start_[i + 1] += start_[i];
   loads_.resize(start_[n]);
   fill_.assign(start_.begin(), start_.end() - 1);
-  // Contact data into particle i's body frame: x_body = R(-theta) (x - x_i).
+  // Contact data into particle i's body frame: x_body = R(-theta) (x - x_i), the rotation once per
+  // particle.
+  to_body_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) to_body_[i] = {std::cos(p.angle[i]), -std::sin(p.angle[i])};
   auto add = [&](std::uint32_t i, const dem::ContactGeometry& g, Vec2 force) {
-    const double c = std::cos(p.angle[i]);
-    const double s = -std::sin(p.angle[i]);
+    const double c = to_body_[i].x;
+    const double s = to_body_[i].y;
     auto local = [&](Vec2 x) { return rotate(x - p.position[i], c, s); };
     loads_[fill_[i]++] = {local(g.point), rotate(force, c, s), local(g.zone_a), local(g.zone_b)};
   };
@@ -118,9 +121,14 @@ bool Crusher::never_splits(const dem::Particles& p, std::uint32_t i) {
 
 void Crusher::build_missing_models(const dem::World& world) {
   const dem::Particles& p = world.particles();
+  // One look-up per candidate: its model, or a place in the list of those to build.
   std::vector<std::uint32_t> missing;
-  for (const Candidate& c : candidates_) {
-    if (!models_.count(p.id[c.index])) missing.push_back(c.index);
+  std::vector<std::size_t> slot_of_missing;
+  bodies_.resize(candidates_.size());
+  for (std::size_t k = 0; k < candidates_.size(); ++k) {
+    const auto it = models_.find(p.id[candidates_[k].index]);
+    bodies_[k] = it == models_.end() ? nullptr : it->second.get();
+    if (!bodies_[k]) missing.push_back(candidates_[k].index), slot_of_missing.push_back(k);
   }
   std::vector<std::unique_ptr<Body>> built(missing.size());
   const auto n = static_cast<std::ptrdiff_t>(missing.size());
@@ -136,17 +144,13 @@ void Crusher::build_missing_models(const dem::World& world) {
   for (std::size_t k = 0; k < missing.size(); ++k) {
     const std::int64_t id = p.id[missing[k]];
     if (built[k]) {
+      bodies_[slot_of_missing[k]] = built[k].get();
       models_.emplace(id, std::move(built[k]));
     } else {
       unmeshable_.emplace(id, 1);
       ++n_mesh_failures_;
       ++last_.mesh_failures;
     }
-  }
-  bodies_.resize(candidates_.size());
-  for (std::size_t k = 0; k < candidates_.size(); ++k) {
-    const auto it = models_.find(p.id[candidates_[k].index]);
-    bodies_[k] = it == models_.end() ? nullptr : it->second.get();
   }
 }
 
@@ -163,6 +167,9 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
 #pragma omp parallel for schedule(dynamic, 4)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     Body* body = bodies_[k];
+    // The next body's screen data asked for now arrives while this one is checked (a hint only).
+    if (screening_ && k + 1 < n && bodies_[k + 1])
+      breakage::prefetch_screen(bodies_[k + 1]->model, bodies_[k + 1]->reference);
     if (!body) continue;
     breakage::Scratch& scratch = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
     const auto loads = loads_of(candidates_[k]);
@@ -198,7 +205,7 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
   }
   n_analysed_ += last_.analysed;
   n_screened_ += last_.screened;
-  for (int l = 0; l < 3; ++l) n_screened_level_[l] += last_.screened_level[l];
+  for (int l = 0; l < breakage::kScreenLevels; ++l) n_screened_level_[l] += last_.screened_level[l];
   // 4. Topology change after the loop that found it.
   const std::vector<dem::SplitIds> ids = world.apply_splits(splits);
   for (std::size_t k = 0; k < ids.size(); ++k) {

@@ -41,9 +41,10 @@ struct BreakEvent {
 struct CheckStats {
   int analysed = 0;  // particles analysed in the last check (including the screened ones)
   int screened = 0;  // of which the breakage screen proved that they cannot break
-  // of which each level of the screen's proof settled (breakage::BreakageDecision::screen_level 1, 2, 3:
-  // statics, budget slack, per element)
-  int screened_level[3] = {0, 0, 0};
+  // of which each level of the screen's proof settled (breakage::BreakageDecision::screen_level 1 to 4:
+  // statics against the budget slack, statics per element, solved forces against the budget slack, solved
+  // forces per element)
+  int screened_level[breakage::kScreenLevels] = {};
   int breaking = 0;       // that met the criterion
   int vetoed = 0;         // whose split was vetoed (comminution limit, sliver, vertex cap, no cut)
   int mesh_failures = 0;  // that could not be meshed (counted, left whole)
@@ -69,7 +70,7 @@ class Crusher {
   // Totals over every check: particles analysed, and of those screened.
   std::int64_t n_analysed() const { return n_analysed_; }
   std::int64_t n_screened() const { return n_screened_; }
-  std::int64_t n_screened_at_level(int level) const { return n_screened_level_[level - 1]; }  // 1, 2, 3
+  std::int64_t n_screened_at_level(int level) const { return n_screened_level_[level - 1]; }  // 1 .. 4
   // Particles whose split was vetoed at least once (each counted once, however often it is re-analysed).
   std::int64_t n_vetoed() const { return n_vetoed_; }
   std::int64_t n_mesh_failures() const { return n_mesh_failures_; }
@@ -111,6 +112,7 @@ class Crusher {
   std::vector<std::uint32_t> start_;
   std::vector<std::uint32_t> fill_;
   std::vector<breakage::ContactLoad> loads_;
+  std::vector<Vec2> to_body_;  // per particle (cos theta, -sin theta): the rotation into its body frame
   std::vector<Candidate> candidates_;
   std::vector<Body*> bodies_;  // per candidate (null: no model)
   std::vector<breakage::BreakageDecision> decisions_;
@@ -122,7 +124,7 @@ class Crusher {
   std::int64_t n_mesh_failures_ = 0;
   std::int64_t n_analysed_ = 0;
   std::int64_t n_screened_ = 0;
-  std::int64_t n_screened_level_[3] = {0, 0, 0};
+  std::int64_t n_screened_level_[breakage::kScreenLevels] = {};
 };
 
 }  // namespace talus::protocols

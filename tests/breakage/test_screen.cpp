@@ -107,7 +107,9 @@ TEST(Screen, SlackIsTheLargestSafeChange) {
 // agrees that the body does not break; otherwise the decision is the full analysis's.
 struct ScreenTally {
   long checks = 0, screened = 0, breaks = 0;
-  long level[3] = {0, 0, 0};  // screened by statics, by the budget slack, by the per-element bounds
+  // screened by each level: statics against the budget slack, statics per element, solved forces against
+  // the budget slack, solved forces per element
+  long level[kScreenLevels] = {};
 };
 void screen_history(const fem::BodyModel& model, int body, Rng& rng, ScreenTally& t) {
   BreakageParams params;
@@ -129,7 +131,7 @@ void screen_history(const fem::BodyModel& model, int body, Rng& rng, ScreenTally
     t.breaks += full.breaks;
     if (screened_d.screened) {
       ++t.screened;
-      ASSERT_TRUE(screened_d.screen_level >= 1 && screened_d.screen_level <= 3);
+      ASSERT_TRUE(screened_d.screen_level >= 1 && screened_d.screen_level <= kScreenLevels);
       ++t.level[screened_d.screen_level - 1];
       ASSERT_FALSE(full.breaks) << body << " " << step;
       ASSERT_TRUE(full.analysed);
@@ -168,11 +170,11 @@ TEST(Screen, ScreenedBodiesNeverBreakAndTheRestAreAnalysedExactly) {
   EXPECT_GT(tally.breaks, 100) << "too few breaks: the test would prove little";
   EXPECT_GT(tally.screened, tally.checks / 4) << "the screen hardly ever works";
   // Every level of the proof is exercised.
-  EXPECT_GT(tally.level[0], 0);
-  EXPECT_GT(tally.level[1], 0);
-  EXPECT_GT(tally.level[2], 0);
-  std::printf("screened %ld of %ld checks: %ld by statics, %ld by the budget slack, %ld per element\n",
-              tally.screened, tally.checks, tally.level[0], tally.level[1], tally.level[2]);
+  for (int l = 0; l < kScreenLevels; ++l) EXPECT_GT(tally.level[l], 0) << "level " << l + 1;
+  std::printf(
+      "screened %ld of %ld checks: statics %ld by the budget slack, %ld per element; solved forces"
+      " %ld by the budget slack, %ld per element\n",
+      tally.screened, tally.checks, tally.level[0], tally.level[1], tally.level[2], tally.level[3]);
   RecordProperty("screened_fraction",
                  std::to_string(static_cast<double>(tally.screened) / static_cast<double>(tally.checks)));
 }

@@ -69,6 +69,17 @@ TEST(ScreenStatics, BoundCoversTheSolvedForcesAndStaysClose) {
       const double exact = solved_change(model, now.ws.gb, f_ref);
       // The solve rounds at ~1e-16 of the forces: 1e-12 of the scale is room for it, nothing more.
       EXPECT_LE(exact, b_max + 1e-12 * scale) << body << " " << step;
+      // Node by node (the per-element level's input): every solved change within its bound, and every
+      // node left out of the list unloaded in both states.
+      std::vector<double> node_bound(model.n_boundary(), 0.0);
+      ASSERT_EQ(statics.change.size(), statics.nodes.size());
+      for (std::size_t i = 0; i < statics.nodes.size(); ++i) node_bound[statics.nodes[i]] = statics.change[i];
+      double total = 0.0;
+      for (double v : f_ref) total += std::abs(v);
+      for (int k = 0; k < model.n_boundary(); ++k) {
+        const double d = std::hypot(now.ws.gb[2 * k] - f_ref[2 * k], now.ws.gb[2 * k + 1] - f_ref[2 * k + 1]);
+        ASSERT_LE(d, node_bound[k] + 1e-12 * total) << body << " " << step << " node " << k;
+      }
       ++applied;
       // Within ten steps of the reference the changes are small and the bound, second order in them,
       // should add little to the solved change.
