@@ -158,6 +158,7 @@ struct Workspace {
   std::vector<unsigned char> rows;  // constraint_block_influence: the rows of D v_k it forms (flags, list)
   std::vector<int> row_list;
   std::vector<PatchEntry> support_nodes;  // estimate_boundary_forces: the supported patches, node by node
+  std::vector<int> support_runs;          // support_blocks: their DOFs as runs, begin/end pairs
   std::vector<double> wk;
   std::vector<double> uacc;
   std::vector<double> smooth_tmp;  // stress recovery other than kCompatible

@@ -127,15 +127,23 @@ void BodyModel::support_blocks(const LoadCase& lc, Workspace& ws, SupportBlocks&
     begin[a + 1] = static_cast<int>(nodes.size());
   }
   // The pieces of Dbb (~80 kB for 200 elements) read below, asked for first (fem/prefetch.hpp): the
-  // loaded runs and the supported nodes' columns of each supported node's two rows.
+  // loaded runs and the supported nodes' columns of each supported node's two rows, the latter merged
+  // into runs of consecutive DOFs (a patch's nodes are neighbours) so that each line is asked for once.
+  std::vector<int>& runs = ws.support_runs;
+  runs.clear();
+  for (const PatchEntry& e : nodes) {
+    if (!runs.empty() && runs.back() == 2 * e.bnode)
+      runs.back() += 2;
+    else
+      runs.push_back(2 * e.bnode), runs.push_back(2 * e.bnode + 2);
+  }
   for (const PatchEntry& ea : nodes) {
     const double* dx = &dbb_[static_cast<std::size_t>(2 * ea.bnode) * m];
-    for (const double* row : {dx, dx + m}) {
-      for (std::size_t r = 0; r + 1 < ws.loaded_runs.size(); r += 2)
-        prefetch_range(row + ws.loaded_runs[r],
-                       static_cast<std::size_t>(ws.loaded_runs[r + 1] - ws.loaded_runs[r]) * sizeof(double));
-      for (const PatchEntry& eb : nodes) prefetch_range(row + 2 * eb.bnode, 2 * sizeof(double));
-    }
+    for (const double* row : {dx, dx + m})
+      for (const std::vector<int>* list : {&ws.loaded_runs, &runs})
+        for (std::size_t r = 0; r + 1 < list->size(); r += 2)
+          prefetch_range(row + (*list)[r],
+                         static_cast<std::size_t>((*list)[r + 1] - (*list)[r]) * sizeof(double));
   }
   for (int a = 0; a < out.n; ++a) {
     for (int qa = begin[a]; qa < begin[a + 1]; ++qa) {
