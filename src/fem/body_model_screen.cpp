@@ -26,6 +26,15 @@ double pair_norm_bound(const double a[3], const double b[3]) {
   return std::hypot(ca, cb) + h;
 }
 
+// Appends boundary node DOFs [dof, dof + 2) to `runs` (begin/end pairs), extending the last run when it
+// ends there.
+void append_to_runs(std::vector<int>& runs, int dof) {
+  if (!runs.empty() && runs.back() == dof)
+    runs.back() = dof + 2;
+  else
+    runs.insert(runs.end(), {dof, dof + 2});
+}
+
 // The rigid motions the supports hold: rows E_k = (d_x, d_y, (x_k x d) / size) of the saddle-point
 // system. The system is regular when E has full column rank (the flexibility block A is positive definite
 // on independent constraints); demand a smallest eigenvalue of E^T E of at least 1e-3 (E's entries are
@@ -131,12 +140,7 @@ void BodyModel::support_blocks(const LoadCase& lc, Workspace& ws, SupportBlocks&
   // into runs of consecutive DOFs (a patch's nodes are neighbours) so that each line is asked for once.
   std::vector<int>& runs = ws.support_runs;
   runs.clear();
-  for (const PatchEntry& e : nodes) {
-    if (!runs.empty() && runs.back() == 2 * e.bnode)
-      runs.back() += 2;
-    else
-      runs.push_back(2 * e.bnode), runs.push_back(2 * e.bnode + 2);
-  }
+  for (const PatchEntry& e : nodes) append_to_runs(runs, 2 * e.bnode);
   for (const PatchEntry& ea : nodes) {
     const double* dx = &dbb_[static_cast<std::size_t>(2 * ea.bnode) * m];
     for (const double* row : {dx, dx + m})
@@ -290,11 +294,7 @@ bool BodyModel::solve_supports_small(const LoadCase& lc, Workspace& ws) const {
   ws.loaded_runs.clear();
   for (std::size_t j = 0; j < m; j += 2) {
     if (ws.gb[j] == 0.0 && ws.gb[j + 1] == 0.0) continue;
-    const int dof = static_cast<int>(j);
-    if (!ws.loaded_runs.empty() && ws.loaded_runs.back() == dof)
-      ws.loaded_runs.back() = dof + 2;
-    else
-      ws.loaded_runs.insert(ws.loaded_runs.end(), {dof, dof + 2});
+    append_to_runs(ws.loaded_runs, static_cast<int>(j));
   }
   SupportBlocks blocks;
   support_blocks(lc, ws, blocks);
