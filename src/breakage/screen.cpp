@@ -244,6 +244,7 @@ void prefetch_screen(const fem::BodyModel& model, const ScreenReference& ref) {
   model.prefetch_boundary();
   if (!ref.valid || ref.hopeless) return;
   auto ask = [](const auto& v) { fem::prefetch_range(v.data(), v.size() * sizeof(v[0])); };
+  ask(model.node_stress_bounds());
   ask(ref.gb);
   if (!ref.pins.valid) return;
   ask(ref.pins.tie);

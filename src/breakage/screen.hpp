@@ -81,7 +81,8 @@ double element_slack(const HoekBrown& rock, double strength_factor, double sigma
 bool screen_applies(const fem::BodyModel& model, const BreakageParams& params);
 
 // A hint, no effect on any result: asks the memory system for what a screened check of this body reads
-// first (fem::BodyModel::prefetch_boundary, the reference's forces and its statics data). Called for the
+// first (fem::BodyModel::prefetch_boundary, the nodes' stress bounds, the reference's forces and its
+// statics data). Called for the
 // next body while one is being checked, its cache misses overlap with that check's work.
 void prefetch_screen(const fem::BodyModel& model, const ScreenReference& ref);
 

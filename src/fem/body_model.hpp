@@ -195,9 +195,8 @@ class BodyModel {
   int add_arc_patch(LoadCase& lc, double s0, double s1) const;
   int add_node_patch(LoadCase& lc, int bnode) const;
   // A hint, no effect on any result: asks the memory system for the boundary data that placing contact
-  // patches and the breakage screen's first levels read (corners, arc lengths, boundary nodes, the nodes'
-  // stress bounds), so that a check of a model in main memory waits for those cache misses together
-  // rather than one after another.
+  // patches reads (corners, arc lengths, boundary nodes), so that a check of a model in main memory
+  // waits for those cache misses together rather than one after another.
   void prefetch_boundary() const;
 
   // Solves the load case: support reactions, body-force balance, element stresses (into ws).

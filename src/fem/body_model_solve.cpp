@@ -49,7 +49,6 @@ void BodyModel::prefetch_boundary() const {
   prefetch_range(corners_.data(), corners_.size() * sizeof(Corner));
   prefetch_range(arc_.data(), arc_.size() * sizeof(double));
   prefetch_range(boundary_xy_.data(), boundary_xy_.size() * sizeof(Vec2));
-  prefetch_range(bound_node_.data(), bound_node_.size() * sizeof(double));
 }
 
 Vec2 BodyModel::body_force(const Workspace& ws) const {
