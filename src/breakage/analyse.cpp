@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 
+#include "fem/branchless.hpp"
 #include "fem/stress.hpp"
 
 namespace talus::breakage {
@@ -23,9 +24,9 @@ int contact_patch(const fem::BodyModel& model, const ContactLoad& c, fem::LoadCa
   double forward = fem::fmod_positive(sb - sa + p, p);  // arc from a to b, counter-clockwise
   const Vec2 mid_ab = model.boundary_point(sa + 0.5 * forward);
   const Vec2 mid_ba = model.boundary_point(sb + 0.5 * (p - forward));
-  if (length_squared(mid_ab - c.point) <= length_squared(mid_ba - c.point))
-    return model.add_arc_patch(lc, sa, sa + forward);
-  return model.add_arc_patch(lc, sb, sb + (p - forward));
+  // Either arc is as likely: one call with the chosen ends picked without a branch.
+  const bool ab = length_squared(mid_ab - c.point) <= length_squared(mid_ba - c.point);
+  return model.add_arc_patch(lc, fem::pick(ab, sa, sb), fem::pick(ab, sa + forward, sb + (p - forward)));
 }
 
 Vec2 contact_tangent(const fem::BodyModel& model, const ContactLoad& c) {
@@ -41,20 +42,42 @@ void build_equilibrium(const fem::BodyModel& model, std::span<const ContactLoad>
   lc.inertia = true;
 }
 
+// The contacts' order in a stable sort by force (ties keep the contact order). Contact i's place is
+// #{j : key_j < key_i} + #{j < i : key_j == key_i}, counted without branches, as which contact is the
+// weaker changes from check to check; with NaN keys (no such permutation) or many contacts, an insertion
+// sort (std::stable_sort would allocate its buffer at every check).
+void stable_order_by_force(std::span<const ContactLoad> contacts, std::vector<int>& order) {
+  constexpr int kRanked = 16;
+  const int n = static_cast<int>(contacts.size());
+  order.resize(n);
+  double key[kRanked];
+  bool finite = n <= kRanked;
+  for (int i = 0; i < n && finite; ++i) {
+    key[i] = length_squared(contacts[i].force);
+    finite = !std::isnan(key[i]);
+  }
+  if (finite) {
+    for (int i = 0; i < n; ++i) {
+      int place = 0;
+      for (int j = 0; j < n; ++j) place += (key[j] < key[i]) | ((key[j] == key[i]) & (j < i));
+      order[place] = i;
+    }
+    return;
+  }
+  for (int i = 0; i < n; ++i) {
+    const double k = length_squared(contacts[i].force);
+    int j = i;
+    for (; j > 0 && k < length_squared(contacts[order[j - 1]].force); --j) order[j] = order[j - 1];
+    order[j] = i;
+  }
+}
+
 void build_paper(const fem::BodyModel& model, std::span<const ContactLoad> contacts, std::vector<int>& order,
                  fem::LoadCase& lc) {
   lc.clear();
   const int n = static_cast<int>(contacts.size());
-  order.resize(n);
-  // The weakest contacts are pinned: pinning the strongest would delete the body's main load path. A
-  // stable sort by force (ties keep the contact order); insertion sort, as there are only a few contacts
-  // and std::stable_sort would allocate its buffer at every check.
-  for (int i = 0; i < n; ++i) {
-    const double key = length_squared(contacts[i].force);
-    int j = i;
-    for (; j > 0 && key < length_squared(contacts[order[j - 1]].force); --j) order[j] = order[j - 1];
-    order[j] = i;
-  }
+  // The weakest contacts are pinned: pinning the strongest would delete the body's main load path.
+  stable_order_by_force(contacts, order);
   if (n == 2) {
     const ContactLoad& pin = contacts[order[0]];
     const ContactLoad& roller = contacts[order[1]];

@@ -87,9 +87,15 @@ bool tie_bound(const fem::BodyModel& model, const fem::LoadCase& lc, const std::
   ws.mark.resize(m / 2, 0);
   for (int k : ref.nodes) ws.mark[k] = 1;
   for (const fem::PatchEntry& en : lc.entries) ws.mark[en.bnode] = 1;
-  ws.nodes.clear();
-  for (std::size_t k = 0; 2 * k < m; ++k)
-    if (ws.mark[k]) ws.nodes.push_back(static_cast<int>(k)), ws.mark[k] = 0;
+  // Compacted without a branch per node (the marks come in runs whose ends move from check to check).
+  ws.nodes.resize(m / 2);
+  std::size_t count = 0;
+  for (std::size_t k = 0; 2 * k < m; ++k) {
+    ws.nodes[count] = static_cast<int>(k);
+    count += ws.mark[k];
+    ws.mark[k] = 0;
+  }
+  ws.nodes.resize(count);
   // Point 3: a0 + t a1 = the first three terms of <T^, f~> with t the tie amount added to f; `size` sums
   // their magnitudes for the rounding allowance.
   double a0 = ref.tie_work, a1 = 0.0, du = 0.0, dt2 = 0.0, size = std::abs(ref.tie_work);

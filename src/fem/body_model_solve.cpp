@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "fem/body_model.hpp"
+#include "fem/branchless.hpp"
 #include "fem/prefetch.hpp"
 #include "fem/simd.hpp"
 
@@ -32,17 +33,18 @@ int BodyModel::edge_at(double s) const {
 double BodyModel::arc_position(Vec2 p) const {
   const std::size_t nc = corners_.size();
   const Corner* corners = corners_.data();
-  double best = std::numeric_limits<double>::infinity(), t_best = 0.0;
-  std::size_t k_best = nc;  // none yet
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  double best = kNone, arc = 0.0;
+  // The nearest point's arc position, without a branch on which corner's run holds it: every run's
+  // candidate is formed and the nearest kept (the first of equals, as "if (d < best)" keeps it).
   for (std::size_t k = 0; k < nc; ++k) {
     const Corner& c = corners[k];
-    const double t = std::clamp(dot(p - c.at, c.edge) / c.length2, 0.0, 1.0);
+    const double t = clamp01(dot(p - c.at, c.edge) / c.length2);
     const double d = length_squared(c.at + t * c.edge - p);
-    if (d < best) best = d, t_best = t, k_best = k;
+    keep_if_less(d, c.arc + t * c.run, best, arc);
   }
-  if (k_best == nc) return 0.0;
-  // The arc position of the nearest point, once, for the run it lies on.
-  return fmod_positive(corners[k_best].arc + t_best * corners[k_best].run, perimeter());
+  if (!(best < kNone)) return 0.0;  // no corners, or no distance below +inf
+  return fmod_positive(arc, perimeter());
 }
 
 void BodyModel::prefetch_boundary() const {
@@ -62,7 +64,7 @@ Vec2 BodyModel::boundary_point(double s) const {
   const double p = perimeter();
   double local = fmod_positive(s, p);
   if (local < 0.0) local += p;
-  const double xi = std::clamp((local - arc_[k]) / (arc_[k + 1] - arc_[k]), 0.0, 1.0);
+  const double xi = clamp01((local - arc_[k]) / (arc_[k + 1] - arc_[k]));
   const Vec2 a = boundary_xy_[k];
   const Vec2 b = boundary_xy_[(k + 1) % n_boundary()];
   return a + xi * (b - a);
@@ -93,7 +95,7 @@ int BodyModel::add_arc_patch(LoadCase& lc, double s0, double s1) const {
   if (len <= 1e-12 * p) {
     // Point force: linear interpolation between the edge's two nodes (consistent nodal force).
     const double h = arc_[k + 1] - arc_[k];
-    const double xi = std::clamp((s0 - base - arc_[k]) / h, 0.0, 1.0);
+    const double xi = clamp01((s0 - base - arc_[k]) / h);
     lc.entries.push_back({k, 1.0 - xi});
     lc.entries.push_back({(k + 1) % nb, xi});
   } else {

@@ -63,6 +63,7 @@ void Crusher::load(const CrusherState& s) {
   n_mesh_failures_ = s.n_mesh_failures;
   vetoed_ids_ = {s.vetoed_ids.begin(), s.vetoed_ids.end()};
   unmeshable_ = {s.unmeshable_ids.begin(), s.unmeshable_ids.end()};
+  known_.clear();
 }
 
 void Crusher::gather(const dem::World& world) {
@@ -93,12 +94,15 @@ void Crusher::gather(const dem::World& world) {
   }
   for (const dem::WallContact& c : world.wall_contacts()) add(c.i, c.geom, c.force);
   candidates_.clear();
+  known_.resize(n);
   for (std::uint32_t i = 0; i < n; ++i) {
     const std::uint32_t count = start_[i + 1] - start_[i];
     if (p.motion[i] != dem::Motion::kFree) continue;
     if (static_cast<int>(count) < config_.min_contacts) continue;
-    if (unmeshable_.count(p.id[i])) continue;
-    if (skip_unsplittable_ && vetoed_ids_.count(p.id[i]) && never_splits(p, i)) continue;
+    if (known_[i].id != p.id[i]) {  // else it passed both tests when it was given its model (known_)
+      if (unmeshable_.count(p.id[i])) continue;
+      if (skip_unsplittable_ && vetoed_ids_.count(p.id[i]) && never_splits(p, i)) continue;
+    }
     candidates_.push_back({i, start_[i], count});
   }
 }
@@ -115,6 +119,7 @@ bool Crusher::never_splits(const dem::Particles& p, std::uint32_t i) {
   if (no) {
     ++n_unsplittable_;
     models_.erase(id);  // never analysed again
+    known_[i] = {};
   }
   return no;
 }
@@ -126,9 +131,17 @@ void Crusher::build_missing_models(const dem::World& world) {
   std::vector<std::size_t> slot_of_missing;
   bodies_.resize(candidates_.size());
   for (std::size_t k = 0; k < candidates_.size(); ++k) {
-    const auto it = models_.find(p.id[candidates_[k].index]);
+    const std::uint32_t i = candidates_[k].index;
+    if (known_[i].id == p.id[i]) {
+      bodies_[k] = known_[i].body;
+      continue;
+    }
+    const auto it = models_.find(p.id[i]);
     bodies_[k] = it == models_.end() ? nullptr : it->second.get();
-    if (!bodies_[k]) missing.push_back(candidates_[k].index), slot_of_missing.push_back(k);
+    if (bodies_[k])
+      known_[i] = {p.id[i], bodies_[k]};
+    else
+      missing.push_back(i), slot_of_missing.push_back(k);
   }
   std::vector<std::unique_ptr<Body>> built(missing.size());
   const auto n = static_cast<std::ptrdiff_t>(missing.size());
@@ -145,6 +158,7 @@ void Crusher::build_missing_models(const dem::World& world) {
     const std::int64_t id = p.id[missing[k]];
     if (built[k]) {
       bodies_[slot_of_missing[k]] = built[k].get();
+      known_[missing[k]] = {id, built[k].get()};
       models_.emplace(id, std::move(built[k]));
     } else {
       unmeshable_.emplace(id, 1);
@@ -198,6 +212,7 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
       // split it: never_splits, in gather); it is counted once.
       ++last_.vetoed;
       if (vetoed_ids_.insert(p.id[i]).second) ++n_vetoed_;
+      known_[i] = {};  // the next gather asks whether any cut could split it
       continue;
     }
     events.push_back(break_event(world, i, axial_strain, d, point, dir, *cut));

@@ -115,6 +115,14 @@ class Crusher {
   std::vector<Vec2> to_body_;  // per particle (cos theta, -sin theta): the rotation into its body frame
   std::vector<Candidate> candidates_;
   std::vector<Body*> bodies_;  // per candidate (null: no model)
+  // Per particle index, the particle last given its model there: while the index still holds that id,
+  // the particle has the model, is not unmeshable, and was not vetoed since (a veto clears the entry),
+  // so gather and build_missing_models need none of their hash look-ups for it. Ids are never reused.
+  struct Known {
+    std::int64_t id = -1;
+    Body* body = nullptr;
+  };
+  std::vector<Known> known_;
   std::vector<breakage::BreakageDecision> decisions_;
   CheckStats last_;
   bool screening_ = true;

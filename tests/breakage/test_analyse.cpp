@@ -324,3 +324,102 @@ TEST(Decide, RatAndIndByCountAndByAreaFromTheElements) {
     EXPECT_NEAR(d.ind, ind, 1e-12 * ind) << by_area;
   }
 }
+
+// A contact's patch is the arc between its crossing points whose middle is nearer the overlap centroid
+// (ties: the counter-clockwise one from zone_a). build_load_case must follow this rule as evaluated here
+// on boundary_point, bit for bit, for centroids all over the body and for near-ties down to round-off:
+// the guard for any faster way of deciding it (a corner-only shortcut with a fallback near ties was
+// tried, passed this test - and failed it with the fallback's margin set to zero - but was slower).
+TEST(Analyse, ContactPatchIsTheArcWhoseMiddleIsNearerTheCentroid) {
+  const Particle part(1.0);
+  fem::BodyModelOptions o;
+  o.elastic.thickness = 0.01;
+  const fem::BodyModel model(part.poly, o);
+  const double p = model.perimeter();
+  BreakageParams params;
+  params.support = Support::kEquilibrium;
+  Scratch scratch;
+  Rng rng(2026);
+  int near_ties = 0, second_arc = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const double sa = rng.uniform(0.0, p), sb = sa + rng.uniform(0.02, 0.98) * p;
+    const Vec2 za = model.boundary_point(sa), zb = model.boundary_point(sb);
+    const double a = model.arc_position(za), b = model.arc_position(zb);
+    const double forward = fem::fmod_positive(b - a + p, p);
+    const Vec2 m_ab = model.boundary_point(a + 0.5 * forward),
+               m_ba = model.boundary_point(b + 0.5 * (p - forward));
+    Vec2 x{rng.uniform(-0.008, 0.008), rng.uniform(-0.007, 0.007)};
+    if (trial % 2 ==
+        1) {  // on the bisector of the two middles, then off it by 1e-20 to 1e-2 of their distance
+      const Vec2 d = m_ba - m_ab;
+      const double off = (trial % 4 == 1 ? 1.0 : -1.0) * 0.01 * std::pow(10.0, -rng.uniform(0.0, 18.0));
+      x = 0.5 * (m_ab + m_ba) + off * d + rng.uniform(-0.5, 0.5) * perp(d);
+      near_ties += std::abs(off) < 1e-12 ? 1 : 0;
+    }
+    const bool first = length_squared(m_ab - x) <= length_squared(m_ba - x);
+    second_arc += first ? 0 : 1;
+    fem::LoadCase want;
+    const int w =
+        first ? model.add_arc_patch(want, a, a + forward) : model.add_arc_patch(want, b, b + (p - forward));
+    const std::vector<ContactLoad> contacts{{x, {0.0, 1.0}, za, zb}};
+    ASSERT_TRUE(build_load_case(model, contacts, params, scratch));
+    const fem::LoadCase& got = scratch.load_case;
+    const fem::Patch& pg = got.patches[got.loads[0].patch];
+    const fem::Patch& pw = want.patches[w];
+    ASSERT_EQ(pg.end - pg.begin, pw.end - pw.begin) << trial;
+    for (int i = 0; i < pw.end - pw.begin; ++i) {
+      EXPECT_EQ(got.entries[pg.begin + i].bnode, want.entries[pw.begin + i].bnode) << trial;
+      EXPECT_EQ(got.entries[pg.begin + i].weight, want.entries[pw.begin + i].weight) << trial;
+    }
+  }
+  EXPECT_GT(near_ties, 100);    // ties to within round-off occur
+  EXPECT_GT(second_arc, 1000);  // and both arcs are chosen
+}
+
+// Paper support pins the two weakest contacts and loads the rest, in the order of a stable sort by force
+// magnitude: checked against std::stable_sort for contact sets with many equal forces, small ones
+// (ranked without branches) and large ones (more than 16 contacts: insertion sort).
+TEST(Analyse, PaperOrdersContactsAsAStableSortByForce) {
+  const Particle part(1.0);
+  const fem::BodyModel model(part.poly, {});
+  const double p = model.perimeter();
+  BreakageParams params;
+  Scratch scratch;
+  Rng rng(11);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 3 + trial % 20;
+    std::vector<ContactLoad> contacts;
+    for (int i = 0; i < n; ++i) {
+      const double s = (i + 0.5) * p / n;
+      const Vec2 a = model.boundary_point(s - 0.1 * p / n), b = model.boundary_point(s + 0.1 * p / n);
+      // ties are common: four magnitudes, along the axes so that equal magnitudes square alike
+      const double magnitude = 1.0 + std::floor(rng.uniform(0.0, 4.0));
+      const Vec2 f = (i % 2 == 0 ? Vec2{magnitude, 0.0} : Vec2{0.0, -magnitude});
+      contacts.push_back({0.5 * (a + b), f, a, b});
+    }
+    std::vector<int> want(n);
+    for (int i = 0; i < n; ++i) want[i] = i;
+    std::stable_sort(want.begin(), want.end(), [&](int x, int y) {
+      return length_squared(contacts[x].force) < length_squared(contacts[y].force);
+    });
+    ASSERT_TRUE(build_load_case(model, contacts, params, scratch));
+    const fem::LoadCase& lc = scratch.load_case;
+    ASSERT_EQ(static_cast<int>(lc.loads.size()), n - 2) << trial;
+    ASSERT_EQ(lc.constraints.size(), 4u);
+    // the patches come in sorted order, pins first (two constraints each), then the loads: patch k is
+    // the one nearest contact want[k] (the contacts are p / n apart along the outline)
+    for (int k = 0; k < n; ++k) {
+      int nearest = 0;
+      for (int i = 1; i < n; ++i)
+        if (length(lc.patches[k].mean - contacts[i].point) <
+            length(lc.patches[k].mean - contacts[nearest].point))
+          nearest = i;
+      EXPECT_EQ(nearest, want[k]) << trial << " " << k;
+      if (k >= 2) {
+        EXPECT_EQ(lc.loads[k - 2].force, contacts[want[k]].force) << trial << " " << k;
+      }
+    }
+    EXPECT_EQ(lc.constraints[0].patch, 0);
+    EXPECT_EQ(lc.constraints[2].patch, 1);
+  }
+}
