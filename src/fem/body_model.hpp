@@ -198,6 +198,10 @@ class BodyModel {
   // patches reads (corners, arc lengths, boundary nodes), so that a check of a model in main memory
   // waits for those cache misses together rather than one after another.
   void prefetch_boundary() const;
+  // A hint as well: asks for the model's own fields that prefetch_boundary() and a check read first (the
+  // boundary arrays' bounds, the mesh sizes), so that a prefetch_boundary() one body later need not wait
+  // for them.
+  void prefetch_fields() const;
 
   // Solves the load case: support reactions, body-force balance, element stresses (into ws).
   SolveStatus solve(const LoadCase& lc, Workspace& ws, SolvePath path = SolvePath::kAuto) const;

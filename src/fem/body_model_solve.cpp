@@ -22,9 +22,15 @@ int BodyModel::edge_at(double s) const {
     return std::clamp(static_cast<int>(it - arc_.begin()) - 1, 0, nb - 1);
   }
   // The last k with arc_[k] <= s, which std::upper_bound - 1 would find (arc_[0] = 0 <= s < arc_[nb]):
-  // boundary nodes are nearly evenly spaced, so a proportional guess is a step or two away from it.
+  // boundary nodes are nearly evenly spaced, so a proportional guess is a step or two away from it (in
+  // biaxial-wb-500: 44 % exact, 98.5 % within two). Two steps down and two up without branches (a step
+  // never leaves [0, nb - 1]: arc_[0] <= s and arc_[nb] > s), then loops for the rest.
   const double* arc = arc_.data();
   int k = std::min(static_cast<int>(s / p * nb), nb - 1);
+  k -= arc[k] > s;
+  k -= arc[k] > s;
+  k += arc[k + 1] <= s;
+  k += arc[k + 1] <= s;
   while (k > 0 && arc[k] > s) --k;
   while (k + 1 < nb && arc[k + 1] <= s) ++k;
   return k;
@@ -51,6 +57,15 @@ void BodyModel::prefetch_boundary() const {
   prefetch_range(corners_.data(), corners_.size() * sizeof(Corner));
   prefetch_range(arc_.data(), arc_.size() * sizeof(double));
   prefetch_range(boundary_xy_.data(), boundary_xy_.size() * sizeof(Vec2));
+}
+
+void BodyModel::prefetch_fields() const {
+  __builtin_prefetch(&mesh_.elements);
+  __builtin_prefetch(&mesh_.boundary);
+  __builtin_prefetch(&arc_);
+  __builtin_prefetch(&boundary_xy_);
+  __builtin_prefetch(&corners_);
+  __builtin_prefetch(&bound_node_);
 }
 
 Vec2 BodyModel::body_force(const Workspace& ws) const {

@@ -1,5 +1,7 @@
 #include "protocols/crusher.hpp"
 
+#include "fem/prefetch.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -184,6 +186,11 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
     // The next body's screen data asked for now arrives while this one is checked (a hint only).
     if (screening_ && k + 1 < n && bodies_[k + 1])
       breakage::prefetch_screen(bodies_[k + 1]->model, bodies_[k + 1]->reference);
+    // And the fields of the body after it, which that prefetch will read.
+    if (screening_ && k + 2 < n && bodies_[k + 2]) {
+      bodies_[k + 2]->model.prefetch_fields();
+      fem::prefetch_range(&bodies_[k + 2]->reference, sizeof(breakage::ScreenReference));
+    }
     if (!body) continue;
     breakage::Scratch& scratch = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
     const auto loads = loads_of(candidates_[k]);
