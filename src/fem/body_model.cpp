@@ -102,6 +102,7 @@ BodyModel::BodyModel(std::span<const Vec2> polygon, const BodyModelOptions& opti
     const Vec2 b = mesh_.nodes[mesh_.boundary[(k + 1) % nb]];
     arc_[k + 1] = arc_[k] + length(b - boundary_xy_[k]);
   }
+  nodes_per_length_ = nb / perimeter();
   // Corners: the outline between two consecutive corners is one straight run of boundary edges, so the
   // arc length of a point is that of the corner plus its distance along the run.
   const Polygon ccw = make_ccw(Polygon(polygon.begin(), polygon.end()));

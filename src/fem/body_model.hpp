@@ -308,6 +308,7 @@ class BodyModel {
   double d11_ = 0.0, d12_ = 0.0, d33_ = 0.0;
   double total_area_ = 0.0;
   std::vector<double> arc_;        // arc length at boundary node k (size n_b + 1; last = perimeter)
+  double nodes_per_length_ = 0.0;  // n_b / perimeter, 1/m: edge_at's first guess
   std::vector<Vec2> boundary_xy_;  // boundary node k's position (mesh_.nodes[mesh_.boundary[k]])
   // The body's vertices (ccw), for O(n_vertices) projections; one array, so that a check whose model is
   // in main memory waits for few cache lines.

@@ -23,14 +23,16 @@ int BodyModel::edge_at(double s) const {
   }
   // The last k with arc_[k] <= s, which std::upper_bound - 1 would find (arc_[0] = 0 <= s < arc_[nb]):
   // boundary nodes are nearly evenly spaced, so a proportional guess is a step or two away from it (in
-  // biaxial-wb-500: 44 % exact, 98.5 % within two). Two steps down and two up without branches (a step
-  // never leaves [0, nb - 1]: arc_[0] <= s and arc_[nb] > s), then loops for the rest.
+  // biaxial-wb-500: 44 % exact, 98.5 % within two). In the window of five edges [lo, lo + 5) around it,
+  // k is lo plus the number of arc_[lo + 1 .. lo + 4] at or below s: independent loads and no branch,
+  // where stepping from the guess would chain them. Outside the window, loops.
   const double* arc = arc_.data();
-  int k = std::min(static_cast<int>(s / p * nb), nb - 1);
-  k -= arc[k] > s;
-  k -= arc[k] > s;
-  k += arc[k + 1] <= s;
-  k += arc[k + 1] <= s;
+  int k = std::min(static_cast<int>(s * nodes_per_length_), nb - 1);
+  if (nb >= 5) {
+    const int lo = std::clamp(k - 2, 0, nb - 5);
+    const int in = (arc[lo + 1] <= s) + (arc[lo + 2] <= s) + (arc[lo + 3] <= s) + (arc[lo + 4] <= s);
+    if (arc[lo] <= s && s < arc[lo + 5]) return lo + in;
+  }
   while (k > 0 && arc[k] > s) --k;
   while (k + 1 < nb && arc[k + 1] <= s) ++k;
   return k;
