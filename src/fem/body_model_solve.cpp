@@ -42,17 +42,16 @@ double BodyModel::arc_position(Vec2 p) const {
   const std::size_t nc = corners_.size();
   const Corner* corners = corners_.data();
   constexpr double kNone = std::numeric_limits<double>::infinity();
-  double best = kNone, arc = 0.0;
   // The nearest point's arc position, without a branch on which corner's run holds it: every run's
   // candidate is formed and the nearest kept (the first of equals, as "if (d < best)" keeps it).
+  KeepSmallest nearest(kNone, 0.0);
   for (std::size_t k = 0; k < nc; ++k) {
     const Corner& c = corners[k];
     const double t = clamp01(dot(p - c.at, c.edge) / c.length2);
-    const double d = length_squared(c.at + t * c.edge - p);
-    keep_if_less(d, c.arc + t * c.run, best, arc);
+    nearest.offer(length_squared(c.at + t * c.edge - p), c.arc + t * c.run);
   }
-  if (!(best < kNone)) return 0.0;  // no corners, or no distance below +inf
-  return fmod_positive(arc, perimeter());
+  if (!(nearest.key() < kNone)) return 0.0;  // no corners, or no distance below +inf
+  return fmod_positive(nearest.value(), perimeter());
 }
 
 void BodyModel::prefetch_boundary() const {

@@ -23,18 +23,50 @@ inline double clamp01(double v) {
 #endif
 }
 
-// if (d < best) { best = d; value = v; } (false when either is NaN).
-inline void keep_if_less(double d, double v, double& best, double& value) {
+// The (key, value) pair of the smallest key offered: offer(d, v) does "if (d < key) { key = d; value = v;
+// }" (false when either is NaN, so the first of equal keys stays). Both halves travel in one SSE
+// register: one compare, its lane copied to both, one select.
+class KeepSmallest {
+ public:
+  KeepSmallest(double key, double value) {
 #if defined(__SSE2__)
-  const __m128d dd = _mm_set_sd(d), bb = _mm_set_sd(best);
-  const __m128d less = _mm_cmplt_sd(dd, bb);  // all ones when d < best, ordered
-  best = _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(less, dd), _mm_andnot_pd(less, bb)));
-  const __m128d vv = _mm_set_sd(v), kept = _mm_set_sd(value);
-  value = _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(less, vv), _mm_andnot_pd(less, kept)));
+    kv_ = _mm_set_pd(value, key);
 #else
-  if (d < best) best = d, value = v;
+    key_ = key, value_ = value;
 #endif
-}
+  }
+  void offer(double key, double value) {
+#if defined(__SSE2__)
+    const __m128d c = _mm_set_pd(value, key);
+    const __m128d less = _mm_cmplt_sd(c, kv_);         // lane 0: all ones when key < kept key
+    const __m128d both = _mm_unpacklo_pd(less, less);  // that lane in both
+    kv_ = _mm_or_pd(_mm_and_pd(both, c), _mm_andnot_pd(both, kv_));
+#else
+    if (key < key_) key_ = key, value_ = value;
+#endif
+  }
+  double key() const {
+#if defined(__SSE2__)
+    return _mm_cvtsd_f64(kv_);
+#else
+    return key_;
+#endif
+  }
+  double value() const {
+#if defined(__SSE2__)
+    return _mm_cvtsd_f64(_mm_unpackhi_pd(kv_, kv_));
+#else
+    return value_;
+#endif
+  }
+
+ private:
+#if defined(__SSE2__)
+  __m128d kv_;  // lane 0 the key, lane 1 the value
+#else
+  double key_, value_;
+#endif
+};
 
 // c ? a : b.
 inline double pick(bool c, double a, double b) {

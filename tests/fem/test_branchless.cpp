@@ -46,16 +46,20 @@ TEST(Branchless, Clamp01IsStdClampBitForBit) {
   for (double v : probes()) EXPECT_EQ(bits(fem::clamp01(v)), bits(std::clamp(v, 0.0, 1.0))) << v;
 }
 
-TEST(Branchless, KeepIfLessIsTheIfBitForBit) {
+TEST(Branchless, KeepSmallestIsTheIfBitForBit) {
+  // Sequences of offers (keys with repeats, NaN, infinities, signed zeros), each against the plain loop.
   const std::vector<double> v = probes();
-  for (std::size_t i = 0; i < v.size(); i += 7)
-    for (std::size_t j = 0; j < v.size(); j += 11) {
-      double best = v[i], value = -v[j], want_best = v[i], want_value = -v[j];
-      fem::keep_if_less(v[j], v[(i + j) % v.size()], best, value);
-      if (v[j] < want_best) want_best = v[j], want_value = v[(i + j) % v.size()];
-      EXPECT_EQ(bits(best), bits(want_best)) << i << " " << j;
-      EXPECT_EQ(bits(value), bits(want_value)) << i << " " << j;
+  for (std::size_t i = 0; i < v.size(); i += 7) {
+    fem::KeepSmallest kept(v[i], -v[i]);
+    double key = v[i], value = -v[i];
+    for (std::size_t j = 0; j < 40; ++j) {
+      const double d = v[(i * 31 + j * 17) % v.size()], x = v[(i + j) % v.size()];
+      kept.offer(d, x);
+      if (d < key) key = d, value = x;
+      EXPECT_EQ(bits(kept.key()), bits(key)) << i << " " << j;
+      EXPECT_EQ(bits(kept.value()), bits(value)) << i << " " << j;
     }
+  }
 }
 
 TEST(Branchless, PickIsTheConditional) {
