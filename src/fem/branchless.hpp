@@ -1,8 +1,9 @@
 #pragma once
 // Branch-free forms of small decisions that the patch placement takes for every corner and every
-// contact, where which way they go changes from call to call (a mispredicted branch costs ~15 cycles,
-// a corner's whole distance ~10). Each gives bit for bit the value of the plain C++ it replaces, NaN and
-// signed zeros included, so results do not change.
+// contact, where which way they go changes from call to call, so that a branch on them is often
+// mispredicted (callgrind's branch simulator: ~5 per arc_position call before; docs/performance.md).
+// Each gives bit for bit the value of the plain C++ it replaces, NaN and signed zeros included, so
+// results do not change.
 #include <algorithm>
 
 #if defined(__SSE2__)

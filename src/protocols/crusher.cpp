@@ -1,13 +1,12 @@
 #include "protocols/crusher.hpp"
 
-#include "fem/prefetch.hpp"
-
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "fem/prefetch.hpp"
 #include "geometry/split.hpp"
 #include "geometry/splittable.hpp"
 
