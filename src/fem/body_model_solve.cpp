@@ -61,12 +61,14 @@ void BodyModel::prefetch_boundary() const {
 }
 
 void BodyModel::prefetch_fields() const {
-  __builtin_prefetch(&mesh_.elements);
-  __builtin_prefetch(&mesh_.boundary);
-  __builtin_prefetch(&arc_);
-  __builtin_prefetch(&boundary_xy_);
-  __builtin_prefetch(&corners_);
-  __builtin_prefetch(&bound_node_);
+  // Each vector's bounds may straddle two lines: prefetch_range asks for both.
+  auto ask = [](const auto& field) { prefetch_range(&field, sizeof(field)); };
+  ask(mesh_.elements);
+  ask(mesh_.boundary);
+  ask(arc_);
+  ask(boundary_xy_);
+  ask(corners_);
+  ask(bound_node_);
 }
 
 Vec2 BodyModel::body_force(const Workspace& ws) const {
