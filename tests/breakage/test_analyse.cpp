@@ -349,8 +349,9 @@ TEST(Analyse, ContactPatchIsTheArcWhoseMiddleIsNearerTheCentroid) {
     const Vec2 m_ab = model.boundary_point(a + 0.5 * forward),
                m_ba = model.boundary_point(b + 0.5 * (p - forward));
     Vec2 x{rng.uniform(-0.008, 0.008), rng.uniform(-0.007, 0.007)};
-    if (trial % 2 ==
-        1) {  // on the bisector of the two middles, then off it by 1e-20 to 1e-2 of their distance
+    // Every other trial: on the bisector of the two middles, then off it by 1e-20 to 1e-2 of their
+    // distance.
+    if (trial % 2 == 1) {
       const Vec2 d = m_ba - m_ab;
       const double off = (trial % 4 == 1 ? 1.0 : -1.0) * 0.01 * std::pow(10.0, -rng.uniform(0.0, 18.0));
       x = 0.5 * (m_ab + m_ba) + off * d + rng.uniform(-0.5, 0.5) * perp(d);
