@@ -11,21 +11,41 @@
 namespace talus::breakage {
 namespace {
 
+// Whether the hint proves the arc choice for middles at arc positions m_ab, m_ba and centroid c
+// (PatchHint). Allowance: 1e-12 of the coordinate scale per rounded distance or boundary point, each some
+// hundred times its rounding; the moves' sums get 1e-12 relative for theirs.
+bool choice_holds(const fem::BodyModel& model, const PatchHint& h, double m_ab, double m_ba, Vec2 c) {
+  const double e = 1e-12 * (model.coordinate_scale() + std::abs(c.x) + std::abs(c.y) + std::abs(h.point.x) +
+                            std::abs(h.point.y));
+  const double moved_c = std::abs(c.x - h.point.x) + std::abs(c.y - h.point.y);
+  const double moves =
+      (std::abs(m_ab - h.mid_ab) + std::abs(m_ba - h.mid_ba) + 2.0 * moved_c) * (1.0 + 1e-12);
+  return std::abs(h.gap) > moves + 16.0 * e;
+}
+
 // Adds the patch of a contact: the part of the body's boundary between the two crossing points that lies
 // in the overlap (of the two arcs between them, the one whose middle is nearer the overlap centroid).
-int contact_patch(const fem::BodyModel& model, const ContactLoad& c, fem::LoadCase& lc) {
+// With a hint, the same patch from less work (PatchHint), and the hint refreshed.
+int contact_patch(const fem::BodyModel& model, const ContactLoad& c, fem::LoadCase& lc, PatchHint* h) {
   const double p = model.perimeter();
   if (length_squared(c.zone_b - c.zone_a) <= 1e-24 * p * p) {
-    const double s = model.arc_position(c.point);
+    const double s = h ? model.arc_position(c.point, h->a) : model.arc_position(c.point);
     return model.add_arc_patch(lc, s, s);
   }
-  const double sa = model.arc_position(c.zone_a);
-  const double sb = model.arc_position(c.zone_b);
+  const double sa = h ? model.arc_position(c.zone_a, h->a) : model.arc_position(c.zone_a);
+  const double sb = h ? model.arc_position(c.zone_b, h->b) : model.arc_position(c.zone_b);
   double forward = fem::fmod_positive(sb - sa + p, p);  // arc from a to b, counter-clockwise
-  const Vec2 mid_ab = model.boundary_point(sa + 0.5 * forward);
-  const Vec2 mid_ba = model.boundary_point(sb + 0.5 * (p - forward));
+  const double m_ab = sa + 0.5 * forward, m_ba = sb + 0.5 * (p - forward);
+  bool ab;
+  if (h && choice_holds(model, *h, m_ab, m_ba, c.point)) {
+    ab = h->gap > 0.0;
+  } else {
+    const double d_ab = length_squared(model.boundary_point(m_ab) - c.point);
+    const double d_ba = length_squared(model.boundary_point(m_ba) - c.point);
+    ab = d_ab <= d_ba;
+    if (h) *h = {h->a, h->b, c.point, m_ab, m_ba, std::sqrt(d_ba) - std::sqrt(d_ab)};
+  }
   // Either arc is as likely: one call with the chosen ends picked without a branch.
-  const bool ab = length_squared(mid_ab - c.point) <= length_squared(mid_ba - c.point);
   return model.add_arc_patch(lc, fem::pick(ab, sa, sb), fem::pick(ab, sa + forward, sb + (p - forward)));
 }
 
@@ -35,10 +55,16 @@ Vec2 contact_tangent(const fem::BodyModel& model, const ContactLoad& c) {
   return model.boundary_tangent(model.arc_position(c.point));
 }
 
+// Contact i's hint, or none.
+PatchHint* hint_of(std::span<PatchHint> hints, std::size_t i) {
+  return hints.empty() ? nullptr : &hints[i];
+}
+
 void build_equilibrium(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                       fem::LoadCase& lc) {
+                       std::span<PatchHint> hints, fem::LoadCase& lc) {
   lc.clear();
-  for (const ContactLoad& c : contacts) lc.loads.push_back({contact_patch(model, c, lc), c.force});
+  for (std::size_t i = 0; i < contacts.size(); ++i)
+    lc.loads.push_back({contact_patch(model, contacts[i], lc, hint_of(hints, i)), contacts[i].force});
   lc.inertia = true;
 }
 
@@ -72,8 +98,8 @@ void stable_order_by_force(std::span<const ContactLoad> contacts, std::vector<in
   }
 }
 
-void build_paper(const fem::BodyModel& model, std::span<const ContactLoad> contacts, std::vector<int>& order,
-                 fem::LoadCase& lc) {
+void build_paper(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                 std::span<PatchHint> hints, std::vector<int>& order, fem::LoadCase& lc) {
   lc.clear();
   const int n = static_cast<int>(contacts.size());
   // The weakest contacts are pinned: pinning the strongest would delete the body's main load path.
@@ -81,20 +107,20 @@ void build_paper(const fem::BodyModel& model, std::span<const ContactLoad> conta
   if (n == 2) {
     const ContactLoad& pin = contacts[order[0]];
     const ContactLoad& roller = contacts[order[1]];
-    const int pp = contact_patch(model, pin, lc);
+    const int pp = contact_patch(model, pin, lc, hint_of(hints, order[0]));
     lc.constraints.push_back({pp, {1.0, 0.0}});
     lc.constraints.push_back({pp, {0.0, 1.0}});
     // The roller is free along the contact normal, where its normal force is applied, and held along the
     // tangent; its tangential force is replaced by the reaction.
     const Vec2 t = contact_tangent(model, roller);
-    const int pr = contact_patch(model, roller, lc);
+    const int pr = contact_patch(model, roller, lc, hint_of(hints, order[1]));
     lc.loads.push_back({pr, roller.force - dot(roller.force, t) * t});
     lc.constraints.push_back({pr, t});
     return;
   }
   for (int k = 0; k < n; ++k) {
     const ContactLoad& c = contacts[order[k]];
-    const int pa = contact_patch(model, c, lc);
+    const int pa = contact_patch(model, c, lc, hint_of(hints, order[k]));
     if (k < 2) {
       lc.constraints.push_back({pa, {1.0, 0.0}});
       lc.constraints.push_back({pa, {0.0, 1.0}});
@@ -118,16 +144,16 @@ bool crosses(const fem::BodyModel& model, int element, const Line& line) {
 }
 
 bool build_load_case(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                     const BreakageParams& params, Scratch& scratch) {
+                     const BreakageParams& params, Scratch& scratch, std::span<PatchHint> hints) {
   // Nothing to analyse when every force is zero (a sum of force magnitudes that is 0; NaN forces go on).
   bool loaded = false;
   for (const ContactLoad& c : contacts) loaded = loaded || !(c.force.x == 0.0 && c.force.y == 0.0);
   if (!loaded) return false;
   if (params.support == Support::kPaper) {
     if (contacts.size() < 2) return false;
-    build_paper(model, contacts, scratch.order, scratch.load_case);
+    build_paper(model, contacts, hints, scratch.order, scratch.load_case);
   } else {
-    build_equilibrium(model, contacts, scratch.load_case);
+    build_equilibrium(model, contacts, hints, scratch.load_case);
   }
   return true;
 }
@@ -137,7 +163,7 @@ BreakageDecision solve_and_decide(const fem::BodyModel& model, std::span<const C
   fem::SolveStatus status = model.solve(scratch.load_case, scratch.ws);
   const bool fallback = params.support == Support::kPaper && status != fem::SolveStatus::kOk;
   if (fallback) {  // e.g. both pinned contacts at the same place
-    build_equilibrium(model, contacts, scratch.load_case);
+    build_equilibrium(model, contacts, {}, scratch.load_case);
     status = model.solve(scratch.load_case, scratch.ws);
   }
   if (status != fem::SolveStatus::kOk) {

@@ -82,6 +82,21 @@ struct FirstPlastic {
 
 enum class LineSource { kNone, kFit, kSingleElement };
 
+// What placing a contact's patch last found, so that the next placement for a contact nearby can skip
+// most of its work: the crossing points' arc searches (fem::ArcHint) and the choice of arc. The patch is
+// the arc between the crossing points whose middle is nearer the overlap centroid c (the first when
+// both are as near); with m_ab, m_ba the arc positions of the two middles, the boundary point at arc
+// position s moves by at most |ds| (arc length is the boundary's length), so each middle's distance
+// from c moves by at most |dm| + |dc| from the hint's. While |gap| exceeds the sum of those moves for
+// both middles, plus rounding allowances, the nearer middle is the hint's (gap > 0: the arc from a to
+// b). A speed hint only: any hint of the same model gives the same patch.
+struct PatchHint {
+  fem::ArcHint a, b;                  // zone_a's (or a point contact's) and zone_b's arc searches
+  Vec2 point{};                       // c, m
+  double mid_ab = 0.0, mid_ba = 0.0;  // m_ab, m_ba, m
+  double gap = 0.0;                   // |middle of b->a - c| - |middle of a->b - c|, m (0: no hint)
+};
+
 // How many levels the screen's proof has (BreakageDecision::screen_level 1 .. kScreenLevels).
 inline constexpr int kScreenLevels = 4;
 
@@ -117,8 +132,10 @@ BreakageDecision analyse(const fem::BodyModel& model, std::span<const ContactLoa
 // the body's inertia) and returns false when there is nothing to analyse (no contact, no force, or fewer
 // than two contacts with paper support). solve_and_decide() solves that load case - paper falls back to
 // equilibrium when its supports are singular - and decides.
+// With `hints` (one per contact, of this model, kept from the body's previous check), the patches are
+// placed faster and the load case is the same bit for bit (PatchHint); the hints are refreshed.
 bool build_load_case(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                     const BreakageParams& params, Scratch& scratch);
+                     const BreakageParams& params, Scratch& scratch, std::span<PatchHint> hints = {});
 BreakageDecision solve_and_decide(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
                                   const BreakageParams& params, Scratch& scratch);
 

@@ -242,8 +242,9 @@ void remember(const fem::BodyModel& model, const BreakageParams& params, Scratch
 
 void prefetch_screen(const fem::BodyModel& model, const ScreenReference& ref) {
   model.prefetch_boundary();
-  if (!ref.valid || ref.hopeless) return;
   auto ask = [](const auto& v) { fem::prefetch_range(v.data(), v.size() * sizeof(v[0])); };
+  ask(ref.patch_hints);
+  if (!ref.valid || ref.hopeless) return;
   ask(model.node_stress_bounds());
   ask(ref.gb);
   if (!ref.pins.valid) return;
@@ -267,7 +268,8 @@ BreakageDecision analyse_screened(const fem::BodyModel& model, std::span<const C
   BreakageDecision d;
   d.n_elements = model.n_elements();
   model.prefetch_boundary();
-  if (!build_load_case(model, contacts, params, scratch)) return d;
+  ref.patch_hints.resize(contacts.size());
+  if (!build_load_case(model, contacts, params, scratch, ref.patch_hints)) return d;
   const bool applies = screen_applies(model, params);
   bool solved = false;
   const int level =

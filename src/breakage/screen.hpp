@@ -70,6 +70,9 @@ struct ScreenReference {
   float budget_slack = 0.0F;
   // The reference's pins, when it was analysed with two (the statics level, screen_statics.hpp).
   PinnedReference pins;
+  // Not part of the reference: per contact slot, what its patch placement found at the body's last
+  // check (PatchHint; speed only, refreshed at every check).
+  std::vector<PatchHint> patch_hints;
 };
 
 // The largest spectral-norm change of an element's stress that cannot make it plastic (point 4 above;

@@ -119,7 +119,9 @@ BodyModel::BodyModel(std::span<const Vec2> polygon, const BodyModelOptions& opti
     c.edge = corners_[(k + 1) % nc].at - c.at;
     c.length2 = length_squared(c.edge);
     c.run = (k + 1 < nc ? corners_[k + 1].arc : corners_[0].arc + perimeter()) - c.arc;
+    coordinate_scale_ = std::max(coordinate_scale_, std::abs(c.at.x) + std::abs(c.at.y));
   }
+  coordinate_scale_ += perimeter();
   build_matrices();
   build_smoothing();
   if (options.stress_influence) build_influence();

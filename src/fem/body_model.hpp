@@ -96,6 +96,20 @@ struct Patch {
   Vec2 mean;  // sum w_i x_i, m: the point through which the patch's resultant acts
 };
 
+// What arc_position last found for a point p_h: the corner run holding the nearest boundary point, and
+// a lower bound on the distance from p_h to every other run, less a rounding allowance (clearance, m).
+// The distance to a set is 1-Lipschitz, so for a point p every other run is at least clearance -
+// |p - p_h| - allowance away; when p's distance to the hint's run is below that, the run is the strict
+// nearest and the full search would pick it, with the same arithmetic. A speed hint only: any hint
+// (stale, from another point, default) gives the same result. Allowance: 1e-12 (coordinate_scale() +
+// |p|_1) per distance, some hundred times the rounding of a run's computed distance (~12 ulp of that
+// scale: the projection parameter, the projected point, the difference and the square root).
+struct ArcHint {
+  Vec2 at{};
+  double clearance = -1.0;  // m; <= 0: no hint
+  int run = -1;
+};
+
 // One load set: loads and supports on patches, plus whether the body's inertia balances what is left.
 struct LoadCase {
   struct Load {
@@ -187,6 +201,13 @@ class BodyModel {
   // Boundary parametrised by arc length s in [0, perimeter), counter-clockwise from boundary node 0.
   double perimeter() const { return arc_.back(); }
   double arc_position(Vec2 p) const;  // arc length of the boundary point nearest to p
+  // The same value bit for bit, found faster for a point near the one the hint was last refreshed with:
+  // when the hint proves that its run is still the strictly nearest, only that run is measured (see
+  // ArcHint); otherwise every run is, and the hint is refreshed.
+  double arc_position(Vec2 p, ArcHint& hint) const;
+  // An upper bound on |x| + |y| of every corner, plus the perimeter, m: the length scale of the boundary
+  // data's rounding (ArcHint, and the arc choice of breakage::PatchHint).
+  double coordinate_scale() const { return coordinate_scale_; }
   Vec2 boundary_point(double s) const;
   Vec2 boundary_tangent(double s) const;  // unit, counter-clockwise
   // Adds to `lc` a patch spreading a unit force uniformly over the arc [s0, s1] (s0 <= s1 <= s0 +
@@ -309,6 +330,7 @@ class BodyModel {
   double total_area_ = 0.0;
   std::vector<double> arc_;        // arc length at boundary node k (size n_b + 1; last = perimeter)
   double nodes_per_length_ = 0.0;  // n_b / perimeter, 1/m: edge_at's first guess
+  double coordinate_scale_ = 0.0;  // see coordinate_scale()
   std::vector<Vec2> boundary_xy_;  // boundary node k's position (mesh_.nodes[mesh_.boundary[k]])
   // The body's vertices (ccw), for O(n_vertices) projections; one array, so that a check whose model is
   // in main memory waits for few cache lines.

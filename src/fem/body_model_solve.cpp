@@ -38,6 +38,19 @@ int BodyModel::edge_at(double s) const {
   return k;
 }
 
+namespace {
+
+// The squared distance from p to a corner's run and the arc position of the run's nearest point (the one
+// expression both searches below use, so that they agree bit for bit; contraction is off project-wide).
+template <class Corner>
+inline double run_distance2(const Corner& c, Vec2 p, double& s) {
+  const double t = clamp01(dot(p - c.at, c.edge) / c.length2);
+  s = c.arc + t * c.run;
+  return length_squared(c.at + t * c.edge - p);
+}
+
+}  // namespace
+
 double BodyModel::arc_position(Vec2 p) const {
   const std::size_t nc = corners_.size();
   const Corner* corners = corners_.data();
@@ -46,12 +59,48 @@ double BodyModel::arc_position(Vec2 p) const {
   // candidate is formed and the nearest kept (the first of equals, as "if (d < best)" keeps it).
   KeepSmallest nearest(kNone, 0.0);
   for (std::size_t k = 0; k < nc; ++k) {
-    const Corner& c = corners[k];
-    const double t = clamp01(dot(p - c.at, c.edge) / c.length2);
-    nearest.offer(length_squared(c.at + t * c.edge - p), c.arc + t * c.run);
+    double s;
+    const double d2 = run_distance2(corners[k], p, s);
+    nearest.offer(d2, s);
   }
   if (!(nearest.key() < kNone)) return 0.0;  // no corners, or no distance below +inf
   return fmod_positive(nearest.value(), perimeter());
+}
+
+double BodyModel::arc_position(Vec2 p, ArcHint& hint) const {
+  const int nc = static_cast<int>(corners_.size());
+  const double allowance = 1e-12 * (coordinate_scale_ + std::abs(p.x) + std::abs(p.y));
+  double s;
+  if (hint.run >= 0 && hint.run < nc) {
+    // Every other run is at least `room` from p (|p - p_h| <= its 1-norm; 1e-12: that sum's rounding),
+    // and the hint's run nearer than that (the square's rounding inside the factor): strictly nearest.
+    const double moved = (std::abs(p.x - hint.at.x) + std::abs(p.y - hint.at.y)) * (1.0 + 1e-12);
+    const double room = hint.clearance - allowance - moved;
+    const double d2 = run_distance2(corners_[hint.run], p, s);
+    if (room > 0.0 && d2 < room * room * (1.0 - 1e-12)) return fmod_positive(s, perimeter());
+  }
+  // The full search, as arc_position(p) (the first of equal distances; NaN never nearest), keeping the
+  // second smallest distance of the other runs for the hint.
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  double best = kNone, second = kNone, best_s = 0.0;
+  int run = -1;
+  for (int k = 0; k < nc; ++k) {
+    const double d2 = run_distance2(corners_[k], p, s);
+    if (d2 < best) {
+      second = best;
+      best = d2, best_s = s, run = k;
+    } else if (d2 < second) {
+      second = d2;
+    }
+  }
+  hint.at = p;
+  hint.run = run;
+  hint.clearance = std::sqrt(second) - allowance;
+  if (!(best < kNone)) {
+    hint.run = -1;
+    return 0.0;
+  }
+  return fmod_positive(best_s, perimeter());
 }
 
 void BodyModel::prefetch_boundary() const {

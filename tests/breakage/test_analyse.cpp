@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -375,6 +376,84 @@ TEST(Analyse, ContactPatchIsTheArcWhoseMiddleIsNearerTheCentroid) {
   }
   EXPECT_GT(near_ties, 100);    // ties to within round-off occur
   EXPECT_GT(second_arc, 1000);  // and both arcs are chosen
+}
+
+// With hints (PatchHint), build_load_case must give the load case it gives without, bit for bit, at
+// every check of a body whose contacts move: random walks of four contacts (crossing points on the
+// outline, near each other or far apart, their centroid near one arc's middle or near the bisector of
+// the two middles, where the choice of arc flips), steps from 1e-9 to 1e-2 of the perimeter, with
+// jumps. Both of the hinted choice's paths must occur.
+TEST(Analyse, HintedPatchesAreTheUnhintedOnes) {
+  const Particle part(1.0);
+  fem::BodyModelOptions o;
+  o.elastic.thickness = 0.01;
+  const fem::BodyModel model(part.poly, o);
+  const double p = model.perimeter();
+  Rng rng(31);
+  Scratch plain, hinted;
+  int carried = 0, decided = 0, flips = 0;
+  for (int walk = 0; walk < 60; ++walk) {
+    const double step = p * std::pow(10.0, -rng.uniform(2.0, 9.0));
+    BreakageParams params;
+    params.support = walk % 2 == 0 ? Support::kPaper : Support::kEquilibrium;
+    struct Walker {
+      double s, width, tau;  // zone from s to s + width (m); centroid off the middles' bisector (0)
+    };
+    std::vector<Walker> walkers(4);
+    for (std::size_t c = 0; c < walkers.size(); ++c) {
+      // half of them start within 1e-2 .. 1e-9 of a tie, either side
+      const double tau = c % 2 == 0
+                             ? (rng.uniform() < 0.5 ? -1.0 : 1.0) * std::pow(10.0, -rng.uniform(2.0, 9.0))
+                             : rng.uniform(-0.5, 0.5);
+      walkers[c] = {rng.uniform(0.0, p), rng.uniform(0.01, 0.6) * p, tau};
+    }
+    std::vector<PatchHint> hints;
+    std::vector<bool> last(4, false);
+    for (int i = 0; i < 200; ++i) {
+      std::vector<ContactLoad> contacts;
+      for (std::size_t c = 0; c < walkers.size(); ++c) {
+        Walker& w = walkers[c];
+        if (rng.uniform() < 0.02) w.s = rng.uniform(0.0, p);
+        w.s += rng.uniform(-step, step);
+        w.width = std::clamp(w.width + rng.uniform(-step, step), 0.0, 0.9 * p);
+        w.tau = std::clamp(w.tau + rng.uniform(-step, step) / p, -0.5, 0.5);
+        const Vec2 za = model.boundary_point(w.s), zb = model.boundary_point(w.s + w.width);
+        const Vec2 m_ab = model.boundary_point(w.s + 0.5 * w.width),
+                   m_ba = model.boundary_point(w.s + w.width + 0.5 * (p - w.width));
+        // tau = -0.5: at the first arc's middle, 0: on the bisector, 0.5: at the second's
+        const Vec2 x = 0.5 * (m_ab + m_ba) + w.tau * (m_ba - m_ab);
+        const double angle = static_cast<double>(c) + 0.1 * i;
+        contacts.push_back({x, {std::cos(angle), std::sin(angle)}, za, zb});
+      }
+      hints.resize(contacts.size());
+      const std::vector<PatchHint> before = hints;
+      ASSERT_TRUE(build_load_case(model, contacts, params, plain));
+      ASSERT_TRUE(build_load_case(model, contacts, params, hinted, hints));
+      const fem::LoadCase &a = plain.load_case, &b = hinted.load_case;
+      ASSERT_EQ(a.entries.size(), b.entries.size()) << walk << " " << i;
+      for (std::size_t e = 0; e < a.entries.size(); ++e) {
+        ASSERT_EQ(a.entries[e].bnode, b.entries[e].bnode) << walk << " " << i;
+        ASSERT_EQ(a.entries[e].weight, b.entries[e].weight) << walk << " " << i;
+      }
+      ASSERT_EQ(a.patches.size(), b.patches.size());
+      for (std::size_t k = 0; k < a.patches.size(); ++k) ASSERT_EQ(a.patches[k].mean, b.patches[k].mean);
+      ASSERT_EQ(a.loads.size(), b.loads.size());
+      ASSERT_EQ(a.constraints.size(), b.constraints.size());
+      for (std::size_t c = 0; c < contacts.size(); ++c) {
+        // the choice is refreshed with the centroid: an unchanged one was carried over
+        const bool used = before[c].gap != 0.0 && hints[c].point == before[c].point &&
+                          !(contacts[c].point == before[c].point);
+        carried += used ? 1 : 0;
+        decided += used ? 0 : 1;
+        const bool ab = hints[c].gap > 0.0;
+        flips += i > 0 && ab != last[c] ? 1 : 0;
+        last[c] = ab;
+      }
+    }
+  }
+  EXPECT_GT(carried, 20000);
+  EXPECT_GT(decided, 2000);
+  EXPECT_GT(flips, 100);  // the choice changed along the walks
 }
 
 // Paper support pins the two weakest contacts and loads the rest, in the order of a stable sort by force

@@ -2,8 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
+#include "core/rng.hpp"
 #include "fem/body_model.hpp"
 #include "geometry/polygon.hpp"
 
@@ -249,6 +252,51 @@ TEST(Patches, BoundaryLookupMatchesABinarySearchBitForBit) {
     EXPECT_EQ(got.x, want.x) << s;
     EXPECT_EQ(got.y, want.y) << s;
   }
+}
+
+// arc_position with a hint must give the full search's value bit for bit, however far the point moved
+// from the hint's: random walks of points on the outline, just off it (either side) and through the
+// interior (where the nearest corner run changes across the corners' bisectors), at step sizes from
+// 1e-9 to 1e-2 of the perimeter, from corners and from anywhere, with jumps. Both of the hinted search's
+// paths must occur: a walk that never uses the hint proves nothing about it.
+TEST(Patches, HintedArcSearchGivesTheFullSearchBitForBit) {
+  const Polygon body{{-0.011, -0.009}, {0.012, -0.01}, {0.016, 0.004}, {0.003, 0.013}, {-0.013, 0.006}};
+  const BodyModel model(body, options(180));
+  const double p = model.perimeter();
+  Rng rng(7);
+  int hinted = 0, searched = 0;
+  for (int walk = 0; walk < 120; ++walk) {
+    const double step = p * std::pow(10.0, -rng.uniform(2.0, 9.0));
+    // 0: on the outline, 1: within 1e-6 m of it, 2: anywhere in the body's box
+    const int kind = walk % 3;
+    ArcHint hint;
+    // every other walk starts at a corner, where the nearest run changes
+    double s = walk % 2 == 0 ? model.arc_position(body[walk / 2 % body.size()]) : rng.uniform(0.0, p);
+    Vec2 x = model.boundary_point(s);
+    if (kind == 2 && walk % 2 == 1) x = {rng.uniform(-0.013, 0.016), rng.uniform(-0.01, 0.013)};
+    for (int i = 0; i < 300; ++i) {
+      if (rng.uniform() < 0.02) {  // a jump: the hint is then far from the point
+        s = rng.uniform(0.0, p);
+        x = model.boundary_point(s);
+      } else if (kind == 2) {
+        x += Vec2{rng.uniform(-step, step), rng.uniform(-step, step)};
+      } else {
+        s += rng.uniform(-step, step);
+        x = model.boundary_point(s);
+      }
+      const Vec2 q = kind == 1 ? x + Vec2{rng.uniform(-1e-6, 1e-6), rng.uniform(-1e-6, 1e-6)} : x;
+      const ArcHint before = hint;
+      const double got = model.arc_position(q, hint), want = model.arc_position(q);
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(want))
+          << "walk " << walk << " step " << i;
+      // The full search refreshes the hint with the point: an unchanged hint was used.
+      const bool used = before.run >= 0 && hint.at == before.at && !(q == before.at);
+      hinted += used ? 1 : 0;
+      searched += used ? 0 : 1;
+    }
+  }
+  EXPECT_GT(hinted, 10000);
+  EXPECT_GT(searched, 2000);
 }
 
 // ES-FEM: the edge-smoothed stress recoveries (BodyModelOptions::stress_recovery) keep a uniform
