@@ -183,12 +183,13 @@ bool too_few_possible(const fem::BodyModel& model, const BreakageParams& params,
 }
 
 // Points 1-6 of screen.hpp: true when the current loads (scratch.load_case) provably leave fewer plastic
-// elements than a break needs. Levels, cheapest first: with two pins, the statics level's bounds
-// (screen_statics.hpp), first their B_max against the budget slack (level 1: every element whose slack
-// covers B_max stays elastic, and the others are too few), then B_e of every element (level 2); without
-// them, or when they do not settle it, the same two tests on the solved forces (levels 3 and 4). `solved`
-// says whether scratch.ws then holds solve()'s own boundary forces (supports, no inertia), from which a
-// full analysis can go on. Returns the level that proved it, 0 when none did.
+// elements than a break needs. 0 also when the reference is due for renewal (screen.hpp). Levels, cheapest
+// first: with two pins, the statics level's bounds (screen_statics.hpp), first their B_max against the budget
+// slack (level 1: every element whose slack covers B_max stays elastic, and the others are too few), then B_e
+// of every element (level 2); without them, or when they do not settle it, the same two tests on the solved
+// forces (levels 3 and 4). `solved` says whether scratch.ws then holds solve()'s own boundary forces
+// (supports, no inertia), from which a full analysis can go on. Returns the level that proved it, 0 when none
+// did.
 int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
                  const ScreenReference& ref, bool& solved) {
   const fem::LoadCase& lc = scratch.load_case;
@@ -198,7 +199,10 @@ int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scra
     if (tie_bound(model, lc, ref.gb, ref.pins, st, b0, scale0)) {
       const double margin0 = kRelativeMargin * scale0;
       if (static_cast<double>(ref.budget_slack) - margin0 >= b0) return 1;
+      if (ref.age >= kRenewPastLevel1) return 0;
       if (too_few_possible(model, params, ref, st.nodes, st.change, margin0, scratch.bound)) return 2;
+    } else if (ref.age >= kRenewOtherPins) {
+      return 0;
     }
   }
   if (!model.estimate_boundary_forces(lc, scratch.ws)) return 0;
@@ -214,6 +218,7 @@ int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scra
 void remember(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
               const BreakageDecision& d, ScreenReference& ref) {
   ref.valid = d.analysed;
+  ref.age = 0;
   if (!d.analysed) return;
   ref.gb = scratch.ws.gb;
   const int ne = model.n_elements();
@@ -275,6 +280,7 @@ BreakageDecision analyse_screened(const fem::BodyModel& model, std::span<const C
   const int level =
       applies && ref.valid && !ref.hopeless ? cannot_break(model, params, scratch, ref, solved) : 0;
   if (level > 0) {
+    ++ref.age;
     d.analysed = true;
     d.screened = true;
     d.screen_level = level;

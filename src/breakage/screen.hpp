@@ -45,6 +45,13 @@
 // can turn plastic, and they are too few (level 1); otherwise B_e of every element is summed at once over
 // the nodes the loads and pins touch (level 2). Without two pins, or when neither settles it, the
 // reactions are solved and the same two tests run on the solved forces (levels 3 and 4).
+// Renewal. Whether a check is screened or analysed in full changes no decision, so when to renew the
+// reference (analyse in full, and keep that analysis) is a matter of speed alone. A reference that the
+// cheap levels no longer serve is renewed instead of being screened from at the costlier ones: when the
+// current pins are not the reference's (the statics level does not apply: every later check would need a
+// support solve until the reference changes) once it has served kRenewOtherPins checks, and when level 1
+// does not settle a check once it has served kRenewPastLevel1. The ages bound the cost of a body whose
+// weakest contacts keep trading places: at most one full analysis per that many screened checks.
 #include <span>
 #include <vector>
 
@@ -52,6 +59,11 @@
 #include "breakage/screen_statics.hpp"
 
 namespace talus::breakage {
+
+// Renewal ages (see above), in checks screened from the reference. Set by biaxial-wb-500
+// (docs/performance.md, "Renewing references").
+inline constexpr int kRenewOtherPins = 4;
+inline constexpr int kRenewPastLevel1 = 16;
 
 // What the screen keeps of a body's last full analysis.
 struct ScreenReference {
@@ -70,6 +82,7 @@ struct ScreenReference {
   float budget_slack = 0.0F;
   // The reference's pins, when it was analysed with two (the statics level, screen_statics.hpp).
   PinnedReference pins;
+  int age = 0;  // checks screened from it since it was made (renewal)
   // Not part of the reference: per contact slot, what its patch placement found at the body's last
   // check (PatchHint; speed only, refreshed at every check).
   std::vector<PatchHint> patch_hints;

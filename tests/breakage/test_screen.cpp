@@ -262,6 +262,42 @@ TEST(Screen, AReferenceThatBrokeIsHopelessUntilTheLoadsFall) {
   EXPECT_TRUE(analyse_screened(model, loads_of(model, cs), params, s, ref).screened);
 }
 
+TEST(Screen, AReferenceWhosePinsChangedIsRenewed) {
+  // Four light contacts, the two weakest pinned. When another contact becomes one of the two weakest, the
+  // statics level no longer applies from the reference: the screen goes on from solved forces until the
+  // reference has served kRenewOtherPins checks (one before the change, the rest after), then the body
+  // is analysed in full (the decision analyse() gives) and the next check settles at level 1 from the
+  // new reference.
+  Rng rng(5);
+  const fem::BodyModel model(random_body(rng), {});
+  const BreakageParams params;
+  const double p = model.perimeter();
+  std::vector<Contact> cs;
+  for (int k = 0; k < 4; ++k) {
+    const double s = p * (k + 0.5) / 4.0;
+    const Vec2 in = perp(model.boundary_tangent(s));
+    cs.push_back({s, 0.02 * p, (10.0 + 10.0 * k) * in});  // 10, 20, 30, 40 N inwards
+  }
+  ScreenReference ref;
+  Scratch s, t;
+  ASSERT_FALSE(analyse_screened(model, loads_of(model, cs), params, s, ref).screened);
+  ASSERT_TRUE(ref.valid && ref.pins.valid);
+  EXPECT_EQ(analyse_screened(model, loads_of(model, cs), params, s, ref).screen_level, 1);
+  // Contact 1 becomes the strongest (the body still far from breaking): the pins are contacts 0 and 2.
+  cs[1].force *= 5.0;
+  for (int k = 0; k < kRenewOtherPins - 1; ++k) {
+    const BreakageDecision d = analyse_screened(model, loads_of(model, cs), params, s, ref);
+    EXPECT_TRUE(d.screened) << k;
+    EXPECT_GE(d.screen_level, 3) << k;
+  }
+  ASSERT_EQ(ref.age, kRenewOtherPins);
+  const BreakageDecision renewed = analyse_screened(model, loads_of(model, cs), params, s, ref);
+  EXPECT_FALSE(renewed.screened);
+  EXPECT_TRUE(same(renewed, analyse(model, loads_of(model, cs), params, t)));
+  EXPECT_EQ(ref.age, 0);
+  EXPECT_EQ(analyse_screened(model, loads_of(model, cs), params, s, ref).screen_level, 1);
+}
+
 TEST(Screen, BudgetSlackLeavesTooFewElementsBelowIt) {
   // The first level of the screen compares the largest stress change with the reference's budget
   // slack: the elements of smaller slack must be too few (or weigh too little) for a break, and it is
