@@ -50,7 +50,8 @@
 // cheap levels no longer serve is renewed instead of being screened from at the costlier ones: when the
 // current pins are not the reference's (the statics level does not apply: every later check would need a
 // support solve until the reference changes) once it has served kRenewOtherPins checks, and when level 1
-// does not settle a check once it has served kRenewPastLevel1. The ages bound the cost of a body whose
+// does not settle a check once it has served kRenewPastLevel1 (both for bodies on two pins; the others
+// have no cheap level to return to). The ages bound the cost of a body whose
 // weakest contacts keep trading places: at most one full analysis per that many screened checks.
 #include <span>
 #include <vector>

@@ -100,8 +100,9 @@ struct Patch {
 // a lower bound on the distance from p_h to every other run, less a rounding allowance (clearance, m).
 // The distance to a set is 1-Lipschitz, so for a point p every other run is at least clearance -
 // |p - p_h| - allowance away; when p's distance to the hint's run is below that, the run is the strict
-// nearest and the full search would pick it, with the same arithmetic. A speed hint only: any hint
-// (stale, from another point, default) gives the same result. Allowance: 1e-12 (coordinate_scale() +
+// nearest and the full search would pick it, with the same arithmetic. A speed hint only: any hint of
+// the same model (its run and clearance refer to that model's corners) gives the same result, stale,
+// from another point or default. Allowance: 1e-12 (coordinate_scale() +
 // |p|_1) per distance, some hundred times the rounding of a run's computed distance (~12 ulp of that
 // scale: the projection parameter, the projected point, the difference and the square root).
 struct ArcHint {
