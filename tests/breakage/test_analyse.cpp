@@ -382,7 +382,8 @@ TEST(Analyse, ContactPatchIsTheArcWhoseMiddleIsNearerTheCentroid) {
 // every check of a body whose contacts move: random walks of four contacts (crossing points on the
 // outline, near each other or far apart, their centroid near one arc's middle or near the bisector of
 // the two middles, where the choice of arc flips), steps from 1e-9 to 1e-2 of the perimeter, with
-// jumps. Both of the hinted choice's paths must occur.
+// jumps; and point contacts, whose one arc search uses the first hint. Both of the hinted choice's paths
+// must occur.
 TEST(Analyse, HintedPatchesAreTheUnhintedOnes) {
   const Particle part(1.0);
   fem::BodyModelOptions o;
@@ -391,7 +392,7 @@ TEST(Analyse, HintedPatchesAreTheUnhintedOnes) {
   const double p = model.perimeter();
   Rng rng(31);
   Scratch plain, hinted;
-  int carried = 0, decided = 0, flips = 0;
+  int carried = 0, decided = 0, flips = 0, point_hinted = 0;
   for (int walk = 0; walk < 60; ++walk) {
     const double step = p * std::pow(10.0, -rng.uniform(2.0, 9.0));
     BreakageParams params;
@@ -405,7 +406,9 @@ TEST(Analyse, HintedPatchesAreTheUnhintedOnes) {
       const double tau = c % 2 == 0
                              ? (rng.uniform() < 0.5 ? -1.0 : 1.0) * std::pow(10.0, -rng.uniform(2.0, 9.0))
                              : rng.uniform(-0.5, 0.5);
-      walkers[c] = {rng.uniform(0.0, p), rng.uniform(0.01, 0.6) * p, tau};
+      // every fourth walk, one point contact (no zone: the crossing points coincide)
+      const double width = c == 3 && walk % 4 == 0 ? 0.0 : rng.uniform(0.01, 0.6) * p;
+      walkers[c] = {rng.uniform(0.0, p), width, tau};
     }
     std::vector<PatchHint> hints;
     std::vector<bool> last(4, false);
@@ -415,7 +418,7 @@ TEST(Analyse, HintedPatchesAreTheUnhintedOnes) {
         Walker& w = walkers[c];
         if (rng.uniform() < 0.02) w.s = rng.uniform(0.0, p);
         w.s += rng.uniform(-step, step);
-        w.width = std::clamp(w.width + rng.uniform(-step, step), 0.0, 0.9 * p);
+        if (w.width > 0.0) w.width = std::clamp(w.width + rng.uniform(-step, step), 1e-6 * p, 0.9 * p);
         w.tau = std::clamp(w.tau + rng.uniform(-step, step) / p, -0.5, 0.5);
         const Vec2 za = model.boundary_point(w.s), zb = model.boundary_point(w.s + w.width);
         const Vec2 m_ab = model.boundary_point(w.s + 0.5 * w.width),
@@ -440,6 +443,11 @@ TEST(Analyse, HintedPatchesAreTheUnhintedOnes) {
       ASSERT_EQ(a.loads.size(), b.loads.size());
       ASSERT_EQ(a.constraints.size(), b.constraints.size());
       for (std::size_t c = 0; c < contacts.size(); ++c) {
+        if (walkers[c].width == 0.0) {  // a point contact: its arc search refreshes the first hint
+          point_hinted += before[c].a.run >= 0 && hints[c].a.at == before[c].a.at &&
+                          !(contacts[c].point == before[c].a.at);
+          continue;
+        }
         // the choice is refreshed with the centroid: an unchanged one was carried over
         const bool used = before[c].gap != 0.0 && hints[c].point == before[c].point &&
                           !(contacts[c].point == before[c].point);
@@ -454,6 +462,7 @@ TEST(Analyse, HintedPatchesAreTheUnhintedOnes) {
   EXPECT_GT(carried, 20000);
   EXPECT_GT(decided, 2000);
   EXPECT_GT(flips, 100);  // the choice changed along the walks
+  EXPECT_GT(point_hinted, 1000);
 }
 
 // Paper support pins the two weakest contacts and loads the rest, in the order of a stable sort by force
