@@ -120,6 +120,13 @@ struct Particle {
   }
 };
 
+// The test particle's FE model, 10 mm thick (the patch placement tests need no loads).
+fem::BodyModel particle_model() {
+  fem::BodyModelOptions o;
+  o.elastic.thickness = 0.01;
+  return fem::BodyModel(Particle(1.0).poly, o);
+}
+
 }  // namespace
 
 TEST(Analyse, BothSupportModesBalanceAndAgreeAcrossPaths) {
@@ -332,10 +339,7 @@ TEST(Decide, RatAndIndByCountAndByAreaFromTheElements) {
 // the guard for any faster way of deciding it (a corner-only shortcut with a fallback near ties was
 // tried, passed this test - and failed it with the fallback's margin set to zero - but was slower).
 TEST(Analyse, ContactPatchIsTheArcWhoseMiddleIsNearerTheCentroid) {
-  const Particle part(1.0);
-  fem::BodyModelOptions o;
-  o.elastic.thickness = 0.01;
-  const fem::BodyModel model(part.poly, o);
+  const fem::BodyModel model = particle_model();
   const double p = model.perimeter();
   BreakageParams params;
   params.support = Support::kEquilibrium;
@@ -385,10 +389,7 @@ TEST(Analyse, ContactPatchIsTheArcWhoseMiddleIsNearerTheCentroid) {
 // jumps; and point contacts, whose one arc search uses the first hint. Both of the hinted choice's paths
 // must occur.
 TEST(Analyse, HintedPatchesAreTheUnhintedOnes) {
-  const Particle part(1.0);
-  fem::BodyModelOptions o;
-  o.elastic.thickness = 0.01;
-  const fem::BodyModel model(part.poly, o);
+  const fem::BodyModel model = particle_model();
   const double p = model.perimeter();
   Rng rng(31);
   Scratch plain, hinted;
