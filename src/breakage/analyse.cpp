@@ -23,14 +23,13 @@ bool choice_holds(const fem::BodyModel& model, const PatchHint& h, double m_ab, 
   return std::abs(h.gap) > moves + 16.0 * e;
 }
 
-// Adds the patch of a contact: the part of the body's boundary between the two crossing points that lies
-// in the overlap (of the two arcs between them, the one whose middle is nearer the overlap centroid).
-// With a hint, the same patch from less work (PatchHint), and the hint refreshed.
-int contact_patch(const fem::BodyModel& model, const ContactLoad& c, fem::LoadCase& lc, PatchHint* h) {
+}  // namespace
+
+PatchArc patch_arc(const fem::BodyModel& model, const ContactLoad& c, PatchHint* h) {
   const double p = model.perimeter();
   if (length_squared(c.zone_b - c.zone_a) <= 1e-24 * p * p) {
     const double s = h ? model.arc_position(c.point, h->a) : model.arc_position(c.point);
-    return model.add_arc_patch(lc, s, s);
+    return {s, s};
   }
   const double sa = h ? model.arc_position(c.zone_a, h->a) : model.arc_position(c.zone_a);
   const double sb = h ? model.arc_position(c.zone_b, h->b) : model.arc_position(c.zone_b);
@@ -45,8 +44,16 @@ int contact_patch(const fem::BodyModel& model, const ContactLoad& c, fem::LoadCa
     ab = d_ab <= d_ba;
     if (h) *h = {h->a, h->b, c.point, m_ab, m_ba, std::sqrt(d_ba) - std::sqrt(d_ab)};
   }
-  // Either arc is as likely: one call with the chosen ends picked without a branch.
-  return model.add_arc_patch(lc, fem::pick(ab, sa, sb), fem::pick(ab, sa + forward, sb + (p - forward)));
+  // Either arc is as likely: the chosen ends picked without a branch.
+  return {fem::pick(ab, sa, sb), fem::pick(ab, sa + forward, sb + (p - forward))};
+}
+
+namespace {
+
+// Adds the patch of a contact (patch_arc).
+int contact_patch(const fem::BodyModel& model, const ContactLoad& c, fem::LoadCase& lc, PatchHint* h) {
+  const PatchArc arc = patch_arc(model, c, h);
+  return model.add_arc_patch(lc, arc.s0, arc.s1);
 }
 
 Vec2 contact_tangent(const fem::BodyModel& model, const ContactLoad& c) {
@@ -68,10 +75,11 @@ void build_equilibrium(const fem::BodyModel& model, std::span<const ContactLoad>
   lc.inertia = true;
 }
 
-// The contacts' order in a stable sort by force (ties keep the contact order). Contact i's place is
-// #{j : key_j < key_i} + #{j < i : key_j == key_i}, counted without branches, as which contact is the
-// weaker changes from check to check; with NaN keys (no such permutation) or many contacts, an insertion
-// sort (std::stable_sort would allocate its buffer at every check).
+}  // namespace
+
+// Contact i's place is #{j : key_j < key_i} + #{j < i : key_j == key_i}, counted without branches, as
+// which contact is the weaker changes from check to check; with NaN keys (no such permutation) or many
+// contacts, an insertion sort (std::stable_sort would allocate its buffer at every check).
 void stable_order_by_force(std::span<const ContactLoad> contacts, std::vector<int>& order) {
   constexpr int kRanked = 16;
   const int n = static_cast<int>(contacts.size());
@@ -97,6 +105,8 @@ void stable_order_by_force(std::span<const ContactLoad> contacts, std::vector<in
     order[j] = i;
   }
 }
+
+namespace {
 
 void build_paper(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
                  std::span<PatchHint> hints, std::vector<int>& order, fem::LoadCase& lc) {

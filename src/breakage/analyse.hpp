@@ -53,6 +53,11 @@ struct ElementState {
   std::vector<double> sf;  // safety factor (+inf when unstressed)
 };
 
+// The arc of the boundary a contact's load is spread over (patch_arc()).
+struct PatchArc {
+  double s0 = 0.0, s1 = 0.0;  // arc positions, m: s0 in [0, perimeter), s0 <= s1 <= s0 + perimeter
+};
+
 struct Scratch {
   fem::LoadCase load_case;
   fem::Workspace ws;
@@ -69,6 +74,7 @@ struct Scratch {
   std::vector<double> bound;
   std::vector<float> sorted_slack;  // the reference's slacks, partly sorted (its budget slack)
   StaticsScratch statics;           // the screen's statics level (screen_statics.hpp)
+  std::vector<PatchArc> arcs;       // the contact level's (screen_contacts.hpp): per contact, its arc
 };
 
 struct FirstPlastic {
@@ -97,8 +103,18 @@ struct PatchHint {
   double gap = 0.0;                   // |middle of b->a - c| - |middle of a->b - c|, m (0: no hint)
 };
 
+// The arc of the boundary a contact's load is spread over (fem::BodyModel::add_arc_patch(lc, s0, s1)):
+// between the two crossing points, the arc whose middle is nearer the overlap centroid (the first when
+// both are as near); a point contact's is the boundary point nearest its force's point (s0 == s1). With
+// a hint, the same arc bit for bit from less work (PatchHint), and the hint refreshed.
+PatchArc patch_arc(const fem::BodyModel& model, const ContactLoad& c, PatchHint* hint = nullptr);
+
+// The contacts' order in a stable sort by the squared force (ties keep the contact order): `paper`
+// pins the first two.
+void stable_order_by_force(std::span<const ContactLoad> contacts, std::vector<int>& order);
+
 // How many levels the screen's proof has (BreakageDecision::screen_level 1 .. kScreenLevels).
-inline constexpr int kScreenLevels = 4;
+inline constexpr int kScreenLevels = 5;
 
 struct BreakageDecision {
   bool analysed = false;  // false: no loads, or fewer than two contacts with `paper` support
@@ -107,10 +123,10 @@ struct BreakageDecision {
   // The breakage screen proved that the body cannot break (breakage/screen.hpp); only `analysed`,
   // `breaks` (false) and `n_elements` are then filled in.
   bool screened = false;
-  // Which level of the screen's proof settled it (0: not screened; breakage/screen.hpp): 1 the statics
-  // bound against the budget slack, 2 the statics bounds per element (both for two pins, without a support
-  // solve), 3 the budget slack on the solved forces, 4 the per-element bounds of the solved forces. Work,
-  // not result: it tells where the checks' time goes.
+  // Which level of the screen's proof settled it (0: not screened; breakage/screen.hpp): 1 the contact
+  // level against the budget slack, 2 the statics bound against the budget slack, 3 the statics bounds per
+  // element (all three for two pins, without a support solve), 4 the budget slack on the solved forces, 5
+  // the per-element bounds of the solved forces. Work, not result: it tells where the checks' time goes.
   int screen_level = 0;
   int n_elements = 0;
   int n_plastic = 0;  // elements with SF < 1

@@ -184,12 +184,12 @@ bool too_few_possible(const fem::BodyModel& model, const BreakageParams& params,
 
 // Points 1-6 of screen.hpp: true when the current loads (scratch.load_case) provably leave fewer plastic
 // elements than a break needs. 0 also when the reference is due for renewal (screen.hpp). Levels, cheapest
-// first: with two pins, the statics level's bounds (screen_statics.hpp), first their B_max against the budget
-// slack (level 1: every element whose slack covers B_max stays elastic, and the others are too few), then B_e
-// of every element (level 2); without them, or when they do not settle it, the same two tests on the solved
-// forces (levels 3 and 4). `solved` says whether scratch.ws then holds solve()'s own boundary forces
-// (supports, no inertia), from which a full analysis can go on. Returns the level that proved it, 0 when none
-// did.
+// first (after the contact level, level 1, which needs no load case): with two pins, the statics level's
+// bounds (screen_statics.hpp), first their B_max against the budget slack (level 2: every element whose
+// slack covers B_max stays elastic, and the others are too few), then B_e of every element (level 3);
+// without them, or when they do not settle it, the same two tests on the solved forces (levels 4 and 5).
+// `solved` says whether scratch.ws then holds solve()'s own boundary forces (supports, no inertia), from
+// which a full analysis can go on. Returns the level that proved it, 0 when none did.
 int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
                  const ScreenReference& ref, bool& solved) {
   const fem::LoadCase& lc = scratch.load_case;
@@ -198,9 +198,9 @@ int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scra
     StaticsScratch& st = scratch.statics;
     if (tie_bound(model, lc, ref.gb, ref.pins, st, b0, scale0)) {
       const double margin0 = kRelativeMargin * scale0;
-      if (static_cast<double>(ref.budget_slack) - margin0 >= b0) return 1;
-      if (ref.age >= kRenewPastLevel1) return 0;
-      if (too_few_possible(model, params, ref, st.nodes, st.change, margin0, scratch.bound)) return 2;
+      if (static_cast<double>(ref.budget_slack) - margin0 >= b0) return 2;
+      if (ref.age >= kRenewPastBudget) return 0;
+      if (too_few_possible(model, params, ref, st.nodes, st.change, margin0, scratch.bound)) return 3;
     } else if (ref.age >= kRenewOtherPins) {
       return 0;
     }
@@ -211,12 +211,15 @@ int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scra
   const double scale = force_changes(model, ref, scratch, b_max);
   if (!std::isfinite(scale)) return 0;
   const double margin = kRelativeMargin * scale;
-  if (static_cast<double>(ref.budget_slack) - margin >= b_max) return 3;
-  return too_few_possible(model, params, ref, scratch.changed, scratch.change, margin, scratch.bound) ? 4 : 0;
+  if (static_cast<double>(ref.budget_slack) - margin >= b_max) return 4;
+  return too_few_possible(model, params, ref, scratch.changed, scratch.change, margin, scratch.bound) ? 5 : 0;
 }
 
-void remember(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
-              const BreakageDecision& d, ScreenReference& ref) {
+void remember(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+              const BreakageParams& params, Scratch& scratch, const BreakageDecision& d,
+              ScreenReference& ref) {
+  ref.contacts.valid = false;
+  ref.contacts_missed = false;
   ref.valid = d.analysed;
   ref.age = 0;
   if (!d.analysed) return;
@@ -237,10 +240,33 @@ void remember(const fem::BodyModel& model, const BreakageParams& params, Scratch
   ref.hopeless = plastic >= budget.limit;
   ref.budget_slack = nth_smallest_slack(ref.slack, fewest_for_budget(model, budget), scratch.sorted_slack);
   // A hopeless reference is never screened from: its pins are not needed.
-  if (ref.hopeless)
+  if (ref.hopeless) {
     ref.pins.valid = false;
-  else
-    remember_pins(model, scratch.load_case, ref.gb, ref.pins);
+    return;
+  }
+  remember_pins(model, scratch.load_case, ref.gb, ref.pins);
+  if (params.support == Support::kPaper && !d.support_fallback)
+    remember_contacts(model, contacts, ref.patch_hints, scratch, ref.gb, ref.pins, ref.contacts);
+}
+
+// Whether some contact force is not zero (build_load_case's test for a body with loads).
+bool loaded(std::span<const ContactLoad> contacts) {
+  bool any = false;
+  for (const ContactLoad& c : contacts) any = any || !(c.force.x == 0.0 && c.force.y == 0.0);
+  return any;
+}
+
+// Level 1 (screen_contacts.hpp): the contact level's bound against the budget slack.
+// `tried`: the bound was computed (and compared with the budget slack).
+bool contacts_settle(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                     const BreakageParams& params, Scratch& scratch, ScreenReference& ref, bool& tried) {
+  if (!ref.contacts.valid || ref.contacts_missed || params.support != Support::kPaper || !loaded(contacts))
+    return false;
+  double q = 0.0, scale = 0.0;
+  if (!contact_bound(model, contacts, ref.patch_hints, ref.pins, ref.contacts, scratch, q, scale))
+    return false;
+  tried = true;
+  return static_cast<double>(ref.budget_slack) - kRelativeMargin * scale >= q;
 }
 
 }  // namespace
@@ -251,6 +277,16 @@ void prefetch_screen(const fem::BodyModel& model, const ScreenReference& ref) {
   ask(ref.patch_hints);
   if (!ref.valid || ref.hopeless) return;
   ask(model.node_stress_bounds());
+  // The contact level (which settles most checks when it is tried) reads neither the reference's nodal
+  // forces nor the statics level's node list.
+  if (ref.contacts.valid && !ref.contacts_missed) {
+    ask(ref.contacts.slots);
+    ask(ref.contacts.weights);
+    ask(ref.pins.tie);
+    ask(ref.pins.tie_disp);
+    ask(ref.pins.force_disp);
+    return;
+  }
   ask(ref.gb);
   if (!ref.pins.valid) return;
   ask(ref.pins.tie);
@@ -274,11 +310,16 @@ BreakageDecision analyse_screened(const fem::BodyModel& model, std::span<const C
   d.n_elements = model.n_elements();
   model.prefetch_boundary();
   ref.patch_hints.resize(contacts.size());
-  if (!build_load_case(model, contacts, params, scratch, ref.patch_hints)) return d;
   const bool applies = screen_applies(model, params);
+  const bool screen = applies && ref.valid && !ref.hopeless;
   bool solved = false;
-  const int level =
-      applies && ref.valid && !ref.hopeless ? cannot_break(model, params, scratch, ref, solved) : 0;
+  bool tried = false;
+  int level = screen && contacts_settle(model, contacts, params, scratch, ref, tried) ? 1 : 0;
+  if (level == 0) {
+    if (!build_load_case(model, contacts, params, scratch, ref.patch_hints)) return d;
+    if (screen) level = cannot_break(model, params, scratch, ref, solved);
+    if (tried && level != 2) ref.contacts_missed = true;
+  }
   if (level > 0) {
     ++ref.age;
     d.analysed = true;
@@ -294,7 +335,7 @@ BreakageDecision analyse_screened(const fem::BodyModel& model, std::span<const C
   } else {
     d = solve_and_decide(model, contacts, params, scratch);
   }
-  if (applies) remember(model, params, scratch, d, ref);
+  if (applies) remember(model, contacts, params, scratch, d, ref);
   return d;
 }
 

@@ -39,24 +39,27 @@
 //    (equal to round-off), and the criterion is evaluated in floating point; every B_e is increased by a
 //    margin of 1e-4 of the stress scales of both states plus 1e-6 sigma_c (tested: the stress error stays
 //    below 1e-5 of the scale).
-// Four levels keep it cheap. For a body held by two pins, the statics level (screen_statics.hpp) bounds
-// the change of every node's force without solving for the reactions. B_max = sum_k |f^_k - f_k| max_e
-// b_ek bounds every B_e, so when it is below the reference's budget slack only elements of smaller slack
-// can turn plastic, and they are too few (level 1); otherwise B_e of every element is summed at once over
-// the nodes the loads and pins touch (level 2). Without two pins, or when neither settles it, the
-// reactions are solved and the same two tests run on the solved forces (levels 3 and 4).
+// Five levels keep it cheap. For a body held by two pins, the contact level (screen_contacts.hpp) bounds
+// B_max = sum_k |f^_k - f_k| max_e b_ek, which bounds every B_e, per contact slot without building the
+// load case; when it is below the reference's budget slack only elements of smaller slack can turn
+// plastic, and they are too few (level 1). Otherwise the load case is built and the statics level
+// (screen_statics.hpp) bounds the change of every node's force without solving for the reactions: its
+// B_max against the budget slack (level 2), then B_e of every element summed at once over the nodes the
+// loads and pins touch (level 3). Without two pins, or when none settles it, the reactions are solved and
+// the same two tests run on the solved forces (levels 4 and 5).
 // Renewal. Whether a check is screened or analysed in full changes no decision, so when to renew the
 // reference (analyse in full, and keep that analysis) is a matter of speed alone. A reference that the
 // cheap levels no longer serve is renewed instead of being screened from at the costlier ones: when the
-// current pins are not the reference's (the statics level does not apply: every later check would need a
-// support solve until the reference changes) once it has served kRenewOtherPins checks, and when level 1
-// does not settle a check once it has served kRenewPastLevel1 (both for bodies on two pins; the others
-// have no cheap level to return to). The ages bound the cost of a body whose
-// weakest contacts keep trading places: at most one full analysis per that many screened checks.
+// current pins are not the reference's (the contact and statics levels do not apply: every later check
+// would need a support solve until the reference changes) once it has served kRenewOtherPins checks, and
+// when neither budget test of levels 1 and 2 settles a check once it has served kRenewPastBudget (both for
+// bodies on two pins; the others have no cheap level to return to). The ages bound the cost of a body
+// whose weakest contacts keep trading places: at most one full analysis per that many screened checks.
 #include <span>
 #include <vector>
 
 #include "breakage/analyse.hpp"
+#include "breakage/screen_contacts.hpp"
 #include "breakage/screen_statics.hpp"
 
 namespace talus::breakage {
@@ -64,7 +67,7 @@ namespace talus::breakage {
 // Renewal ages (see above), in checks screened from the reference. Set by biaxial-wb-500
 // (docs/performance.md, "Renewing references").
 inline constexpr int kRenewOtherPins = 4;
-inline constexpr int kRenewPastLevel1 = 16;
+inline constexpr int kRenewPastBudget = 16;
 
 // What the screen keeps of a body's last full analysis.
 struct ScreenReference {
@@ -83,6 +86,13 @@ struct ScreenReference {
   float budget_slack = 0.0F;
   // The reference's pins, when it was analysed with two (the statics level, screen_statics.hpp).
   PinnedReference pins;
+  // And its contact slots, for the contact level (screen_contacts.hpp).
+  ContactReference contacts;
+  // At a check screened from this reference, the contact level's bound exceeded the budget slack and so
+  // did the statics level's: the loads have drifted far from the reference, and the bounds grow as they
+  // drift, so the contact level is not tried again until the reference is renewed (speed only). A miss
+  // that the statics level, a little tighter, settles is not one.
+  bool contacts_missed = false;
   int age = 0;  // checks screened from it since it was made (renewal)
   // Not part of the reference: per contact slot, what its patch placement found at the body's last
   // check (PatchHint; speed only, refreshed at every check).

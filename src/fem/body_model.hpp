@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -22,6 +23,7 @@
 #include <vector>
 
 #include "core/vec2.hpp"
+#include "fem/branchless.hpp"
 #include "fem/cst.hpp"
 #include "fem/mesh.hpp"
 
@@ -211,10 +213,21 @@ class BodyModel {
   double coordinate_scale() const { return coordinate_scale_; }
   Vec2 boundary_point(double s) const;
   Vec2 boundary_tangent(double s) const;  // unit, counter-clockwise
+  // The boundary edge (from boundary node k to k + 1) that holds arc position s (any real s, taken modulo
+  // the perimeter): the last k with arc_lengths()[k] <= s.
+  int edge_at(double s) const;
+  std::span<const double> arc_lengths() const {
+    return arc_;
+  }  // at boundary node k (n_b + 1: last = perimeter)
+  std::span<const Vec2> boundary_nodes() const { return boundary_xy_; }  // boundary node k's position
   // Adds to `lc` a patch spreading a unit force uniformly over the arc [s0, s1] (s0 <= s1 <= s0 +
   // perimeter; wraps around). A zero-length arc is a point force at s0 shared by its edge's two nodes.
   // Returns the patch index.
   int add_arc_patch(LoadCase& lc, double s0, double s1) const;
+  // The weights that add_arc_patch(lc, s0, s1) gives its entries, in their order: visit(bnode, weight)
+  // for each (the same arithmetic, so sums over them equal sums over the entries bit for bit).
+  template <class Visit>
+  void for_each_arc_weight(double s0, double s1, Visit&& visit) const;
   int add_node_patch(LoadCase& lc, int bnode) const;
   // A hint, no effect on any result: asks the memory system for the boundary data that placing contact
   // patches reads (corners, arc lengths, boundary nodes), so that a check of a model in main memory
@@ -310,7 +323,6 @@ class BodyModel {
   // kCompatible). D is the same in every element, so smoothing the stresses is smoothing the strains.
   void smooth_stresses(double* sxx, double* syy, double* sxy, std::vector<double>& tmp) const;
   void build_smoothing();
-  int edge_at(double s) const;
 
   BodyModelOptions options_;
   Mesh mesh_;
@@ -364,5 +376,40 @@ class BodyModel {
   std::vector<double> bound_scale_;   // n_b: Pa/N per level
   std::vector<double> bound_node_;    // n_b: max over the elements, Pa/N
 };
+
+template <class Visit>
+void BodyModel::for_each_arc_weight(double s0, double s1, Visit&& visit) const {
+  const int nb = n_boundary();
+  const double p = perimeter();
+  const double len = std::min(s1 - s0, p);
+  int k = edge_at(s0);
+  double base = std::floor(s0 / p) * p;  // unwrapped arc position of boundary node 0 for this lap
+  if (s0 - base < arc_[k]) base -= p;    // guards fmod/floor round-off at the lap boundary
+  if (len <= 1e-12 * p) {
+    // Point force: linear interpolation between the edge's two nodes (consistent nodal force).
+    const double h = arc_[k + 1] - arc_[k];
+    const double xi = clamp01((s0 - base - arc_[k]) / h);
+    visit(k, 1.0 - xi);
+    visit((k + 1) % nb, xi);
+    return;
+  }
+  // Uniform traction F/len over [s0, s0+len]: on each edge the consistent nodal forces are the
+  // integrals of the two hat functions over the covered part, computed exactly.
+  double pos = s0;
+  const double end = s0 + len;
+  while (pos < end) {
+    const double e0 = base + arc_[k], h = arc_[k + 1] - arc_[k];
+    const double a = std::max(pos, e0), b = std::min(end, e0 + h);
+    if (b > a) {
+      const double xa = (a - e0) / h, xb = (b - e0) / h;
+      const double second = 0.5 * h * (xb * xb - xa * xa);
+      const double first = h * (xb - xa) - second;
+      visit(k, first / len);
+      visit((k + 1) % nb, second / len);
+    }
+    pos = e0 + h;
+    if (++k == nb) k = 0, base += p;
+  }
+}
 
 }  // namespace talus::fem

@@ -152,38 +152,8 @@ int BodyModel::add_node_patch(LoadCase& lc, int bnode) const {
 }
 
 int BodyModel::add_arc_patch(LoadCase& lc, double s0, double s1) const {
-  const int nb = n_boundary();
-  const double p = perimeter();
-  const double len = std::min(s1 - s0, p);
   const int begin = static_cast<int>(lc.entries.size());
-  int k = edge_at(s0);
-  double base = std::floor(s0 / p) * p;  // unwrapped arc position of boundary node 0 for this lap
-  if (s0 - base < arc_[k]) base -= p;    // guards fmod/floor round-off at the lap boundary
-  if (len <= 1e-12 * p) {
-    // Point force: linear interpolation between the edge's two nodes (consistent nodal force).
-    const double h = arc_[k + 1] - arc_[k];
-    const double xi = clamp01((s0 - base - arc_[k]) / h);
-    lc.entries.push_back({k, 1.0 - xi});
-    lc.entries.push_back({(k + 1) % nb, xi});
-  } else {
-    // Uniform traction F/len over [s0, s0+len]: on each edge the consistent nodal forces are the
-    // integrals of the two hat functions over the covered part, computed exactly.
-    double pos = s0;
-    const double end = s0 + len;
-    while (pos < end) {
-      const double e0 = base + arc_[k], h = arc_[k + 1] - arc_[k];
-      const double a = std::max(pos, e0), b = std::min(end, e0 + h);
-      if (b > a) {
-        const double xa = (a - e0) / h, xb = (b - e0) / h;
-        const double second = 0.5 * h * (xb * xb - xa * xa);
-        const double first = h * (xb - xa) - second;
-        lc.entries.push_back({k, first / len});
-        lc.entries.push_back({(k + 1) % nb, second / len});
-      }
-      pos = e0 + h;
-      if (++k == nb) k = 0, base += p;
-    }
-  }
+  for_each_arc_weight(s0, s1, [&lc](int bnode, double w) { lc.entries.push_back({bnode, w}); });
   Vec2 mean{};
   for (int i = begin; i < static_cast<int>(lc.entries.size()); ++i)
     mean += lc.entries[i].weight * boundary_xy_[lc.entries[i].bnode];

@@ -179,13 +179,17 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
   decisions_.assign(candidates_.size(), breakage::BreakageDecision{});
   scratch_.resize(static_cast<std::size_t>(omp_get_max_threads()));
   const auto n = static_cast<std::ptrdiff_t>(candidates_.size());
-#pragma omp parallel for schedule(dynamic, 4)
+  // Chunks of kChunk bodies in order, one thread each: a thread reads the screen reference (its vectors'
+  // sizes) only of bodies in its own chunk, as another thread may be rewriting the rest.
+  constexpr std::ptrdiff_t kChunk = 16;
+#pragma omp parallel for schedule(dynamic, kChunk)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     Body* body = bodies_[k];
     // The next body's screen data asked for now arrives while this one is checked (a hint only).
-    if (screening_ && k + 1 < n && bodies_[k + 1])
+    if (screening_ && (k + 1) % kChunk != 0 && k + 1 < n && bodies_[k + 1])
       breakage::prefetch_screen(bodies_[k + 1]->model, bodies_[k + 1]->reference);
-    // And the fields of the body after it, which that prefetch will read.
+    // And the fields of the body after it, which that prefetch will read (addresses only: the model is
+    // not written in this loop, and the reference is not read).
     if (screening_ && k + 2 < n && bodies_[k + 2]) {
       bodies_[k + 2]->model.prefetch_fields();
       fem::prefetch_range(&bodies_[k + 2]->reference, sizeof(breakage::ScreenReference));

@@ -107,8 +107,8 @@ TEST(Screen, SlackIsTheLargestSafeChange) {
 // agrees that the body does not break; otherwise the decision is the full analysis's.
 struct ScreenTally {
   long checks = 0, screened = 0, breaks = 0;
-  // screened by each level: statics against the budget slack, statics per element, solved forces against
-  // the budget slack, solved forces per element
+  // screened by each level: the contact level, statics against the budget slack, statics per element,
+  // solved forces against the budget slack, solved forces per element
   long level[kScreenLevels] = {};
 };
 void screen_history(const fem::BodyModel& model, int body, Rng& rng, ScreenTally& t) {
@@ -172,9 +172,10 @@ TEST(Screen, ScreenedBodiesNeverBreakAndTheRestAreAnalysedExactly) {
   // Every level of the proof is exercised.
   for (int l = 0; l < kScreenLevels; ++l) EXPECT_GT(tally.level[l], 0) << "level " << l + 1;
   std::printf(
-      "screened %ld of %ld checks: statics %ld by the budget slack, %ld per element; solved forces"
-      " %ld by the budget slack, %ld per element\n",
-      tally.screened, tally.checks, tally.level[0], tally.level[1], tally.level[2], tally.level[3]);
+      "screened %ld of %ld checks: contacts %ld; statics %ld by the budget slack, %ld per element; solved"
+      " forces %ld by the budget slack, %ld per element\n",
+      tally.screened, tally.checks, tally.level[0], tally.level[1], tally.level[2], tally.level[3],
+      tally.level[4]);
   RecordProperty("screened_fraction",
                  std::to_string(static_cast<double>(tally.screened) / static_cast<double>(tally.checks)));
 }
@@ -264,10 +265,10 @@ TEST(Screen, AReferenceThatBrokeIsHopelessUntilTheLoadsFall) {
 
 TEST(Screen, AReferenceWhosePinsChangedIsRenewed) {
   // Four light contacts, the two weakest pinned. When another contact becomes one of the two weakest, the
-  // statics level no longer applies from the reference: the screen goes on from solved forces until the
-  // reference has served kRenewOtherPins checks (one before the change, the rest after), then the body
-  // is analysed in full (the decision analyse() gives) and the next check settles at level 1 from the
-  // new reference.
+  // contact and statics levels no longer apply from the reference: the screen goes on from solved forces
+  // until the reference has served kRenewOtherPins checks (one before the change, the rest after), then
+  // the body is analysed in full (the decision analyse() gives) and the next check settles at level 1
+  // (the contact level) from the new reference.
   Rng rng(5);
   const fem::BodyModel model(random_body(rng), {});
   const BreakageParams params;
@@ -288,7 +289,7 @@ TEST(Screen, AReferenceWhosePinsChangedIsRenewed) {
   for (int k = 0; k < kRenewOtherPins - 1; ++k) {
     const BreakageDecision d = analyse_screened(model, loads_of(model, cs), params, s, ref);
     EXPECT_TRUE(d.screened) << k;
-    EXPECT_GE(d.screen_level, 3) << k;
+    EXPECT_GE(d.screen_level, 4) << k;
   }
   ASSERT_EQ(ref.age, kRenewOtherPins);
   const BreakageDecision renewed = analyse_screened(model, loads_of(model, cs), params, s, ref);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "contact_loads.hpp"
+#include "nodal_change.hpp"
 #include "random_body.hpp"
 
 #include <algorithm>
@@ -21,15 +22,7 @@ namespace {
 
 using Contact = talus_test::BoundaryContact;
 using talus_test::loads_of;
-
-// sum_k |f_k - f_ref,k| max_e b_ek from the solved forces: what the statics bound must cover.
-double solved_change(const fem::BodyModel& m, const std::vector<double>& f, const std::vector<double>& ref) {
-  const auto top = m.node_stress_bounds();
-  double b = 0.0;
-  for (int k = 0; k < m.n_boundary(); ++k)
-    b += std::hypot(f[2 * k] - ref[2 * k], f[2 * k + 1] - ref[2 * k + 1]) * top[k];
-  return b;
-}
+using talus_test::solved_change;
 
 }  // namespace
 
