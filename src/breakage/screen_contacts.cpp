@@ -213,11 +213,11 @@ void remember_contacts(const fem::BodyModel& model, std::span<const ContactLoad>
       if (c >= count) return;  // not in its range: cannot happen (slot_range), but never trusted
       ref.weights[static_cast<std::size_t>(s.weights + c)] += lc.entries[k].weight;
     }
-    s.top = 0.0;
-    for (int c = 0; c < count; ++c) s.top = std::max(s.top, top[(first + c) % nb]);
+    double top_max = 0.0;  // over the range: the reference's stress scale through this slot
+    for (int c = 0; c < count; ++c) top_max = std::max(top_max, top[(first + c) % nb]);
     const std::vector<double>& r = scratch.ws.reactions;  // pin j: constraints 2 j (x) and 2 j + 1 (y)
     s.force = j < 2 ? Vec2{r[2 * j], r[2 * j + 1]} : contacts[i].force;
-    ref.slot_scale += length(s.force) * s.top;
+    ref.slot_scale += length(s.force) * top_max;
     ref.force_sum += length(s.force);
   }
   ref.tie_norm2 = ref.force_tie = ref.force_tie_size = 0.0;

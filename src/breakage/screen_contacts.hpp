@@ -49,12 +49,11 @@ namespace talus::breakage {
 
 // What the contact level keeps of one contact slot of a reference analysed on two pins.
 struct SlotReference {
-  PatchArc arc;      // the reference patch's arc, m
-  double lo = 0.0;   // arc interval holding the patch's nodes and one edge more on either side, m
-  double hi = 0.0;   //   (unwrapped about arc.s0)
-  double top = 0.0;  // max top_k over those nodes, Pa/N
-  Vec2 force{};      // the contact force (load) or the reaction (pin), N
-  int first = 0;     // those nodes: first .. first + count - 1 (modulo n_b)
+  PatchArc arc;     // the reference patch's arc, m
+  double lo = 0.0;  // arc interval holding the patch's nodes and one edge more on either side, m
+  double hi = 0.0;  //   (unwrapped about arc.s0)
+  Vec2 force{};     // the contact force (load) or the reaction (pin), N
+  int first = 0;    // those nodes: first .. first + count - 1 (modulo n_b)
   int count = 0;
   int weights = 0;  // the patch's weight at each of them: ContactReference::weights[weights + c]
 };
@@ -68,7 +67,7 @@ struct ContactReference {
   double tie_norm2 = 0.0;       // |T_r|^2
   double force_tie = 0.0;       // u_T . f_r, m (<T_r, f_r>, 0 up to the solve's rounding)
   double force_tie_size = 0.0;  // sum_k |u_T,k . f_r,k|, m: its rounding scale
-  double slot_scale = 0.0;      // sum_i |G^r_i| top_i, Pa
+  double slot_scale = 0.0;      // sum_i |G^r_i| max top_k over slot i's range, Pa
   double force_sum = 0.0;       // sum_i |G^r_i|, N
   std::vector<SlotReference> slots;
   std::vector<double> weights;  // per slot, its patch weights over its range
