@@ -153,12 +153,16 @@ bool crosses(const fem::BodyModel& model, int element, const Line& line) {
   return lo < 0.0 && hi > 0.0;
 }
 
+bool has_load(std::span<const ContactLoad> contacts) {
+  bool loaded = false;
+  for (const ContactLoad& c : contacts) loaded = loaded || !(c.force.x == 0.0 && c.force.y == 0.0);
+  return loaded;
+}
+
 bool build_load_case(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
                      const BreakageParams& params, Scratch& scratch, std::span<PatchHint> hints) {
   // Nothing to analyse when every force is zero (a sum of force magnitudes that is 0; NaN forces go on).
-  bool loaded = false;
-  for (const ContactLoad& c : contacts) loaded = loaded || !(c.force.x == 0.0 && c.force.y == 0.0);
-  if (!loaded) return false;
+  if (!has_load(contacts)) return false;
   if (params.support == Support::kPaper) {
     if (contacts.size() < 2) return false;
     build_paper(model, contacts, hints, scratch.order, scratch.load_case);

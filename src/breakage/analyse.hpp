@@ -109,6 +109,10 @@ struct PatchHint {
 // a hint, the same arc bit for bit from less work (PatchHint), and the hint refreshed.
 PatchArc patch_arc(const fem::BodyModel& model, const ContactLoad& c, PatchHint* hint = nullptr);
 
+// Whether some contact force is not zero (NaN counts as not zero): build_load_case's test for a body
+// with loads.
+bool has_load(std::span<const ContactLoad> contacts);
+
 // The contacts' order in a stable sort by the squared force (ties keep the contact order): `paper`
 // pins the first two.
 void stable_order_by_force(std::span<const ContactLoad> contacts, std::vector<int>& order);

@@ -249,18 +249,11 @@ void remember(const fem::BodyModel& model, std::span<const ContactLoad> contacts
     remember_contacts(model, contacts, ref.patch_hints, scratch, ref.gb, ref.pins, ref.contacts);
 }
 
-// Whether some contact force is not zero (build_load_case's test for a body with loads).
-bool loaded(std::span<const ContactLoad> contacts) {
-  bool any = false;
-  for (const ContactLoad& c : contacts) any = any || !(c.force.x == 0.0 && c.force.y == 0.0);
-  return any;
-}
-
 // Level 1 (screen_contacts.hpp): the contact level's bound against the budget slack.
 // `tried`: the bound was computed (and compared with the budget slack).
 bool contacts_settle(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
                      const BreakageParams& params, Scratch& scratch, ScreenReference& ref, bool& tried) {
-  if (!ref.contacts.valid || ref.contacts_missed || params.support != Support::kPaper || !loaded(contacts))
+  if (!ref.contacts.valid || ref.contacts_missed || params.support != Support::kPaper || !has_load(contacts))
     return false;
   double q = 0.0, scale = 0.0;
   if (!contact_bound(model, contacts, ref.patch_hints, ref.pins, ref.contacts, scratch, q, scale))
