@@ -264,22 +264,31 @@ bool contacts_settle(const fem::BodyModel& model, std::span<const ContactLoad> c
 
 }  // namespace
 
+namespace {
+
+// Whether the check will try the contact level first (contacts_settle's test of the reference).
+bool contact_level_first(const ScreenReference& ref) {
+  return ref.valid && !ref.hopeless && ref.contacts.valid && !ref.contacts_missed;
+}
+
+}  // namespace
+
 void prefetch_screen(const fem::BodyModel& model, const ScreenReference& ref) {
-  model.prefetch_boundary();
   auto ask = [](const auto& v) { fem::prefetch_range(v.data(), v.size() * sizeof(v[0])); };
   ask(ref.patch_hints);
-  if (!ref.valid || ref.hopeless) return;
-  ask(model.node_stress_bounds());
-  // The contact level (which settles most checks when it is tried) reads neither the reference's nodal
-  // forces nor the statics level's node list.
-  if (ref.contacts.valid && !ref.contacts_missed) {
+  // The contact level (which settles most checks when it is tried) reads its slots' own copies of the
+  // node data (SlotNode), the corners and the arc lengths, and the node positions only where a patch's
+  // arc choice is not proven by its hint.
+  if (contact_level_first(ref)) {
+    model.prefetch_arcs();
     ask(ref.contacts.slots);
-    ask(ref.contacts.weights);
-    ask(ref.pins.tie);
-    ask(ref.pins.tie_disp);
-    ask(ref.pins.force_disp);
+    ask(ref.contacts.nodes);
+    ask(ref.contacts.pin_nodes);
     return;
   }
+  model.prefetch_boundary();
+  if (!ref.valid || ref.hopeless) return;
+  ask(model.node_stress_bounds());
   ask(ref.gb);
   if (!ref.pins.valid) return;
   ask(ref.pins.tie);
@@ -301,7 +310,11 @@ BreakageDecision analyse_screened(const fem::BodyModel& model, std::span<const C
                                   const BreakageParams& params, Scratch& scratch, ScreenReference& ref) {
   BreakageDecision d;
   d.n_elements = model.n_elements();
-  model.prefetch_boundary();
+  if (contact_level_first(ref)) {
+    model.prefetch_arcs();
+  } else {
+    model.prefetch_boundary();
+  }
   ref.patch_hints.resize(contacts.size());
   const bool applies = screen_applies(model, params);
   const bool screen = applies && ref.valid && !ref.hopeless;

@@ -46,22 +46,18 @@ struct PinSums {
   double tie_ref = 0.0, tie2 = 0.0;
   double cur[2][kSlotNodes] = {};  // the weights over the range
 };
-void pin_sums(const fem::BodyModel& model, Vec2 e, const PinnedReference& pins, const SlotReference* slot[2],
-              PinSums& s) {
-  const auto top = model.node_stress_bounds();
-  const int nb = model.n_boundary();
+void pin_sums(Vec2 e, const ContactReference& ref, const SlotReference* slot[2], PinSums& s) {
   for (int p = 0; p < 2; ++p) {
     const double* cur = s.cur[p];
     const Vec2 dir = p == 0 ? e : -e;
-    int k = slot[p]->first;
+    const SlotNode* node = &ref.nodes[static_cast<std::size_t>(slot[p]->nodes)];
+    const PinNode* pin = &ref.pin_nodes[static_cast<std::size_t>(slot[p]->pin_nodes)];
     for (int c = 0; c < slot[p]->count; ++c) {
-      const std::size_t j = 2 * static_cast<std::size_t>(k);
-      s.u[p] += cur[c] * Vec2{pins.tie_disp[j], pins.tie_disp[j + 1]};
-      s.uf[p] += cur[c] * Vec2{pins.force_disp[j], pins.force_disp[j + 1]};
-      s.w_top[p] += cur[c] * top[k];
-      s.tie_ref += cur[c] * dot(dir, Vec2{pins.tie[j], pins.tie[j + 1]});
+      s.u[p] += cur[c] * node[c].tie_disp;
+      s.uf[p] += cur[c] * pin[c].force_disp;
+      s.w_top[p] += cur[c] * node[c].top;
+      s.tie_ref += cur[c] * dot(dir, pin[c].tie);
       s.tie2 += cur[c] * cur[c];
-      if (++k == nb) k = 0;
     }
   }
 }
@@ -85,17 +81,15 @@ struct SlotChange {
   double top_weighted = 0.0;  // Pa
   double norm = 0.0;          // N
 };
-SlotChange slot_change(const SlotReference& s, const double* cur, const double* ref_w, Vec2 g, Vec2 g_r,
-                       std::span<const double> top, int nb) {
+SlotChange slot_change(const ContactReference& ref, const SlotReference& s, const double* cur, Vec2 g) {
   SlotChange out;
   double norm2 = 0.0;
-  int k = s.first;
+  const SlotNode* node = &ref.nodes[static_cast<std::size_t>(s.nodes)];
   for (int c = 0; c < s.count; ++c) {
-    const Vec2 d = cur[c] * g - ref_w[c] * g_r;
+    const Vec2 d = cur[c] * g - node[c].weight * s.force;
     const double d2 = length_squared(d);
-    out.top_weighted += std::sqrt(d2) * top[k];
+    out.top_weighted += std::sqrt(d2) * node[c].top;
     norm2 += d2;
-    if (++k == nb) k = 0;
   }
   out.norm = std::sqrt(norm2);
   return out;
@@ -120,19 +114,22 @@ bool arcs_inside(const fem::BodyModel& model, std::span<const ContactLoad> conta
 }
 
 // The weights of arc `a` (those add_arc_patch gives) added to cur[] over the slot's range, each also
-// given to visit(node, w). False if one falls outside the range: cannot happen for an arc inside it
-// (arcs_inside), but never trusted.
+// given to visit(node, w) with the node's SlotNode. False if one falls outside the range: cannot happen
+// for an arc inside it (arcs_inside), but never trusted (its weight then goes to the range's first node,
+// and the sums are discarded).
 template <class Visit>
-bool range_weights(const fem::BodyModel& model, PatchArc a, const SlotReference& s, double* cur,
-                   Visit&& visit) {
+bool range_weights(const fem::BodyModel& model, PatchArc a, const ContactReference& ref,
+                   const SlotReference& s, double* cur, Visit&& visit) {
   const int nb = model.n_boundary();
+  const SlotNode* node = &ref.nodes[static_cast<std::size_t>(s.nodes)];
   bool inside = true;
-  model.for_each_arc_weight(a.s0, a.s1, [&](int node, double w) {
-    visit(node, w);
-    int c = node - s.first;
+  model.for_each_arc_weight(a.s0, a.s1, [&](int k, double w) {
+    int c = k - s.first;
     if (c < 0) c += nb;
     inside = inside && c < s.count;
-    cur[c < s.count ? c : 0] += w;
+    c = c < s.count ? c : 0;
+    visit(node[c], w);
+    cur[c] += w;
   });
   return inside;
 }
@@ -146,29 +143,24 @@ struct LoadSums {
   double q = 0.0, df = 0.0, scale = 0.0;
 };
 bool load_sums(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-               const std::vector<PatchArc>& arcs, const PinnedReference& pins, const ContactReference& ref,
-               LoadSums& out) {
-  const auto top = model.node_stress_bounds();
-  const auto xy = model.boundary_nodes();
-  const std::vector<double>& ut = pins.tie_disp;
+               const std::vector<PatchArc>& arcs, const ContactReference& ref, LoadSums& out) {
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     if (static_cast<int>(i) == ref.pin1 || static_cast<int>(i) == ref.pin2) continue;
     const SlotReference& s = ref.slots[i];
     Vec2 mean{}, u{};
     double w_top = 0.0, cur[kSlotNodes] = {};
-    const auto sums = [&](int k, double w) {
-      mean += w * xy[k];
-      u += w * Vec2{ut[2 * static_cast<std::size_t>(k)], ut[2 * static_cast<std::size_t>(k) + 1]};
-      w_top += w * top[k];
+    const auto sums = [&](const SlotNode& node, double w) {
+      mean += w * node.xy;
+      u += w * node.tie_disp;
+      w_top += w * node.top;
     };
-    if (!range_weights(model, arcs[i], s, cur, sums)) return false;
+    if (!range_weights(model, arcs[i], ref, s, cur, sums)) return false;
     const Vec2 f = contacts[i].force;
     out.total += f;
     out.moment += cross(mean, f);
     out.lin += dot(f, u);
     out.lin_size += std::abs(dot(f, u));
-    const SlotChange sc = slot_change(s, cur, &ref.weights[static_cast<std::size_t>(s.weights)], f, s.force,
-                                      top, model.n_boundary());
+    const SlotChange sc = slot_change(ref, s, cur, f);
     out.q += sc.top_weighted;
     out.df += sc.norm;
     out.scale += norm(f) * w_top;
@@ -188,10 +180,12 @@ void remember_contacts(const fem::BodyModel& model, std::span<const ContactLoad>
       scratch.order.size() != n || scratch.ws.reactions.size() != 4)
     return;
   const auto top = model.node_stress_bounds();
+  const auto xy = model.boundary_nodes();
   const std::vector<double>& ut = pins.tie_disp;
   const int nb = model.n_boundary();
   ref.slots.resize(n);
-  ref.weights.clear();
+  ref.nodes.clear();
+  ref.pin_nodes.clear();
   ref.pin1 = scratch.order[0];
   ref.pin2 = scratch.order[1];
   ref.slot_scale = ref.force_sum = 0.0;
@@ -204,16 +198,23 @@ void remember_contacts(const fem::BodyModel& model, std::span<const ContactLoad>
     if (!slot_range(model, s.arc, s.lo, s.hi, first, count) || count > kSlotNodes) return;
     s.first = first;
     s.count = count;
-    s.weights = static_cast<int>(ref.weights.size());
-    ref.weights.resize(ref.weights.size() + static_cast<std::size_t>(count), 0.0);
+    s.nodes = static_cast<int>(ref.nodes.size());
+    s.pin_nodes = j < 2 ? static_cast<int>(ref.pin_nodes.size()) : -1;
+    double top_max = 0.0;  // over the range: the reference's stress scale through this slot
+    for (int c = 0; c < count; ++c) {
+      const std::size_t k = static_cast<std::size_t>((first + c) % nb);
+      ref.nodes.push_back({xy[k], {ut[2 * k], ut[2 * k + 1]}, top[k], 0.0});
+      if (j < 2)
+        ref.pin_nodes.push_back(
+            {{pins.force_disp[2 * k], pins.force_disp[2 * k + 1]}, {pins.tie[2 * k], pins.tie[2 * k + 1]}});
+      top_max = std::max(top_max, top[k]);
+    }
     const fem::Patch& pa = lc.patches[j];
     for (int k = pa.begin; k < pa.end; ++k) {
       const int c = (lc.entries[k].bnode - first + nb) % nb;
       if (c >= count) return;  // not in its range: cannot happen (slot_range), but never trusted
-      ref.weights[static_cast<std::size_t>(s.weights + c)] += lc.entries[k].weight;
+      ref.nodes[static_cast<std::size_t>(s.nodes + c)].weight += lc.entries[k].weight;
     }
-    double top_max = 0.0;  // over the range: the reference's stress scale through this slot
-    for (int c = 0; c < count; ++c) top_max = std::max(top_max, top[(first + c) % nb]);
     const std::vector<double>& r = scratch.ws.reactions;  // pin j: constraints 2 j (x) and 2 j + 1 (y)
     s.force = j < 2 ? Vec2{r[2 * j], r[2 * j + 1]} : contacts[i].force;
     ref.slot_scale += length(s.force) * top_max;
@@ -239,12 +240,11 @@ bool contact_bound(const fem::BodyModel& model, std::span<const ContactLoad> con
   const SlotReference* pin_slot[2] = {&ref.slots[ref.pin1], &ref.slots[ref.pin2]};
   PinSums ps;
   Vec2 m[2];
-  const auto xy = model.boundary_nodes();
   for (int k = 0; k < 2; ++k) {
     // The means summed in add_arc_patch's order: the same bits.
-    const auto mean = [&](int node, double w) { m[k] += w * xy[node]; };
-    if (!range_weights(model, scratch.arcs[k == 0 ? ref.pin1 : ref.pin2], *pin_slot[k], ps.cur[k], mean))
-      return false;
+    const auto mean = [&](const SlotNode& node, double w) { m[k] += w * node.xy; };
+    const PatchArc& a = scratch.arcs[k == 0 ? ref.pin1 : ref.pin2];
+    if (!range_weights(model, a, ref, *pin_slot[k], ps.cur[k], mean)) return false;
   }
   fem::LoadCase& lc = scratch.load_case;
   lc.clear();
@@ -256,9 +256,9 @@ bool contact_bound(const fem::BodyModel& model, std::span<const ContactLoad> con
   const double len = length(m[1] - m[0]);
   if (!(len > 1e-9 * std::sqrt(model.area()))) return false;
   const Vec2 e = (m[1] - m[0]) / len, nv = perp(e);
-  pin_sums(model, e, pins, pin_slot, ps);
+  pin_sums(e, ref, pin_slot, ps);
   LoadSums ls;
-  if (!load_sums(model, contacts, scratch.arcs, pins, ref, ls)) return false;
+  if (!load_sums(model, contacts, scratch.arcs, ref, ls)) return false;
   // Particular reactions (screen_statics.cpp).
   const double r2n = (cross(m[0], ls.total) - ls.moment) / len;
   const double r1n = -dot(ls.total, nv) - r2n;
@@ -273,12 +273,9 @@ bool contact_bound(const fem::BodyModel& model, std::span<const ContactLoad> con
   const double t = -a0 / a1;
   const Vec2 g[2] = {a1v + t * e, a2v - t * e};
   const double dt2 = ps.tie2 + ref.tie_norm2 - 2.0 * ps.tie_ref + kRound * (ps.tie2 + ref.tie_norm2);
-  const auto top = model.node_stress_bounds();
   double q_pins = 0.0, df = ls.df + kRound * ref.force_sum;  // the reference's slot sum: rounding
   for (int k = 0; k < 2; ++k) {
-    const SlotReference& s = *pin_slot[k];
-    const SlotChange sc = slot_change(s, ps.cur[k], &ref.weights[static_cast<std::size_t>(s.weights)], g[k],
-                                      s.force, top, model.n_boundary());
+    const SlotChange sc = slot_change(ref, *pin_slot[k], ps.cur[k], g[k]);
     q_pins += sc.top_weighted;
     df += sc.norm;
   }

@@ -47,6 +47,23 @@
 
 namespace talus::breakage {
 
+// What the contact level reads at one node of a slot's range, copied there from the model and the
+// reference's pins when the reference is made: the same values, so every sum over them is the one over
+// the full boundary vectors bit for bit, but side by side, so that a check reads a few hundred bytes per
+// slot rather than four vectors of the whole boundary (the check waits for memory as much as it
+// computes; docs/performance.md).
+struct SlotNode {
+  Vec2 xy{};            // the node's position, m
+  Vec2 tie_disp{};      // u_T,k = (D T_r)_k, m per N
+  double top = 0.0;     // max_e b_ek, Pa/N
+  double weight = 0.0;  // the reference patch's weight
+};
+// And what it reads there for the two pins only.
+struct PinNode {
+  Vec2 force_disp{};  // u_f,k = (D f_r)_k, m
+  Vec2 tie{};         // T_r,k, N per N
+};
+
 // What the contact level keeps of one contact slot of a reference analysed on two pins.
 struct SlotReference {
   PatchArc arc;     // the reference patch's arc, m
@@ -55,7 +72,8 @@ struct SlotReference {
   Vec2 force{};     // the contact force (load) or the reaction (pin), N
   int first = 0;    // those nodes: first .. first + count - 1 (modulo n_b)
   int count = 0;
-  int weights = 0;  // the patch's weight at each of them: ContactReference::weights[weights + c]
+  int nodes = 0;       // node c of them: ContactReference::nodes[nodes + c]
+  int pin_nodes = -1;  // a pin's: ContactReference::pin_nodes[pin_nodes + c] (-1: a load)
 };
 
 // The most nodes a slot's range may hold (a patch over more edges is not screened by this level).
@@ -70,7 +88,8 @@ struct ContactReference {
   double slot_scale = 0.0;      // sum_i |G^r_i| max top_k over slot i's range, Pa
   double force_sum = 0.0;       // sum_i |G^r_i|, N
   std::vector<SlotReference> slots;
-  std::vector<double> weights;  // per slot, its patch weights over its range
+  std::vector<SlotNode> nodes;     // per slot, its range's nodes
+  std::vector<PinNode> pin_nodes;  // per pin, its range's nodes
 };
 
 // Records the slots of a reference that remember_pins() accepted: `contacts` as analysed, the load case

@@ -233,6 +233,8 @@ class BodyModel {
   // patches reads (corners, arc lengths, boundary nodes), so that a check of a model in main memory
   // waits for those cache misses together rather than one after another.
   void prefetch_boundary() const;
+  // Its part that finding arc positions and arc weights reads (corners, arc lengths; no node positions).
+  void prefetch_arcs() const;
   // A hint as well: asks for the model's own fields that prefetch_boundary() and a check read first (the
   // boundary arrays' bounds, the mesh sizes), so that a prefetch_boundary() one body later need not wait
   // for them.

@@ -103,9 +103,13 @@ double BodyModel::arc_position(Vec2 p, ArcHint& hint) const {
   return fmod_positive(best_s, perimeter());
 }
 
-void BodyModel::prefetch_boundary() const {
+void BodyModel::prefetch_arcs() const {
   prefetch_range(corners_.data(), corners_.size() * sizeof(Corner));
   prefetch_range(arc_.data(), arc_.size() * sizeof(double));
+}
+
+void BodyModel::prefetch_boundary() const {
+  prefetch_arcs();
   prefetch_range(boundary_xy_.data(), boundary_xy_.size() * sizeof(Vec2));
 }
 

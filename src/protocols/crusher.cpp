@@ -176,7 +176,8 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
   build_missing_models(world);
   const dem::Particles& p = world.particles();
   // 2. Evaluation pass (parallel; every decision depends only on its own particle and its own history).
-  decisions_.assign(candidates_.size(), breakage::BreakageDecision{});
+  // Every entry is written below (no model: none), so the vector is only sized, not cleared first.
+  decisions_.resize(candidates_.size());
   scratch_.resize(static_cast<std::size_t>(omp_get_max_threads()));
   const auto n = static_cast<std::ptrdiff_t>(candidates_.size());
   // Chunks of kChunk bodies in order, one thread each: a thread reads the screen reference (its vectors'
@@ -194,7 +195,10 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
       bodies_[k + 2]->model.prefetch_fields();
       fem::prefetch_range(&bodies_[k + 2]->reference, sizeof(breakage::ScreenReference));
     }
-    if (!body) continue;
+    if (!body) {
+      decisions_[k] = {};
+      continue;
+    }
     breakage::Scratch& scratch = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
     const auto loads = loads_of(candidates_[k]);
     decisions_[k] =
