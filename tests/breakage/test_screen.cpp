@@ -332,3 +332,53 @@ TEST(Screen, BudgetSlackLeavesTooFewElementsBelowIt) {
     }
   }
 }
+
+TEST(Screen, AContactLevelThatMissedIsNotTriedAgainUntilTheReferenceIsRenewed) {
+  // The contact level's bound is a little looser than the statics level's (it bounds per contact slot
+  // what the statics level sums per node). When it was tried and did not settle a check that the statics
+  // level against the budget slack did not settle either, the reference is marked (contacts_missed) and
+  // the contact level is not tried again: the next checks start at the statics level, even for loads
+  // the contact level would settle, until a full analysis renews the reference.
+  Rng rng(5);
+  const fem::BodyModel model(random_body(rng), {});
+  const BreakageParams params;
+  const double p = model.perimeter();
+  std::vector<Contact> cs;
+  for (int k = 0; k < 4; ++k) {
+    const double s = p * (k + 0.5) / 4.0;
+    const Vec2 in = perp(model.boundary_tangent(s));
+    cs.push_back({s, 0.02 * p, (10.0 + 10.0 * k) * in});  // 10, 20, 30, 40 N inwards
+  }
+  ScreenReference ref;
+  Scratch s, t;
+  ASSERT_FALSE(analyse_screened(model, loads_of(model, cs), params, s, ref).screened);
+  ASSERT_TRUE(ref.valid && ref.contacts.valid && !ref.contacts_missed);
+  // The strongest contact pushed harder, in steps of 2x, until a check is settled by a level past the
+  // statics budget (3 to 5) after the contact level was tried: a miss.
+  ScreenReference missed;
+  bool found = false;
+  for (int k = 1; k <= 16 && !found; ++k) {
+    std::vector<Contact> heavier = cs;
+    heavier[3].force *= std::pow(2.0, k);
+    missed = ref;
+    const BreakageDecision d = analyse_screened(model, loads_of(model, heavier), params, s, missed);
+    found = d.screened && d.screen_level >= 3 && missed.contacts_missed;
+    if (!d.screened) break;  // past what the screen covers: no miss to be had
+  }
+  ASSERT_TRUE(found) << "the test needs a load that the contact level misses and a later level settles";
+  // The reference's own loads: level 1 from an unmarked copy, the statics level from the marked one.
+  ScreenReference unmarked = ref;
+  EXPECT_EQ(analyse_screened(model, loads_of(model, cs), params, s, unmarked).screen_level, 1);
+  for (int k = 0; k < 3; ++k) {
+    const BreakageDecision d = analyse_screened(model, loads_of(model, cs), params, s, missed);
+    EXPECT_EQ(d.screen_level, 2) << k;
+    EXPECT_TRUE(missed.contacts_missed);
+  }
+  // A full analysis (here: another number of contacts, which no level covers) renews the reference.
+  std::vector<Contact> more = cs;
+  more.push_back({p * 0.6, 0.02 * p, 5.0 * perp(model.boundary_tangent(p * 0.6))});
+  for (int k = 0; k < 20 && analyse_screened(model, loads_of(model, more), params, s, missed).screened; ++k) {
+  }
+  EXPECT_FALSE(missed.contacts_missed);
+  EXPECT_EQ(analyse_screened(model, loads_of(model, more), params, s, missed).screen_level, 1);
+}
