@@ -324,7 +324,9 @@ BreakageDecision analyse_screened(const fem::BodyModel& model, std::span<const C
   if (level == 0) {
     if (!build_load_case(model, contacts, params, scratch, ref.patch_hints)) return d;
     if (screen) level = cannot_break(model, params, scratch, ref, solved);
+    // The miss rule (ScreenReference::contacts_missed).
     if (tried && level != 2) ref.contacts_missed = true;
+    if (level == 2) ref.contacts_missed = false;
   }
   if (level > 0) {
     ++ref.age;

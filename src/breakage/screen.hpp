@@ -89,9 +89,11 @@ struct ScreenReference {
   // And its contact slots, for the contact level (screen_contacts.hpp).
   ContactReference contacts;
   // At a check screened from this reference, the contact level's bound exceeded the budget slack and so
-  // did the statics level's: the loads have drifted far from the reference, and the bounds grow as they
-  // drift, so the contact level is not tried again until the reference is renewed (speed only). A miss
-  // that the statics level, a little tighter, settles is not one.
+  // did the statics level's: the loads are far from the reference, so the contact level is not tried
+  // while they stay there (speed only). A miss that the statics level, a little tighter, settles is not
+  // one. The mark is cleared when the reference is renewed or when the statics level settles a check
+  // again: the loads are back where the contact level's bound (within 1.2x of the statics level's in
+  // 96 % of biaxial-wb-500's checks) settles most checks (docs/performance.md, "The miss rule").
   bool contacts_missed = false;
   int age = 0;  // checks screened from it since it was made (renewal)
   // Not part of the reference: per contact slot, what its patch placement found at the body's last

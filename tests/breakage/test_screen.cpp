@@ -333,12 +333,12 @@ TEST(Screen, BudgetSlackLeavesTooFewElementsBelowIt) {
   }
 }
 
-TEST(Screen, AContactLevelThatMissedIsNotTriedAgainUntilTheReferenceIsRenewed) {
+TEST(Screen, AContactLevelThatMissedWaitsForTheStaticsLevelOrARenewal) {
   // The contact level's bound is a little looser than the statics level's (it bounds per contact slot
   // what the statics level sums per node). When it was tried and did not settle a check that the statics
   // level against the budget slack did not settle either, the reference is marked (contacts_missed) and
-  // the contact level is not tried again: the next checks start at the statics level, even for loads
-  // the contact level would settle, until a full analysis renews the reference.
+  // the next check starts at the statics level, even for loads the contact level would settle; a check
+  // the statics level settles clears the mark, and so does a full analysis that renews the reference.
   Rng rng(5);
   const fem::BodyModel model(random_body(rng), {});
   const BreakageParams params;
@@ -366,18 +366,25 @@ TEST(Screen, AContactLevelThatMissedIsNotTriedAgainUntilTheReferenceIsRenewed) {
     if (!d.screened) break;  // past what the screen covers: no miss to be had
   }
   ASSERT_TRUE(found) << "the test needs a load that the contact level misses and a later level settles";
-  // The reference's own loads: level 1 from an unmarked copy, the statics level from the marked one.
+  // The reference's own loads: level 1 from an unmarked copy; from the marked one the statics level,
+  // which clears the mark, then level 1 again.
   ScreenReference unmarked = ref;
   EXPECT_EQ(analyse_screened(model, loads_of(model, cs), params, s, unmarked).screen_level, 1);
-  for (int k = 0; k < 3; ++k) {
-    const BreakageDecision d = analyse_screened(model, loads_of(model, cs), params, s, missed);
-    EXPECT_EQ(d.screen_level, 2) << k;
-    EXPECT_TRUE(missed.contacts_missed);
-  }
-  // A full analysis (here: another number of contacts, which no level covers) renews the reference.
+  ScreenReference marked = missed;
+  EXPECT_EQ(analyse_screened(model, loads_of(model, cs), params, s, marked).screen_level, 2);
+  EXPECT_FALSE(marked.contacts_missed);
+  EXPECT_EQ(analyse_screened(model, loads_of(model, cs), params, s, marked).screen_level, 1);
+  // A full analysis renews the reference: here a fifth contact, the weakest, so that the pins change and
+  // neither the contact nor the statics level applies; the solved forces screen it until the reference
+  // is due for renewal.
   std::vector<Contact> more = cs;
   more.push_back({p * 0.6, 0.02 * p, 5.0 * perp(model.boundary_tangent(p * 0.6))});
-  for (int k = 0; k < 20 && analyse_screened(model, loads_of(model, more), params, s, missed).screened; ++k) {
+  ASSERT_TRUE(missed.contacts_missed);
+  for (int k = 0; k <= kRenewOtherPins; ++k) {
+    const BreakageDecision d = analyse_screened(model, loads_of(model, more), params, s, missed);
+    ASSERT_NE(d.screen_level, 2) << "the statics level would clear the mark itself";
+    if (!d.screened) break;
+    EXPECT_TRUE(missed.contacts_missed) << k;
   }
   EXPECT_FALSE(missed.contacts_missed);
   EXPECT_EQ(analyse_screened(model, loads_of(model, more), params, s, missed).screen_level, 1);
