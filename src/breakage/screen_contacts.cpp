@@ -246,13 +246,7 @@ bool contact_bound(const fem::BodyModel& model, std::span<const ContactLoad> con
     const PatchArc& a = scratch.arcs[k == 0 ? ref.pin1 : ref.pin2];
     if (!range_weights(model, a, ref, *pin_slot[k], ps.cur[k], mean)) return false;
   }
-  fem::LoadCase& lc = scratch.load_case;
-  lc.clear();
-  lc.patches = {{0, 0, m[0]}, {0, 0, m[1]}};
-  const Vec2 x{1.0, 0.0}, y{0.0, 1.0};
-  lc.constraints = {{0, x}, {0, y}, {1, x}, {1, y}};
-  lc.inertia = false;
-  if (!model.pinned_route_applies(lc)) return false;
+  if (!model.two_pin_route_applies(m[0], m[1])) return false;
   const double len = length(m[1] - m[0]);
   if (!(len > 1e-9 * std::sqrt(model.area()))) return false;
   const Vec2 e = (m[1] - m[0]) / len, nv = perp(e);

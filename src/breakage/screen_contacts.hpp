@@ -101,8 +101,9 @@ void remember_contacts(const fem::BodyModel& model, std::span<const ContactLoad>
                        const PinnedReference& pins, ContactReference& ref);
 
 // Points 1-5 for the current contacts: when the level applies, true with q the bound on sum_k |f^_k -
-// f_r,k| top_k (Pa) and scale a bound on the stress scale of both states (Pa). Uses scratch.order,
-// scratch.load_case (the pins' patches) and scratch.statics.tie; refreshes the hints.
+// f_r,k| top_k (Pa) and scale a bound on the stress scale of both states (Pa). Uses scratch.arcs (the
+// current arcs); refreshes the hints. The pins' patches are tested as solve() would take them
+// (fem::BodyModel::two_pin_route_applies), without a load case.
 bool contact_bound(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
                    std::span<PatchHint> hints, const PinnedReference& pins, const ContactReference& ref,
                    Scratch& scratch, double& q, double& scale);

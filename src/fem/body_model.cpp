@@ -90,6 +90,7 @@ BodyModel::BodyModel(std::span<const Vec2> polygon, const BodyModelOptions& opti
     total_area_ += areas_[e];
     if (mesh_.zone[e] >= 0) strength_[e] = options.mesh.zones[mesh_.zone[e]].strength_factor;
   }
+  size_ = std::sqrt(total_area_);
   inv_strength_.resize(ne);
   for (int e = 0; e < ne; ++e) inv_strength_[e] = 1.0 / strength_[e];
   const int nb = n_boundary();

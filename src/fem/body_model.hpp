@@ -207,7 +207,7 @@ class BodyModel {
   // The same value bit for bit, found faster for a point near the one the hint was last refreshed with:
   // when the hint proves that its run is still the strictly nearest, only that run is measured (see
   // ArcHint); otherwise every run is, and the hint is refreshed.
-  double arc_position(Vec2 p, ArcHint& hint) const;
+  double arc_position(Vec2 p, ArcHint& hint) const;  // inline below: its hinted path is most calls
   // An upper bound on |x| + |y| of every corner, plus the perimeter, m: the length scale of the boundary
   // data's rounding (ArcHint, and the arc choice of breakage::PatchHint).
   double coordinate_scale() const { return coordinate_scale_; }
@@ -215,7 +215,7 @@ class BodyModel {
   Vec2 boundary_tangent(double s) const;  // unit, counter-clockwise
   // The boundary edge (from boundary node k to k + 1) that holds arc position s (any real s, taken modulo
   // the perimeter): the last k with arc_lengths()[k] <= s.
-  int edge_at(double s) const;
+  int edge_at(double s) const;  // inline below, with its rare cases out of line (edge_search)
   std::span<const double> arc_lengths() const {
     return arc_;
   }  // at boundary node k (n_b + 1: last = perimeter)
@@ -277,6 +277,9 @@ class BodyModel {
   // Whether solve_forces() takes the fixed-size pinned route for this load case (estimate_boundary_forces
   // with supports): influence data, no inertia, one to four constraints, well posed.
   bool pinned_route_applies(const LoadCase& lc) const;
+  // The same answer for a load case held by two pins, x and y on a patch with mean m1, then x and y on
+  // one with mean m2, no inertia (breakage::two_pins), from the means alone.
+  bool two_pin_route_applies(Vec2 m1, Vec2 m2) const;
   // The boundary nodal forces ws.gb (loads + support reactions) of a load case for the breakage screen.
   // With supports it is solve_forces() itself, bit for bit, whenever solve() takes the fixed-size route
   // (solve_supports_small: up to four constraints, well posed), so that a check the screen cannot skip
@@ -295,6 +298,25 @@ class BodyModel {
   Eigen::VectorXd internal_forces(const Eigen::VectorXd& u) const;
 
  private:
+  // The body's vertices (ccw), for O(n_vertices) projections; one array, so that a check whose model is
+  // in main memory waits for few cache lines.
+  struct Corner {
+    Vec2 at;
+    Vec2 edge;           // to the next corner
+    double length2 = 0;  // its squared length
+    double arc = 0;      // arc length of the corner
+    double run = 0;      // arc length from it to the next corner
+  };
+  // The squared distance from p to a corner's run and the arc position of the run's nearest point (the
+  // one expression both of arc_position's searches use, so that they agree bit for bit; contraction is
+  // off project-wide).
+  static double run_distance2(const Corner& c, Vec2 p, double& s) {
+    const double t = clamp01(dot(p - c.at, c.edge) / c.length2);
+    s = c.arc + t * c.run;
+    return length_squared(c.at + t * c.edge - p);
+  }
+  double arc_position_search(Vec2 p, ArcHint& hint) const;  // every run measured, the hint refreshed
+  int edge_search(double s) const;                          // edge_at outside its window
   struct Factor;
   void build_matrices();
   int hold_rigid_body_dofs();  // fixed_dofs_, reduced_; returns the number of reduced DOFs
@@ -343,19 +365,11 @@ class BodyModel {
   std::vector<int> dof_;
   double d11_ = 0.0, d12_ = 0.0, d33_ = 0.0;
   double total_area_ = 0.0;
+  double size_ = 0.0;              // sqrt(total_area_), m: the supports' moment-arm scale
   std::vector<double> arc_;        // arc length at boundary node k (size n_b + 1; last = perimeter)
   double nodes_per_length_ = 0.0;  // n_b / perimeter, 1/m: edge_at's first guess
   double coordinate_scale_ = 0.0;  // see coordinate_scale()
   std::vector<Vec2> boundary_xy_;  // boundary node k's position (mesh_.nodes[mesh_.boundary[k]])
-  // The body's vertices (ccw), for O(n_vertices) projections; one array, so that a check whose model is
-  // in main memory waits for few cache lines.
-  struct Corner {
-    Vec2 at;
-    Vec2 edge;           // to the next corner
-    double length2 = 0;  // its squared length
-    double arc = 0;      // arc length of the corner
-    double run = 0;      // arc length from it to the next corner
-  };
   std::vector<Corner> corners_;
   std::vector<int> bnode_of_node_;               // boundary index of each node, -1 if interior
   std::array<int, 3> fixed_dofs_{};              // the three rigid-body DOFs held at zero in K0
@@ -378,6 +392,42 @@ class BodyModel {
   std::vector<double> bound_scale_;   // n_b: Pa/N per level
   std::vector<double> bound_node_;    // n_b: max over the elements, Pa/N
 };
+
+inline double BodyModel::arc_position(Vec2 p, ArcHint& hint) const {
+  const int nc = static_cast<int>(corners_.size());
+  if (hint.run >= 0 && hint.run < nc) {
+    // Every other run is at least `room` from p (|p - p_h| <= its 1-norm; 1e-12: that sum's rounding),
+    // and the hint's run nearer than that (the square's rounding inside the factor): strictly nearest.
+    const double allowance = 1e-12 * (coordinate_scale_ + std::abs(p.x) + std::abs(p.y));
+    const double moved = (std::abs(p.x - hint.at.x) + std::abs(p.y - hint.at.y)) * (1.0 + 1e-12);
+    const double room = hint.clearance - allowance - moved;
+    double s;
+    const double d2 = run_distance2(corners_[hint.run], p, s);
+    if (room > 0.0 && d2 < room * room * (1.0 - 1e-12)) return fmod_positive(s, perimeter());
+  }
+  return arc_position_search(p, hint);
+}
+
+inline int BodyModel::edge_at(double s) const {
+  // The last k with arc_[k] <= s, which std::upper_bound - 1 would find (arc_[0] = 0 <= s < arc_[nb]):
+  // boundary nodes are nearly evenly spaced, so a proportional guess is a step or two away from it (in
+  // biaxial-wb-500: 44 % exact, 98.5 % within two). In the window of five edges [lo, lo + 5) around it,
+  // k is lo plus the number of arc_[lo + 1 .. lo + 4] at or below s: independent loads and no branch,
+  // where stepping from the guess would chain them. Outside the window, or for s outside [0, p) after
+  // the reduction: edge_search.
+  const double p = perimeter();
+  s = fmod_positive(s, p);
+  if (s < 0.0) s += p;
+  const int nb = n_boundary();
+  if (nb >= 5 && s >= 0.0 && s < p) {
+    const double* arc = arc_.data();
+    const int k = std::min(static_cast<int>(s * nodes_per_length_), nb - 1);
+    const int lo = std::clamp(k - 2, 0, nb - 5);
+    const int in = (arc[lo + 1] <= s) + (arc[lo + 2] <= s) + (arc[lo + 3] <= s) + (arc[lo + 4] <= s);
+    if (arc[lo] <= s && s < arc[lo + 5]) return lo + in;
+  }
+  return edge_search(s);
+}
 
 template <class Visit>
 void BodyModel::for_each_arc_weight(double s0, double s1, Visit&& visit) const {

@@ -40,11 +40,11 @@ void append_to_runs(std::vector<int>& runs, int dof) {
 // on independent constraints); demand a smallest eigenvalue of E^T E of at least 1e-3 (E's entries are
 // O(1)), far from the 1e-10 rank threshold at which solve() declares a mechanism and falls back. As
 // lambda_min >= det / (lambda_max lambda_mid) >= det / trace^2, det >= 1e-3 trace^2 suffices.
-bool supports_well_posed(const LoadCase& lc, double size) {
+// Constraint k holds direction d[k] at the point x[k] (its patch's mean).
+bool supports_well_posed(int n, const Vec2* d, const Vec2* x, double size) {
   Eigen::Matrix3d g = Eigen::Matrix3d::Zero();
-  for (const auto& c : lc.constraints) {
-    const Eigen::Vector3d row(c.direction.x, c.direction.y,
-                              cross(lc.patches[c.patch].mean, c.direction) / size);
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d row(d[k].x, d[k].y, cross(x[k], d[k]) / size);
     g += row * row.transpose();
   }
   const double tr = g.trace();
@@ -264,7 +264,19 @@ void BodyModel::boundary_displacements(const std::vector<double>& f, std::vector
 
 bool BodyModel::pinned_route_applies(const LoadCase& lc) const {
   const std::size_t n = lc.constraints.size();
-  return !dbb_.empty() && !lc.inertia && n >= 1 && n <= 4 && supports_well_posed(lc, std::sqrt(total_area_));
+  if (dbb_.empty() || lc.inertia || n < 1 || n > 4) return false;
+  Vec2 d[4], x[4];
+  for (std::size_t k = 0; k < n; ++k) {
+    d[k] = lc.constraints[k].direction;
+    x[k] = lc.patches[lc.constraints[k].patch].mean;
+  }
+  return supports_well_posed(static_cast<int>(n), d, x, size_);
+}
+
+bool BodyModel::two_pin_route_applies(Vec2 m1, Vec2 m2) const {
+  const Vec2 d[4] = {{1.0, 0.0}, {0.0, 1.0}, {1.0, 0.0}, {0.0, 1.0}};
+  const Vec2 x[4] = {m1, m1, m2, m2};
+  return !dbb_.empty() && supports_well_posed(4, d, x, size_);
 }
 
 bool BodyModel::estimate_boundary_forces(const LoadCase& lc, Workspace& ws) const {

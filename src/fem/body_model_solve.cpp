@@ -12,44 +12,21 @@
 
 namespace talus::fem {
 
-int BodyModel::edge_at(double s) const {
+// edge_at's rare cases: s (already reduced modulo the perimeter) outside [0, p), fewer than five edges,
+// or the last k with arc_[k] <= s outside the window around the proportional guess.
+int BodyModel::edge_search(double s) const {
   const double p = perimeter();
-  s = fmod_positive(s, p);
-  if (s < 0.0) s += p;
   const int nb = n_boundary();
   if (!(s >= 0.0 && s < p)) {
     const auto it = std::upper_bound(arc_.begin(), arc_.end(), s);
     return std::clamp(static_cast<int>(it - arc_.begin()) - 1, 0, nb - 1);
   }
-  // The last k with arc_[k] <= s, which std::upper_bound - 1 would find (arc_[0] = 0 <= s < arc_[nb]):
-  // boundary nodes are nearly evenly spaced, so a proportional guess is a step or two away from it (in
-  // biaxial-wb-500: 44 % exact, 98.5 % within two). In the window of five edges [lo, lo + 5) around it,
-  // k is lo plus the number of arc_[lo + 1 .. lo + 4] at or below s: independent loads and no branch,
-  // where stepping from the guess would chain them. Outside the window, loops.
   const double* arc = arc_.data();
   int k = std::min(static_cast<int>(s * nodes_per_length_), nb - 1);
-  if (nb >= 5) {
-    const int lo = std::clamp(k - 2, 0, nb - 5);
-    const int in = (arc[lo + 1] <= s) + (arc[lo + 2] <= s) + (arc[lo + 3] <= s) + (arc[lo + 4] <= s);
-    if (arc[lo] <= s && s < arc[lo + 5]) return lo + in;
-  }
   while (k > 0 && arc[k] > s) --k;
   while (k + 1 < nb && arc[k + 1] <= s) ++k;
   return k;
 }
-
-namespace {
-
-// The squared distance from p to a corner's run and the arc position of the run's nearest point (the one
-// expression both searches below use, so that they agree bit for bit; contraction is off project-wide).
-template <class Corner>
-inline double run_distance2(const Corner& c, Vec2 p, double& s) {
-  const double t = clamp01(dot(p - c.at, c.edge) / c.length2);
-  s = c.arc + t * c.run;
-  return length_squared(c.at + t * c.edge - p);
-}
-
-}  // namespace
 
 double BodyModel::arc_position(Vec2 p) const {
   const std::size_t nc = corners_.size();
@@ -67,18 +44,10 @@ double BodyModel::arc_position(Vec2 p) const {
   return fmod_positive(nearest.value(), perimeter());
 }
 
-double BodyModel::arc_position(Vec2 p, ArcHint& hint) const {
+double BodyModel::arc_position_search(Vec2 p, ArcHint& hint) const {
   const int nc = static_cast<int>(corners_.size());
   const double allowance = 1e-12 * (coordinate_scale_ + std::abs(p.x) + std::abs(p.y));
   double s;
-  if (hint.run >= 0 && hint.run < nc) {
-    // Every other run is at least `room` from p (|p - p_h| <= its 1-norm; 1e-12: that sum's rounding),
-    // and the hint's run nearer than that (the square's rounding inside the factor): strictly nearest.
-    const double moved = (std::abs(p.x - hint.at.x) + std::abs(p.y - hint.at.y)) * (1.0 + 1e-12);
-    const double room = hint.clearance - allowance - moved;
-    const double d2 = run_distance2(corners_[hint.run], p, s);
-    if (room > 0.0 && d2 < room * room * (1.0 - 1e-12)) return fmod_positive(s, perimeter());
-  }
   // The full search, as arc_position(p) (the first of equal distances; NaN never nearest), keeping the
   // second smallest distance of the other runs for the hint.
   constexpr double kNone = std::numeric_limits<double>::infinity();

@@ -165,6 +165,33 @@ TEST(ScreenData, EstimateDeclinesNearMechanisms) {
   EXPECT_FALSE(direct.has_screen_bounds());
 }
 
+TEST(ScreenData, TwoPinRouteTestIsTheLoadCasesOwn) {
+  // The breakage screen's contact level asks two_pin_route_applies(m1, m2) where the analysis asks
+  // pinned_route_applies of the load case: the answers must agree for pins anywhere on the boundary,
+  // from far apart to the same place (a mechanism), and the test must say both yes and no.
+  Rng rng(61);
+  int yes = 0, no = 0;
+  for (int body = 0; body < 8; ++body) {
+    const BodyModel model(random_body(rng), options(rng, 0));
+    const double p = model.perimeter();
+    for (int trial = 0; trial < 200; ++trial) {
+      const double s1 = rng.uniform(0.0, p);
+      // Gaps from a third of the perimeter down to 1e-12 of it, and none.
+      const double gap = trial % 10 == 0 ? 0.0 : p * std::pow(10.0, rng.uniform(-12.0, -0.5));
+      LoadCase lc;
+      const int a = model.add_arc_patch(lc, s1, s1 + 0.01 * p);
+      const int b = model.add_arc_patch(lc, s1 + gap, s1 + gap + 0.01 * p);
+      lc.constraints = {{a, {1.0, 0.0}}, {a, {0.0, 1.0}}, {b, {1.0, 0.0}}, {b, {0.0, 1.0}}};
+      const bool applies = model.pinned_route_applies(lc);
+      EXPECT_EQ(model.two_pin_route_applies(lc.patches[a].mean, lc.patches[b].mean), applies)
+          << body << " " << trial;
+      ++(applies ? yes : no);
+    }
+  }
+  EXPECT_GT(yes, 100);
+  EXPECT_GT(no, 100);
+}
+
 TEST(ScreenData, SinglePrecisionStressesStayInsideTheScreenMargin) {
   // The screen allows 1e-4 of the stress scale sum_k |f_k| max_e b_ek for the rounding of the analysis's
   // stresses; the single-precision influence data must stay well inside it.
