@@ -262,10 +262,6 @@ bool contacts_settle(const fem::BodyModel& model, std::span<const ContactLoad> c
   return static_cast<double>(ref.budget_slack) - kRelativeMargin * scale >= q;
 }
 
-}  // namespace
-
-namespace {
-
 // Whether the check will try the contact level first (contacts_settle's test of the reference).
 bool contact_level_first(const ScreenReference& ref) {
   return ref.valid && !ref.hopeless && ref.contacts.valid && !ref.contacts_missed;
