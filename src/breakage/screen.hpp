@@ -93,7 +93,7 @@ struct ScreenReference {
   // while they stay there (speed only). A miss that the statics level, a little tighter, settles is not
   // one. The mark is cleared when the reference is renewed or when the statics level settles a check
   // again: the loads are back where the contact level's bound (within 1.2x of the statics level's in
-  // 96 % of biaxial-wb-500's checks) settles most checks (docs/performance.md, "The miss rule").
+  // 96 % of biaxial-wb-500's checks) settles most checks (docs/performance.md, "The slots' own node data").
   bool contacts_missed = false;
   int age = 0;  // checks screened from it since it was made (renewal)
   // Not part of the reference: per contact slot, what its patch placement found at the body's last

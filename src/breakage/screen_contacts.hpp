@@ -50,8 +50,8 @@ namespace talus::breakage {
 // What the contact level reads at one node of a slot's range, copied there from the model and the
 // reference's pins when the reference is made: the same values, so every sum over them is the one over
 // the full boundary vectors bit for bit, but side by side, so that a check reads a few hundred bytes per
-// slot rather than four vectors of the whole boundary (the check waits for memory as much as it
-// computes; docs/performance.md).
+// slot rather than four vectors of the whole boundary (fewer cache lines to fetch and to prefetch;
+// docs/performance.md, "The slots' own node data").
 struct SlotNode {
   Vec2 xy{};            // the node's position, m
   Vec2 tie_disp{};      // u_T,k = (D T_r)_k, m per N

@@ -350,7 +350,7 @@ TEST(Screen, AContactLevelThatMissedWaitsForTheStaticsLevelOrARenewal) {
     cs.push_back({s, 0.02 * p, (10.0 + 10.0 * k) * in});  // 10, 20, 30, 40 N inwards
   }
   ScreenReference ref;
-  Scratch s, t;
+  Scratch s;
   ASSERT_FALSE(analyse_screened(model, loads_of(model, cs), params, s, ref).screened);
   ASSERT_TRUE(ref.valid && ref.contacts.valid && !ref.contacts_missed);
   // The strongest contact pushed harder, in steps of 2x, until a check is settled by a level past the
