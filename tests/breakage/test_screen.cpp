@@ -70,6 +70,19 @@ bool same(const BreakageDecision& a, const BreakageDecision& b) {
          a.support_fallback == b.support_fallback;
 }
 
+// Four light contacts a quarter of the perimeter apart, 10, 20, 30 and 40 N inwards (the first two
+// pinned by `paper`), each over 2 % of the perimeter.
+std::vector<Contact> four_light_contacts(const fem::BodyModel& model) {
+  const double p = model.perimeter();
+  std::vector<Contact> cs;
+  for (int k = 0; k < 4; ++k) {
+    const double s = p * (k + 0.5) / 4.0;
+    const Vec2 in = perp(model.boundary_tangent(s));
+    cs.push_back({s, 0.02 * p, (10.0 + 10.0 * k) * in});
+  }
+  return cs;
+}
+
 }  // namespace
 
 TEST(Screen, SlackIsTheLargestSafeChange) {
@@ -272,13 +285,7 @@ TEST(Screen, AReferenceWhosePinsChangedIsRenewed) {
   Rng rng(5);
   const fem::BodyModel model(random_body(rng), {});
   const BreakageParams params;
-  const double p = model.perimeter();
-  std::vector<Contact> cs;
-  for (int k = 0; k < 4; ++k) {
-    const double s = p * (k + 0.5) / 4.0;
-    const Vec2 in = perp(model.boundary_tangent(s));
-    cs.push_back({s, 0.02 * p, (10.0 + 10.0 * k) * in});  // 10, 20, 30, 40 N inwards
-  }
+  std::vector<Contact> cs = four_light_contacts(model);
   ScreenReference ref;
   Scratch s, t;
   ASSERT_FALSE(analyse_screened(model, loads_of(model, cs), params, s, ref).screened);
@@ -343,12 +350,7 @@ TEST(Screen, AContactLevelThatMissedWaitsForTheStaticsLevelOrARenewal) {
   const fem::BodyModel model(random_body(rng), {});
   const BreakageParams params;
   const double p = model.perimeter();
-  std::vector<Contact> cs;
-  for (int k = 0; k < 4; ++k) {
-    const double s = p * (k + 0.5) / 4.0;
-    const Vec2 in = perp(model.boundary_tangent(s));
-    cs.push_back({s, 0.02 * p, (10.0 + 10.0 * k) * in});  // 10, 20, 30, 40 N inwards
-  }
+  std::vector<Contact> cs = four_light_contacts(model);
   ScreenReference ref;
   Scratch s;
   ASSERT_FALSE(analyse_screened(model, loads_of(model, cs), params, s, ref).screened);
