@@ -248,16 +248,14 @@ bool contact_bound(const fem::BodyModel& model, std::span<const ContactLoad> con
   }
   if (!model.two_pin_route_applies(m[0], m[1])) return false;
   const double len = length(m[1] - m[0]);
-  if (!(len > 1e-9 * std::sqrt(model.area()))) return false;
-  const Vec2 e = (m[1] - m[0]) / len, nv = perp(e);
+  if (!(len > 1e-9 * model.sqrt_area())) return false;
+  const Vec2 e = (m[1] - m[0]) / len;
   pin_sums(e, ref, pin_slot, ps);
   LoadSums ls;
   if (!load_sums(model, contacts, scratch.arcs, ref, ls)) return false;
-  // Particular reactions (screen_statics.cpp).
-  const double r2n = (cross(m[0], ls.total) - ls.moment) / len;
-  const double r1n = -dot(ls.total, nv) - r2n;
-  const double along = -0.5 * dot(ls.total, e);
-  const Vec2 a1v = along * e + r1n * nv, a2v = along * e + r2n * nv;
+  // Particular reactions, as the statics level forms them.
+  const PinReactions particular = particular_reactions(m[0], e, len, ls.total, ls.moment);
+  const Vec2 a1v = particular.first, a2v = particular.second;
   // Point 4: the tie amount that cancels the linear part, and what is left of it.
   const double a0 =
       ls.lin + dot(a1v, ps.u[0]) + dot(a2v, ps.u[1]) + dot(e, ps.uf[0] - ps.uf[1]) - ref.force_tie;

@@ -14,7 +14,7 @@ bool tie_of(const fem::BodyModel& model, const fem::LoadCase& lc, std::vector<do
   const int p1 = lc.constraints[0].patch, p2 = lc.constraints[2].patch;
   const Vec2 d = lc.patches[p2].mean - lc.patches[p1].mean;
   const double len = length(d);
-  if (!(len > 1e-9 * std::sqrt(model.area()))) return false;
+  if (!(len > 1e-9 * model.sqrt_area())) return false;
   e = d / len;
   tie.assign(2 * static_cast<std::size_t>(model.n_boundary()), 0.0);
   spread(lc, p1, e, tie);
@@ -22,8 +22,7 @@ bool tie_of(const fem::BodyModel& model, const fem::LoadCase& lc, std::vector<do
   return true;
 }
 
-// Loads plus one statically admissible set of pin reactions (point 1): moments about the first pin give
-// the second's component across the pin line, the net force the first's; along the line each takes half.
+// Loads plus one statically admissible set of pin reactions (point 1; particular_reactions).
 void loads_and_particular_reactions(const fem::LoadCase& lc, Vec2 e, std::vector<double>& f) {
   Vec2 total{};
   double moment = 0.0;  // about the origin, N m
@@ -35,13 +34,9 @@ void loads_and_particular_reactions(const fem::LoadCase& lc, Vec2 e, std::vector
   const int p1 = lc.constraints[0].patch, p2 = lc.constraints[2].patch;
   const Vec2 m1 = lc.patches[p1].mean;
   const double len = length(lc.patches[p2].mean - m1);
-  const Vec2 n = perp(e);
-  // m1 x r1 + m2 x r2 = m1 x (r1 + r2) + len (e x r2) = -m1 x total + len (r2 . n) = -moment.
-  const double r2n = (cross(m1, total) - moment) / len;
-  const double r1n = -dot(total, n) - r2n;
-  const double along = -0.5 * dot(total, e);
-  spread(lc, p1, along * e + r1n * n, f);
-  spread(lc, p2, along * e + r2n * n, f);
+  const PinReactions r = particular_reactions(m1, e, len, total, moment);
+  spread(lc, p1, r.first, f);
+  spread(lc, p2, r.second, f);
 }
 
 }  // namespace

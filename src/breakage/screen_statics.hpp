@@ -55,6 +55,22 @@ struct StaticsScratch {
   std::vector<double> tie_norm;    // per entry of `nodes`: |T^_k|, N per N
 };
 
+// One statically admissible pair of reactions of two pins (point 1) at patch means m1 and m1 + len e
+// (e a unit vector) against loads of net force `total` and net moment `moment` about the origin (N m):
+// moments about the first pin give the second's component across the pin line, the net force the
+// first's; along the line each takes half.
+struct PinReactions {
+  Vec2 first, second;  // N
+};
+inline PinReactions particular_reactions(Vec2 m1, Vec2 e, double len, Vec2 total, double moment) {
+  const Vec2 n = perp(e);
+  // m1 x r1 + m2 x r2 = m1 x (r1 + r2) + len (e x r2) = -m1 x total + len (r2 . n) = -moment.
+  const double r2n = (cross(m1, total) - moment) / len;
+  const double r1n = -dot(total, n) - r2n;
+  const double along = -0.5 * dot(total, e);
+  return {along * e + r1n * n, along * e + r2n * n};
+}
+
 // Whether the load case holds the body by two pins: four constraints, x and y on one patch, then x and y
 // on another (as build_load_case makes them), no inertia.
 bool two_pins(const fem::LoadCase& lc);

@@ -195,6 +195,7 @@ class BodyModel {
   std::span<const Vec2> centroids() const { return centroids_; }
   std::span<const double> areas() const { return areas_; }  // m^2
   double area() const { return total_area_; }
+  double sqrt_area() const { return size_; }  // m: the body's length scale (kept, not recomputed)
   // Strength factor of each element (1 outside weak zones).
   std::span<const double> strength_factors() const { return strength_; }
   std::span<const double> inverse_strength_factors() const { return inv_strength_; }

@@ -291,7 +291,7 @@ bool BodyModel::estimate_boundary_forces(const LoadCase& lc, Workspace& ws) cons
 
 bool BodyModel::solve_supports_small(const LoadCase& lc, Workspace& ws) const {
   const int n = static_cast<int>(lc.constraints.size());
-  const double size = std::sqrt(total_area_);
+  const double size = size_;
   if (!pinned_route_applies(lc)) return false;
   const std::size_t m = 2 * static_cast<std::size_t>(n_boundary());
   ws.gb.assign(m, 0.0);

@@ -249,7 +249,7 @@ SolveStatus BodyModel::balance(const LoadCase& lc, Workspace& ws, bool use_influ
     tot[2] += cross(lc.patches[ld.patch].mean, ld.force);
     scale += length(ld.force);
   }
-  const double size = std::sqrt(total_area_);
+  const double size = size_;
   if (lc.inertia) {  // body-force coefficients that cancel the net force and moment exactly
     Eigen::Matrix3d m;
     for (int p = 0; p < 3; ++p)
