@@ -76,11 +76,11 @@ std::int64_t affine_compaction(dem::World& world, double stress, double toleranc
 // A dense sample of n particles: frictionless homogeneous compaction to `stress` (Pa), then the box
 // protocol's servo until every wall is within 5 % of the target (not timed). Mass scaling to a 10 us step
 // makes the preparation short; the cost of a step does not depend on masses.
-dem::World dense_sample(int n_particles, double stress, Preparation* prep) {
+dem::World dense_sample(int n_particles, double stress, Preparation* prep, std::uint64_t seed = 42) {
   const auto t0 = std::chrono::steady_clock::now();
   protocols::Case c;
   c.sample.n_particles = n_particles;
-  c.sample.seed = 42;
+  c.sample.seed = seed;
   c.test.kind = protocols::TestKind::kCompression;
   c.dem.local_damping = 0.7;
   c.dem.target_dt = 1e-5;
@@ -146,14 +146,31 @@ void start_slow_shear(dem::World& world) {
   walls[protocols::kBottom].velocity = 0.0;
 }
 
+void shear_step(dem::World& world) {
+  world.step();
+  protocols::update_box_lengths(world.walls());
+}
+
 // `steps` steps of the slow shear; returns the wall-clock seconds.
 double timed_steps(dem::World& world, int steps) {
   const auto t0 = std::chrono::steady_clock::now();
-  for (int s = 0; s < steps; ++s) {
-    world.step();
-    protocols::update_box_lengths(world.walls());
-  }
+  for (int s = 0; s < steps; ++s) shear_step(world);
   return seconds_since(t0);
+}
+
+// `steps` steps of `world`, each after one (untimed) step of every world in `others`; returns the time of
+// world's own steps. Among copies of itself (same data volume, same branch outcomes) this measures what
+// the caches cost; among other samples, what the processor's replay of a repeated outcome sequence is
+// worth (see run_dem_scaling_bench).
+double timed_steps_among(dem::World& world, std::vector<dem::World>& others, int steps) {
+  double t = 0.0;
+  for (int s = 0; s < steps; ++s) {
+    for (dem::World& o : others) shear_step(o);
+    const auto t0 = std::chrono::steady_clock::now();
+    shear_step(world);
+    t += seconds_since(t0);
+  }
+  return t;
 }
 
 }  // namespace
@@ -208,58 +225,66 @@ nlohmann::ordered_json spread(const std::vector<double>& v) {
 
 }  // namespace
 
-nlohmann::ordered_json run_dem_scaling_bench(int threads, int rounds) {
-  // Dense samples of 500, 2000 and 5000 particles prepared as dem-dense-N (not timed), then rounds of
-  // chunks of equal work (150,000 particle-steps each): every sample on one thread, then the largest on
-  // `threads` threads (at least 2). A round takes about 0.4 s, so a shared machine that changes speed
-  // from run to run (this VM gave 1.3-2.1 M particle-steps/s for the same dem-dense-500 within minutes)
-  // slows all chunks of a round alike, and their ratios are the measurement.
-  const int parallel = std::max(threads, 2);
-  rounds = std::max(rounds, 1);
-  const int sizes[] = {500, 2000, 5000};
-  constexpr int kSizes = 3, kLargest = kSizes - 1;
-  const double chunk = 150000.0;  // particle-steps
-  std::vector<dem::World> worlds;
-  std::vector<Preparation> preps(kSizes);
-  int steps[kSizes];
-  omp_set_num_threads(parallel);  // the preparation is bit-identical at any thread count
-  for (int k = 0; k < kSizes; ++k) {
-    worlds.push_back(dense_sample(sizes[k], 1e6, &preps[k]));
-    start_slow_shear(worlds.back());
-    steps[k] = static_cast<int>(chunk / sizes[k]);
+namespace {
+
+// dem-scaling's samples, and the chunks of its rounds: kSizes one-thread chunks, then the largest sample
+// on several threads, then the 500 among copies of itself and among other samples.
+constexpr int kScalingSizes[] = {500, 2000, 5000};
+constexpr int kSizes = 3, kLargest = kSizes - 1;
+constexpr int kParallel = kSizes, kCopies = kSizes + 1, kOthers = kSizes + 2, kChunks = kSizes + 3;
+constexpr double kChunk = 150000.0;  // particle-steps
+
+// The 500-particle sample once more, twice: among three copies of itself and among three other samples
+// of 500 (seeds 43-45). Each group's four worlds hold the same amount of data; a copy steps in lockstep
+// with the original (the step is deterministic), so its branches take the same outcomes, while another
+// sample's take their own. Each group is stepped only by its own chunks, so the copies stay copies.
+struct Among500 {
+  dem::World copies_self;
+  std::vector<dem::World> copies;
+  dem::World others_self;
+  std::vector<dem::World> others;
+  std::vector<Preparation> preps;
+};
+
+Among500 among_500(const dem::World& sample) {
+  Among500 a{sample, {sample, sample, sample}, sample, {}, {}};
+  for (std::uint64_t seed = 43; seed <= 45; ++seed) {
+    a.preps.emplace_back();
+    a.others.push_back(dense_sample(500, 1e6, &a.preps.back(), seed));
+    start_slow_shear(a.others.back());
   }
-  // Time of every chunk: [size] on one thread, and [kSizes] for the largest in parallel. The first
-  // round is not counted (buffers sized, caches and the thread pool warm).
-  std::vector<double> total(kSizes + 1, 0.0);
-  std::vector<std::vector<double>> per_round(3);  // 5000 vs 500, 5000 vs 2000, speed-up
-  for (int r = 0; r <= rounds; ++r) {
-    double t[kSizes + 1];
-    omp_set_num_threads(1);
-    for (int k = 0; k < kSizes; ++k) t[k] = timed_steps(worlds[k], steps[k]);
-    omp_set_num_threads(parallel);
-    t[kSizes] = timed_steps(worlds[kLargest], steps[kLargest]);
-    if (r == 0) continue;
-    for (int k = 0; k <= kSizes; ++k) total[k] += t[k];
-    // Ratios within the round: per-particle rate of 5000 against 500 and 2000, and the speed-up.
-    per_round[0].push_back(t[0] / t[kLargest]);
-    per_round[1].push_back(t[1] / t[kLargest]);
-    per_round[2].push_back(t[kLargest] / t[kSizes]);
-  }
-  const double work = rounds * chunk;
+  return a;
+}
+
+// The JSON of dem-scaling: rates of the chunks' totals, ratios of the totals and the spread of the
+// per-round ratios, and the work per particle of each sample.
+nlohmann::ordered_json scaling_record(const std::vector<dem::World>& worlds,
+                                      const std::vector<Preparation>& preps, const Among500& among,
+                                      const std::vector<double>& total,
+                                      const std::vector<std::vector<double>>& per_round, int rounds,
+                                      int parallel) {
+  const auto& sizes = kScalingSizes;
+  const double work = rounds * kChunk;
   const int large = sizes[kLargest];
+  const int steps = static_cast<int>(kChunk / large);
   nlohmann::ordered_json j =
-      bench_record("dem-scaling", large, rounds * steps[kLargest], parallel, total[kSizes], total[kSizes]);
+      bench_record("dem-scaling", large, rounds * steps, parallel, total[kParallel], total[kParallel]);
   j.erase("cpu_s");  // the process CPU time would mix the one-thread and parallel chunks
   j.erase("particle_steps_per_cpu_s");
   j["rounds"] = rounds;
-  j["particle_steps_per_chunk"] = chunk;
+  j["particle_steps_per_chunk"] = kChunk;
   for (int k = 0; k < kSizes; ++k) j[fmt::format("rate_{}_1_thread", sizes[k])] = work / total[k];
-  j[fmt::format("rate_{}_{}_threads", large, parallel)] = work / total[kSizes];
+  j[fmt::format("rate_{}_{}_threads", large, parallel)] = work / total[kParallel];
+  j["rate_500_among_copies_1_thread"] = work / total[kCopies];
+  j["rate_500_among_others_1_thread"] = work / total[kOthers];
   j["rate_5000_vs_500"] = total[0] / total[kLargest];
   j["rate_5000_vs_500_per_round"] = spread(per_round[0]);
   j["rate_5000_vs_2000"] = total[1] / total[kLargest];
   j["rate_5000_vs_2000_per_round"] = spread(per_round[1]);
-  j["speedup_5000"] = total[kLargest] / total[kSizes];
+  j["rate_5000_vs_500_among_others"] = total[kOthers] / total[kLargest];
+  j["rate_5000_vs_500_among_others_per_round"] = spread(per_round[3]);
+  j["rate_500_among_others_vs_copies_per_round"] = spread(per_round[4]);
+  j["speedup_5000"] = total[kLargest] / total[kParallel];
   j["speedup_5000_per_round"] = spread(per_round[2]);
   bool converged = true;
   double prep_s = 0.0;
@@ -272,9 +297,71 @@ nlohmann::ordered_json run_dem_scaling_bench(int threads, int rounds) {
     converged = converged && preps[k].converged;
     prep_s += preps[k].seconds;
   }
+  // The copies must have taken the same steps as the sample they were copied from (same state), else
+  // "among copies" would not be the control it is meant to be.
+  bool lockstep = true;
+  for (const dem::World& w : among.copies)
+    lockstep = lockstep && w.state_hash() == among.copies_self.state_hash();
+  j["copies_in_lockstep"] = lockstep;
+  for (const Preparation& p : among.preps) {
+    converged = converged && p.converged;
+    prep_s += p.seconds;
+  }
   j["preparation_converged"] = converged;
   j["preparation_s"] = prep_s;
   return j;
+}
+
+}  // namespace
+
+nlohmann::ordered_json run_dem_scaling_bench(int threads, int rounds) {
+  // Dense samples of 500, 2000 and 5000 particles prepared as dem-dense-N (not timed), then rounds of
+  // chunks of equal work (150,000 particle-steps each): every sample on one thread, then the largest on
+  // `threads` threads (at least 2). A round takes about 1 s, so a shared machine that changes speed
+  // from run to run (this VM gave 1.3-2.1 M particle-steps/s for the same dem-dense-500 within minutes)
+  // slows all chunks of a round alike, and their ratios are the measurement. Two more chunks time the
+  // 500-particle sample among copies of itself and among other samples (Among500): on this VM the
+  // second is ~30 % slower than the first, with the same data in the caches, because a processor
+  // replays the branch outcomes of a small sample that repeats its step, and of four different samples
+  // it cannot. The 5000-particle sample has no such advantage; "among others" is the fair 500 rate.
+  const int parallel = std::max(threads, 2);
+  rounds = std::max(rounds, 1);
+  const auto& sizes = kScalingSizes;
+  std::vector<dem::World> worlds;
+  std::vector<Preparation> preps(kSizes);
+  int steps[kSizes];
+  omp_set_num_threads(parallel);  // the preparation is bit-identical at any thread count
+  for (int k = 0; k < kSizes; ++k) {
+    worlds.push_back(dense_sample(sizes[k], 1e6, &preps[k]));
+    start_slow_shear(worlds.back());
+    steps[k] = static_cast<int>(kChunk / sizes[k]);
+  }
+  Among500 among = among_500(worlds[0]);
+  // Time of every chunk: [size] on one thread, [kSizes] for the largest in parallel, then the 500 among
+  // copies and among others (one thread). The first round is not counted (buffers sized, caches and the
+  // thread pool warm).
+  std::vector<double> total(kChunks, 0.0);
+  // 5000 vs 500, 5000 vs 2000, speed-up, 5000 vs 500 among others, 500 among others vs among copies
+  std::vector<std::vector<double>> per_round(5);
+  for (int r = 0; r <= rounds; ++r) {
+    double t[kChunks];
+    omp_set_num_threads(1);
+    for (int k = 0; k < kSizes; ++k) t[k] = timed_steps(worlds[k], steps[k]);
+    t[kCopies] = timed_steps_among(among.copies_self, among.copies, steps[0]);
+    t[kOthers] = timed_steps_among(among.others_self, among.others, steps[0]);
+    omp_set_num_threads(parallel);
+    t[kParallel] = timed_steps(worlds[kLargest], steps[kLargest]);
+    if (r == 0) continue;
+    for (int k = 0; k < kChunks; ++k) total[k] += t[k];
+    // Ratios within the round: per-particle rate of 5000 against 500 and 2000, the speed-up, and the
+    // 500 among others against the 5000 and against the 500 among copies.
+    per_round[0].push_back(t[0] / t[kLargest]);
+    per_round[1].push_back(t[1] / t[kLargest]);
+    per_round[2].push_back(t[kLargest] / t[kParallel]);
+    per_round[3].push_back(t[kOthers] / t[kLargest]);
+    per_round[4].push_back(t[kCopies] / t[kOthers]);
+  }
+  return scaling_record(worlds, preps, among, total, per_round, rounds, parallel);
 }
 
 namespace {

@@ -80,7 +80,10 @@ std::size_t remove_near_duplicates(ClipVertex* poly, std::size_t n, double tol) 
 
 double coordinate_scale(std::span<const Vec2> a) {
   double s = 0.0;
-  for (Vec2 v : a) s = std::max({s, std::abs(v.x), std::abs(v.y)});
+  for (Vec2 v : a) {
+    s = std::max(s, std::abs(v.x));
+    s = std::max(s, std::abs(v.y));
+  }
   return s;
 }
 
@@ -220,8 +223,8 @@ Side classify(const ClipVertex* poly, std::size_t n, Vec2 o, Vec2 e, double* d) 
   bool all_out = true;
   for (std::size_t i = 0; i < n; ++i) {
     d[i] = cross(e, poly[i].p() - o);
-    all_in = all_in && d[i] > 0.0;
-    all_out = all_out && d[i] < 0.0;
+    all_in &= d[i] > 0.0;  // & rather than &&: no branch per vertex
+    all_out &= d[i] < 0.0;
   }
   if (all_in) return Side::kAllIn;
   return all_out ? Side::kAllOut : Side::kMixed;
