@@ -9,6 +9,7 @@
 #include "core/assert.hpp"
 #include "core/hash.hpp"
 #include "dem/blocks.hpp"
+#include "geometry/separation.hpp"
 
 namespace talus::dem {
 namespace {
@@ -141,6 +142,12 @@ void World::detect_contacts() {
   split_by_work(neighbours_, n, nb, block_bounds_);
   blocks_.resize(static_cast<std::size_t>(nb));
   contact_of_pair_.resize(neighbours_.j.size());
+  if (separation_build_ != neighbours_.builds || separation_of_pair_.size() != neighbours_.j.size()) {
+    // New pairs: no separating edge known yet. (A stale code could not change a result anyway:
+    // separated_by checks it on the current polygons.)
+    separation_of_pair_.assign(neighbours_.j.size(), kNoSeparation);
+    separation_build_ = neighbours_.builds;
+  }
   wall_begin_.resize(n + 1);
   // Walls may have their own friction (lubricated platens of a biaxial test are frictionless).
   ContactParams wall_cp = params_.contact;
@@ -168,7 +175,15 @@ void World::detect_pairs_of(std::uint32_t i, BlockContacts& out) {
     if (p_.motion[i] == Motion::kKinematic && p_.motion[j] == Motion::kKinematic) continue;
     const double rr = p_.radius[i] + p_.radius[j];
     if (length_squared(p_.position[j] - p_.position[i]) >= rr * rr) continue;
-    if (!convex_overlap(p_.world(i), p_.world(j), ov)) continue;
+    // A pair apart is usually still apart along last step's separating edge: one cross product per
+    // vertex instead of a clip (the outcome is the same: convex_overlap would find no overlap).
+    std::int32_t& sep = separation_of_pair_[k];
+    if (separated_by(p_.world(i), p_.world(j), sep)) continue;
+    if (!convex_overlap(p_.world(i), p_.world(j), ov)) {
+      sep = find_separating_edge(p_.world(i), p_.world(j));
+      continue;
+    }
+    sep = kNoSeparation;
     Contact c;
     c.i = i;
     c.j = j;

@@ -177,6 +177,11 @@ class World {
   std::vector<std::uint32_t> contact_of_pair_;
   std::vector<std::uint32_t> previous_of_pair_;
   std::int64_t pairs_build_ = -1;
+  // For each listed pair apart at its last test, an edge that separated it (geometry/separation.hpp), or
+  // kNoSeparation; a cache of the narrow phase (results do not depend on it), valid while
+  // neighbours_.builds == separation_build_.
+  std::vector<std::int32_t> separation_of_pair_;
+  std::int64_t separation_build_ = -1;
   std::vector<std::uint32_t> wall_begin_;
   double dt_ = 0;
   double time_ = 0;
