@@ -12,8 +12,8 @@ namespace {
 bool edge_separates(std::span<const Vec2> p, std::size_t k, std::span<const Vec2> q) {
   const Vec2 o = p[k];
   const Vec2 e = p[k + 1 == p.size() ? 0 : k + 1] - o;
-  const double magnitude = std::max(std::abs(o.x), std::abs(o.y)) + std::max(std::abs(q[0].x), std::abs(q[0].y)) +
-                           std::abs(e.x) + std::abs(e.y);
+  const double magnitude = std::max(std::abs(o.x), std::abs(o.y)) +
+                           std::max(std::abs(q[0].x), std::abs(q[0].y)) + std::abs(e.x) + std::abs(e.y);
   const double margin = 1e-12 * magnitude * (std::abs(e.x) + std::abs(e.y));
   bool out = true;
   for (Vec2 x : q) out &= cross(e, x - o) < -margin;

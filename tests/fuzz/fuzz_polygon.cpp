@@ -5,7 +5,8 @@
 // copy or a translated copy of the first (aligned faces, shared boundary stretches). Invariants:
 //  - overlap: area positive and at most the smaller polygon's, the same with the polygons swapped (the
 //    other clip order), its polygon convex and inside both, its centroid inside both, an even number of
-//    crossings lying on both boundaries, and no crossing only when one polygon holds the other;
+//    crossings lying on both boundaries, and no crossing only when one polygon holds the other; a
+//    separating edge (geometry/separation.hpp) reported only for a pair without overlap either way round;
 //  - half-plane: the parts on the two sides of a line add up to the polygon, each on its side;
 //  - split: the parts are convex, on their sides of the line, share the cut points, and their areas sum
 //    to the parent's within a relative 1e-9; a line through the interior always splits.
@@ -28,6 +29,7 @@
 #include "geometry/hull.hpp"
 #include "geometry/intersection.hpp"
 #include "geometry/polygon.hpp"
+#include "geometry/separation.hpp"
 #include "geometry/split.hpp"
 
 namespace {
@@ -201,6 +203,12 @@ void check_overlap(const Polygon& a, const Polygon& b, double r) {
   const double tol = area_tol(smaller, r, perimeter(a) + perimeter(b));
   const double got_ab = hit_ab ? ab.area : 0.0, got_ba = hit_ba ? ba.area : 0.0;
   require(std::abs(got_ab - got_ba) <= tol, "overlap area the same both ways round", got_ab, got_ba);
+  // A separating edge (the DEM's shortcut for pairs apart) is reported only where there is no overlap.
+  const int sep = talus::find_separating_edge(a, b);
+  if (sep != talus::kNoSeparation) {
+    require(!hit_ab && !hit_ba, "no overlap where a separating edge is reported", got_ab, 0.0);
+    require(talus::separated_by(a, b, sep), "the reported separating edge separates");
+  }
   if (!hit_ab) return;
   require(ab.area > 0.0, "a reported overlap has positive area", ab.area, 0.0);
   require(ab.area <= smaller + tol, "overlap area at most the smaller area", ab.area, smaller);

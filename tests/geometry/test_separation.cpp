@@ -52,9 +52,9 @@ TEST(Separation, TouchingOverlappingAndBarelyApartHaveNone) {
 namespace {
 
 struct SeparationStats {
-  int apart = 0;      // pairs the reference finds disjoint, with a clearance well above the margin
-  int found = 0;      // ... of which a separating edge was found
-  int reported = 0;   // pairs with a separating edge
+  int apart = 0;     // pairs the reference finds disjoint, with a clearance well above the margin
+  int found = 0;     // ... of which a separating edge was found
+  int reported = 0;  // pairs with a separating edge
 };
 
 // Random pairs as in test_reference.cpp's run_random_pairs: sizes in [lo, hi], centres up to 1.2 times
