@@ -168,6 +168,11 @@ void World::detect_contacts() {
 
 // Contacts of particle i with the listed particles above it, in list order (ascending j).
 void World::detect_pairs_of(std::uint32_t i, BlockContacts& out) {
+  // A bound on the |coordinates| of particle q's vertices: centroid plus bounding radius (with a little
+  // room for the rounding of the rotated vertices).
+  auto reach = [this](std::uint32_t q) {
+    return std::max(std::abs(p_.position[q].x), std::abs(p_.position[q].y)) + p_.radius[q] * (1.0 + 1e-9);
+  };
   Overlap ov;
   for (std::uint32_t k = neighbours_.start[i]; k < neighbours_.start[i + 1]; ++k) {
     contact_of_pair_[k] = kNoContact;  // set by gather_block if the pair is in contact
@@ -178,7 +183,7 @@ void World::detect_pairs_of(std::uint32_t i, BlockContacts& out) {
     // A pair apart is usually still apart along last step's separating edge: one cross product per
     // vertex instead of a clip (the outcome is the same: convex_overlap would find no overlap).
     std::int32_t& sep = separation_of_pair_[k];
-    if (separated_by(p_.world(i), p_.world(j), sep)) continue;
+    if (separated_by(p_.world(i), p_.world(j), sep, std::max(reach(i), reach(j)))) continue;
     if (!convex_overlap(p_.world(i), p_.world(j), ov)) {
       sep = find_separating_edge(p_.world(i), p_.world(j));
       continue;

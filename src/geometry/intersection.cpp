@@ -78,15 +78,6 @@ std::size_t remove_near_duplicates(ClipVertex* poly, std::size_t n, double tol) 
   return n;
 }
 
-double coordinate_scale(std::span<const Vec2> a) {
-  double s = 0.0;
-  for (Vec2 v : a) {
-    s = std::max(s, std::abs(v.x));
-    s = std::max(s, std::abs(v.y));
-  }
-  return s;
-}
-
 // Area and centroid of poly[0, n) by a fan from its first vertex; false if not positive.
 bool area_and_centroid(const ClipVertex* poly, std::size_t n, Overlap& out) {
   const Vec2 o = poly[0].p();

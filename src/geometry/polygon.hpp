@@ -1,6 +1,8 @@
 #pragma once
 // Pure kernels on convex polygons given as counter-clockwise vertex lists (value types, no state).
 // Lengths in m, areas in m^2, second moments in m^4 (per unit out-of-plane thickness).
+#include <algorithm>
+#include <cmath>
 #include <span>
 #include <vector>
 
@@ -9,6 +11,17 @@
 namespace talus {
 
 using Polygon = std::vector<Vec2>;
+
+// Largest |coordinate| of the vertices, m: the scale of the rounding of anything computed from them.
+// (A NaN coordinate is passed over: std::max keeps its first argument then.)
+inline double coordinate_scale(std::span<const Vec2> p) {
+  double s = 0.0;
+  for (Vec2 v : p) {
+    s = std::max(s, std::abs(v.x));
+    s = std::max(s, std::abs(v.y));
+  }
+  return s;
+}
 
 struct Aabb {
   Vec2 lo;

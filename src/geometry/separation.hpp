@@ -15,10 +15,14 @@ namespace talus {
 inline constexpr int kNoSeparation = -1;
 
 // Whether the edge `code` of the pair separates it with room to spare: every vertex of the other polygon
-// lies outside the edge's line by more than 1e-12 of the coordinates' magnitude, far above the rounding
-// of any computed point. Then convex_overlap(a, b) is certainly false (its clipped polygon stays within
-// rounding of both a and b, which are farther apart than that). False for an invalid code.
+// lies outside the edge's line by more than 1e-12 of the largest coordinate of the two polygons, a
+// thousand times the rounding of any point the clip computes. Then convex_overlap(a, b) is certainly
+// false (its clipped polygon stays within rounding of both a and b, which are farther apart than that).
+// False for an invalid code.
 bool separated_by(std::span<const Vec2> a, std::span<const Vec2> b, int code);
+// The same, given `scale` >= the largest |coordinate| of a and b (a DEM caller bounds it by the centroids
+// and bounding radii, without a pass over the vertices). A larger scale only widens the margin.
+bool separated_by(std::span<const Vec2> a, std::span<const Vec2> b, int code, double scale);
 
 // The first edge of b, then of a, that separates the pair (separated_by), or kNoSeparation: for
 // overlapping or touching polygons, and for disjoint ones closer than the margin.

@@ -156,6 +156,26 @@ inline Polygon random_particle(Rng& rng, double size, double aspect, Vec2 c) {
   return random_convex(rng, n, size, aspect, c);
 }
 
+// A random pair of DEM-like polygons around `centre`: sizes in [size_lo, size_hi], aspect ratios in
+// [aspect_lo, 1] (log-uniform), centres up to 1.2 times the sum of the sizes apart.
+struct RandomPair {
+  Polygon a;
+  Polygon b;
+  double min_width;  // the smaller of size * aspect of the two: a length scale for clearances
+};
+
+inline RandomPair random_pair(Rng& rng, Vec2 centre, double size_lo, double size_hi, double aspect_lo) {
+  const double ra = rng.uniform(size_lo, size_hi);
+  const double rb = rng.uniform(size_lo, size_hi);
+  const double aspect_a = std::exp(rng.uniform(std::log(aspect_lo), 0.0));
+  const double aspect_b = std::exp(rng.uniform(std::log(aspect_lo), 0.0));
+  const double dist = rng.uniform(0.0, 1.2) * (ra + rb);
+  const double dir = rng.uniform(0.0, 2.0 * kPi);
+  Polygon a = random_particle(rng, ra, aspect_a, centre);
+  Polygon b = random_particle(rng, rb, aspect_b, centre + dist * Vec2{std::cos(dir), std::sin(dir)});
+  return {std::move(a), std::move(b), std::min(ra * aspect_a, rb * aspect_b)};
+}
+
 inline Polygon rotated(const Polygon& p, double angle) {
   return transformed(p, std::cos(angle), std::sin(angle), {});
 }

@@ -107,17 +107,12 @@ PairStats run_random_pairs(std::uint64_t seed, int count, Vec2 centre, double si
   PairStats stats;
   for (int k = 0; k < count; ++k) {
     SCOPED_TRACE(testing::Message() << "seed " << seed << " pair " << k);
-    const double ra = rng.uniform(size_lo, size_hi);
-    const double rb = rng.uniform(size_lo, size_hi);
-    const double aspect_a = std::exp(rng.uniform(std::log(aspect_lo), 0.0));
-    const double aspect_b = std::exp(rng.uniform(std::log(aspect_lo), 0.0));
-    const double dist = rng.uniform(0.0, 1.2) * (ra + rb);
-    const double dir = rng.uniform(0.0, 2.0 * kPi);
-    const Polygon a = random_particle(rng, ra, aspect_a, centre);
-    const Polygon b = random_particle(rng, rb, aspect_b, centre + dist * Vec2{std::cos(dir), std::sin(dir)});
+    const RandomPair pair = random_pair(rng, centre, size_lo, size_hi, aspect_lo);
+    const Polygon& a = pair.a;
+    const Polygon& b = pair.b;
     const Overlap ov = check_pair(a, b);
     if (ov.area > 0.0) ++stats.overlapping;
-    if (ov.area > 0.0 && vertex_clearance(a, b) > 1e-6 * std::min(ra * aspect_a, rb * aspect_b)) {
+    if (ov.area > 0.0 && vertex_clearance(a, b) > 1e-6 * pair.min_width) {
       check_generic_crossings(a, b, ov);
       if (ov.n_crossings == 2) ++stats.generic_two;
       if (ov.n_crossings == 0) ++stats.contained;

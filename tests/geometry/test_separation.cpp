@@ -3,8 +3,8 @@
 // (two disjoint convex polygons are always separated by an edge of one of them).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
-#include <numbers>
 
 #include "core/rng.hpp"
 #include "geometry/intersection.hpp"
@@ -55,22 +55,18 @@ struct SeparationStats {
   int apart = 0;     // pairs the reference finds disjoint, with a clearance well above the margin
   int found = 0;     // ... of which a separating edge was found
   int reported = 0;  // pairs with a separating edge
+  int wide = 0;      // ... whose edge still separates with a 1000 times larger coordinate bound
 };
 
-// Random pairs as in test_reference.cpp's run_random_pairs: sizes in [lo, hi], centres up to 1.2 times
-// the sum of sizes apart.
+// Random pairs (random_pair): sizes in [lo, hi], aspect ratios in [0.1, 1].
 SeparationStats run_pairs(std::uint64_t seed, int count, Vec2 centre, double lo, double hi) {
   Rng rng(seed);
   SeparationStats s;
   for (int k = 0; k < count; ++k) {
     SCOPED_TRACE(testing::Message() << "seed " << seed << " pair " << k);
-    const double ra = rng.uniform(lo, hi);
-    const double rb = rng.uniform(lo, hi);
-    const double dist = rng.uniform(0.0, 1.2) * (ra + rb);
-    const double dir = rng.uniform(0.0, 2.0 * std::numbers::pi);
-    const Polygon a = random_particle(rng, ra, std::exp(rng.uniform(std::log(0.1), 0.0)), centre);
-    const Polygon b = random_particle(rng, rb, std::exp(rng.uniform(std::log(0.1), 0.0)),
-                                      centre + dist * Vec2{std::cos(dir), std::sin(dir)});
+    const RandomPair pair = random_pair(rng, centre, lo, hi, 0.1);
+    const Polygon& a = pair.a;
+    const Polygon& b = pair.b;
     const double ref_area = boost_overlap(a, b).area;
     const int code = find_separating_edge(a, b);
     if (code != kNoSeparation) {
@@ -80,8 +76,13 @@ SeparationStats run_pairs(std::uint64_t seed, int count, Vec2 centre, double lo,
       EXPECT_FALSE(convex_overlap(b, a, ov));
       EXPECT_EQ(ref_area, 0.0);
       EXPECT_TRUE(separated_by(a, b, code));
+      // The DEM's overload with a caller's bound on the coordinates: the exact bound gives the same
+      // answer, a larger one only widens the margin.
+      const double scale = std::max(coordinate_scale(a), coordinate_scale(b));
+      EXPECT_TRUE(separated_by(a, b, code, scale));
+      if (separated_by(a, b, code, 1e3 * scale)) ++s.wide;
     }
-    if (ref_area == 0.0 && vertex_clearance(a, b) > 1e-6 * std::min(ra, rb)) {
+    if (ref_area == 0.0 && vertex_clearance(a, b) > 1e-6 * pair.min_width) {
       ++s.apart;
       if (code != kNoSeparation) ++s.found;
     }
@@ -96,6 +97,7 @@ TEST(Separation, RandomPairsAgreeWithTheOverlapKernelAndTheReference) {
   const SeparationStats s = run_pairs(20261222, 6000, {0.0, 0.0}, 0.2, 2.0);
   EXPECT_GT(s.apart, 1500);
   EXPECT_EQ(s.found, s.apart);
+  EXPECT_GT(s.wide, 0.9 * s.reported);  // gaps are usually far wider than 1e-9 of the coordinates
 }
 
 TEST(Separation, HugeAndTinyCoordinates) {
