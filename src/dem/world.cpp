@@ -73,6 +73,7 @@ void World::restore(WorldRestart r) {
   previous_wall_.clear();
   neighbours_ = {};
   pairs_build_ = -1;
+  separation_build_ = -1;
 }
 
 void World::update_time_step() {
