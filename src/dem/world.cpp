@@ -174,6 +174,7 @@ void World::detect_pairs_of(std::uint32_t i, BlockContacts& out) {
   auto reach = [this](std::uint32_t q) {
     return std::max(std::abs(p_.position[q].x), std::abs(p_.position[q].y)) + p_.radius[q] * (1.0 + 1e-9);
   };
+  const double reach_i = reach(i);
   Overlap ov;
   for (std::uint32_t k = neighbours_.start[i]; k < neighbours_.start[i + 1]; ++k) {
     contact_of_pair_[k] = kNoContact;  // set by gather_block if the pair is in contact
@@ -184,7 +185,8 @@ void World::detect_pairs_of(std::uint32_t i, BlockContacts& out) {
     // A pair apart is usually still apart along last step's separating edge: one cross product per
     // vertex instead of a clip (the outcome is the same: convex_overlap would find no overlap).
     std::int32_t& sep = separation_of_pair_[k];
-    if (separated_by(p_.world(i), p_.world(j), sep, std::max(reach(i), reach(j)))) continue;
+    if (sep != kNoSeparation && separated_by(p_.world(i), p_.world(j), sep, std::max(reach_i, reach(j))))
+      continue;
     if (!convex_overlap(p_.world(i), p_.world(j), ov)) {
       sep = find_separating_edge(p_.world(i), p_.world(j));
       continue;

@@ -76,10 +76,15 @@ SeparationStats run_pairs(std::uint64_t seed, int count, Vec2 centre, double lo,
       EXPECT_FALSE(convex_overlap(b, a, ov));
       EXPECT_EQ(ref_area, 0.0);
       EXPECT_TRUE(separated_by(a, b, code));
-      // The DEM's overload with a caller's bound on the coordinates: the exact bound gives the same
-      // answer, a larger one only widens the margin.
+      // The DEM's overload with a caller's bound on the coordinates, formed as the step forms it
+      // (centroid plus bounding radius of each polygon): the same answer as the exact scale; a larger
+      // bound only widens the margin.
+      auto reach = [](const Polygon& p) {
+        const Vec2 c = centroid(p);
+        return std::max(std::abs(c.x), std::abs(c.y)) + bounding_radius(p, c) * (1.0 + 1e-9);
+      };
       const double scale = std::max(coordinate_scale(a), coordinate_scale(b));
-      EXPECT_TRUE(separated_by(a, b, code, scale));
+      EXPECT_TRUE(separated_by(a, b, code, std::max(reach(a), reach(b))));
       if (separated_by(a, b, code, 1e3 * scale)) ++s.wide;
     }
     if (ref_area == 0.0 && vertex_clearance(a, b) > 1e-6 * pair.min_width) {
