@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -27,6 +28,44 @@ double mass_scaling_factor(const dem::World& world, double density) {
   return physical > 0.0 ? mass / physical : 1.0;
 }
 
+// A friction angle in degrees from the peak of sin phi (0 before any loading row).
+double phi_deg(double sin_phi) {
+  return sin_phi >= 0.0 ? std::asin(std::min(sin_phi, 1.0)) * 180.0 / std::numbers::pi : 0.0;
+}
+
+// The 95th percentile of |x| (0 for none): the value 95 % of the rows stay within.
+double p95_abs(std::vector<double> x) {
+  if (x.empty()) return 0.0;
+  for (double& v : x) v = std::abs(v);
+  std::sort(x.begin(), x.end());
+  const auto k = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(x.size()))) - 1;
+  return x[std::min(k, x.size() - 1)];
+}
+
+double mean(const std::vector<double>& x) {
+  double s = 0.0;
+  for (double v : x) s += v;
+  return x.empty() ? 0.0 : s / static_cast<double>(x.size());
+}
+
+// The quasi-static figures of a biaxial shear stage (METHOD.md 10) and their verdict: the effective
+// inertial number at most kMaxInertial on every row, and past 1 % axial strain the mean gap of the internal
+// lateral stress within kMaxGap of the confining pressure and of the boundary's lateral stress.
+constexpr double kMaxInertial = 1e-3;
+constexpr double kMaxGap = 0.02;
+void add_quasi_static(const QuasiStaticRecord& q, nlohmann::ordered_json& s) {
+  const double i_mean = q.rows ? q.inertial_number_sum / static_cast<double>(q.rows) : 0.0;
+  s["effective_inertial_number"] = q.inertial_number_max;
+  s["effective_inertial_number_mean"] = i_mean;
+  s["stress_gap_mean"] = mean(q.target_gaps);
+  s["stress_gap_p95"] = p95_abs(q.target_gaps);
+  s["boundary_stress_gap_mean"] = mean(q.boundary_gaps);
+  s["boundary_stress_gap_p95"] = p95_abs(q.boundary_gaps);
+  s["quasi_static_rows"] = q.target_gaps.size();
+  s["quasi_static"] = !q.target_gaps.empty() && q.inertial_number_max <= kMaxInertial &&
+                      std::abs(mean(q.target_gaps)) <= kMaxGap && std::abs(mean(q.boundary_gaps)) <= kMaxGap;
+}
+
 // summary.json (INTERFACE.md): the figures of the run.
 nlohmann::ordered_json summary(const protocols::Case& c, const protocols::RunOutcome& outcome,
                                const CaseObserver& obs, const dem::World& world) {
@@ -42,19 +81,20 @@ nlohmann::ordered_json summary(const protocols::Case& c, const protocols::RunOut
   const PeakFigures& peak = obs.peak();
   if (c.test.kind != protocols::TestKind::kDeposition) {
     s["confining_pressure_pa"] = c.test.confining_pressure;
-    const bool sheared = peak.sin_phi_max >= 0.0;
-    s["phi_max_deg"] = sheared ? std::asin(std::min(peak.sin_phi_max, 1.0)) * 180.0 / std::numbers::pi : 0.0;
+    s["phi_max_deg"] = phi_deg(peak.sin_phi_max);
     s["axial_strain_at_phi_max"] = peak.axial_strain_at_phi_max;
     s["q_max_pa"] = peak.q_max;
     s["shear_strain_rate_per_s"] = peak.axial_rate;
-    if (peak.inertial_number >= 0.0) {
-      s["inertial_number"] = peak.inertial_number;
-      // Mass scaling makes the particles heavier than the rock's density says, and the shear less
-      // quasi-static than `inertial_number` (computed with that density): I grows with sqrt(mass).
-      const double factor = mass_scaling_factor(world, c.dem.density);
-      s["mass_scaling_factor_final"] = factor;
-      s["inertial_number_effective_final"] = peak.inertial_number * std::sqrt(factor);
-    }
+    s["mass_scaling_factor_final"] = mass_scaling_factor(world, c.dem.density);
+  }
+  if (c.test.kind == protocols::TestKind::kBiaxial) {
+    s["servo_stress"] = c.test.servo_stress == protocols::ServoStress::kInternal ? "internal" : "boundary";
+    s["phi_max_internal_deg"] = phi_deg(peak.sin_phi_max_internal);
+    s["phi_max_boundary_deg"] = phi_deg(peak.sin_phi_max_boundary);
+    s["inertial_number_target"] = peak.inertial_number;
+    add_quasi_static(obs.quasi_static(), s);
+    s["void_ratio_start_of_shear"] = peak.void_ratio_start;
+    s["specific_volume_start_of_shear"] = peak.specific_volume_start;
   }
   s["breakage_percent_final"] = peak.breakage_percent;
   s["marsal_bg_final"] = peak.marsal_bg;
@@ -104,7 +144,16 @@ int run_case_into(const protocols::Case& c, const std::filesystem::path& out, bo
     fmt::print(stderr, "talus: error: the run failed at {}; {}\n", outcome.stop_reason,
                kept ? "the last good checkpoint is " + (out / "checkpoint" / "state.bin").string()
                     : std::string("no checkpoint was written (output.checkpoint_every = 0)"));
-  } else if (!quiet) {
+  } else if (s.contains("quasi_static") && !s["quasi_static"].get<bool>() && outcome.completed) {
+    // Always said: the figures of this run carry the sample's inertia, not only the material's.
+    fmt::print(stderr,
+               "talus: warning: the shear was not quasi-static (effective inertial number {:.2g}, internal "
+               "lateral stress {:+.1f} % from the confining pressure and {:+.1f} % from the boundary's); "
+               "lower test.inertial_number\n",
+               s["effective_inertial_number"].get<double>(), 100.0 * s["stress_gap_mean"].get<double>(),
+               100.0 * s["boundary_stress_gap_mean"].get<double>());
+  }
+  if (!outcome.failed && !quiet) {
     fmt::print(stderr, "talus: {} ({}) after {} steps; results in {}\n", s["status"].get<std::string>(),
                outcome.stop_reason, outcome.steps, out.string());
   }

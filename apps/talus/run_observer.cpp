@@ -10,6 +10,7 @@
 
 #include "analysis/grading.hpp"
 #include "analysis/measure.hpp"
+#include "analysis/rothenburg.hpp"
 #include "io/binary.hpp"
 #include "io/checkpoint.hpp"
 #include "io/files.hpp"
@@ -26,6 +27,9 @@ extern "C" void on_signal(int) {
 bool is_loading_stage(std::string_view s) {
   return s == "shear" || s == "compression";
 }
+// The quasi-static gaps are taken past this axial strain (the first per cent is the transient of the
+// boundary taking up the shear rate).
+constexpr double kQuasiStaticFromStrain = 0.01;
 }  // namespace
 
 std::string grading_csv(const analysis::GradingCurve& g) {
@@ -50,6 +54,11 @@ std::string encode_observer_state(const ObserverState& s) {
   w.put_vector(s.initial_grading.sieve_size_m);
   w.put_vector(s.initial_grading.percent_passing);
   w.put(s.peak);
+  w.put_vector(s.quasi_static.target_gaps);
+  w.put_vector(s.quasi_static.boundary_gaps);
+  w.put(s.quasi_static.inertial_number_max);
+  w.put(s.quasi_static.inertial_number_sum);
+  w.put(s.quasi_static.rows);
   w.put(s.strain);
   w.put(s.last_row);
   w.put(s.n_events);
@@ -74,6 +83,11 @@ ObserverState decode_observer_state(const std::string& bytes) {
   s.initial_grading.sieve_size_m = r.get_vector<double>();
   s.initial_grading.percent_passing = r.get_vector<double>();
   s.peak = r.get<PeakFigures>();
+  s.quasi_static.target_gaps = r.get_vector<double>();
+  s.quasi_static.boundary_gaps = r.get_vector<double>();
+  s.quasi_static.inertial_number_max = r.get<double>();
+  s.quasi_static.inertial_number_sum = r.get<double>();
+  s.quasi_static.rows = r.get<std::int64_t>();
   s.strain = r.get<double>();
   s.last_row = r.get<std::int64_t>();
   s.n_events = r.get<std::int64_t>();
@@ -113,6 +127,7 @@ CaseObserver::CaseObserver(const protocols::Case& c, const std::filesystem::path
     sieves_.sizes_m = r.sieves_m;
     initial_grading_ = r.initial_grading;
     peak_ = r.peak;
+    quasi_static_ = r.quasi_static;
     strain_ = r.strain;
     last_row_ = r.last_row;
     n_events_ = r.n_events;
@@ -145,6 +160,7 @@ void CaseObserver::on_checkpoint(const dem::World& w, const protocols::ProtocolS
   s.sieves_m = sieves_.sizes_m;
   s.initial_grading = initial_grading_;
   s.peak = peak_;
+  s.quasi_static = quasi_static_;
   s.strain = strain_;
   s.last_row = last_row_;
   s.n_events = n_events_;
@@ -179,28 +195,68 @@ void CaseObserver::row(const dem::World& w, const protocols::StepInfo& info) {
     const analysis::SampleOutline o = analysis::sample_outline(w);
     // Strains are measured from the state at the start of the loading stage.
     if (loading && (new_stage || !ref_)) ref_ = analysis::SampleReference{o.width, o.height, o.area};
-    add_sample_columns(w, o, loading ? &*ref_ : nullptr, r);
+    const analysis::MainStress main = case_.test.servo_stress == protocols::ServoStress::kInternal
+                                          ? analysis::MainStress::kInternal
+                                          : analysis::MainStress::kBoundary;
+    add_sample_columns(w, o, loading ? &*ref_ : nullptr, r, main);
     if (case_.test.kind == protocols::TestKind::kCompression) {
       analysis::add_box_columns(w, ref_ ? ref_->width : o.width, ref_ ? ref_->height : o.height, r);
     }
   }
-  if (info.inertial_number >= 0.0) r[Col::kInertialNumber] = info.inertial_number;
+  if (loading) record_loading_row(w, info, r);
   add_grading_columns(w, r);
   history_.write(r);
   last_row_ = w.step_count();
-  if (loading) {
-    peak_.inertial_number = info.inertial_number;
-    peak_.axial_rate = info.axial_rate;
-    strain_ = r[Col::kAxialStrain].value_or(0.0);
-    const double sp = r[Col::kSinPhi].value_or(0.0);
-    if (sp > peak_.sin_phi_max) {
-      peak_.sin_phi_max = sp;
-      peak_.axial_strain_at_phi_max = strain_;
-    }
-    peak_.q_max = std::max(peak_.q_max, r[Col::kQ].value_or(0.0));
-  }
   peak_.breakage_percent = r[Col::kBreakagePercent].value_or(0.0);
   peak_.marsal_bg = r[Col::kMarsalBg].value_or(0.0);
+}
+
+// The snapshot at the peak of sin phi so far (vtk/particles_peak.vtp, contacts_peak.vtp and peak.json with
+// its step and strain), rewritten at every row that raises the peak: at the end of the run it is the state
+// at the true peak of the history, not the nearest periodic snapshot.
+void CaseObserver::write_peak_snapshot(const dem::World& w, double sin_phi) {
+  std::filesystem::create_directories(out_ / "vtk");
+  io::write_file_atomic(out_ / "vtk" / "particles_peak.vtp", io::particles_vtp(w));
+  io::write_file_atomic(out_ / "vtk" / "contacts_peak.vtp", io::contacts_vtp(w));
+  io::write_file_atomic(out_ / "vtk" / "peak.json",
+                        fmt::format("{{\n  \"step\": {},\n  \"axial_strain\": {},\n  \"sin_phi\": {}\n}}\n",
+                                    w.step_count(), io::format_double(strain_), io::format_double(sin_phi)));
+}
+
+// The peak figures and the quasi-static record of a row of the loading stage, and its effective inertial
+// number: the boundary's true axial rate times the inertial time of the masses integrated now.
+void CaseObserver::record_loading_row(const dem::World& w, const protocols::StepInfo& info,
+                                      analysis::HistoryRow& r) {
+  using analysis::Col;
+  peak_.inertial_number = info.inertial_number;
+  peak_.axial_rate = info.axial_rate;
+  strain_ = r[Col::kAxialStrain].value_or(0.0);
+  if (peak_.void_ratio_start < 0.0 && r[Col::kVoidRatio]) {
+    peak_.void_ratio_start = *r[Col::kVoidRatio];
+    peak_.specific_volume_start = r[Col::kSpecificVolume].value_or(0.0);
+  }
+  const double sp = r[Col::kSinPhi].value_or(0.0);
+  if (sp > peak_.sin_phi_max) {
+    peak_.sin_phi_max = sp;
+    peak_.axial_strain_at_phi_max = strain_;
+    write_peak_snapshot(w, sp);
+  }
+  peak_.sin_phi_max_internal = std::max(peak_.sin_phi_max_internal, r[Col::kSinPhiInternal].value_or(-1.0));
+  peak_.sin_phi_max_boundary = std::max(peak_.sin_phi_max_boundary, r[Col::kSinPhiBoundary].value_or(-1.0));
+  peak_.q_max = std::max(peak_.q_max, r[Col::kQ].value_or(0.0));
+  const double sc = case_.test.confining_pressure;
+  if (case_.test.kind != protocols::TestKind::kBiaxial || !(sc > 0.0)) return;
+  const double rate = info.axial_rate / std::max(1.0 - strain_, 1e-9);
+  const double inertial = rate * analysis::inertial_time(w.particles(), w.params().thickness, sc);
+  r[Col::kInertialNumber] = inertial;
+  QuasiStaticRecord& q = quasi_static_;
+  q.inertial_number_max = std::max(q.inertial_number_max, inertial);
+  q.inertial_number_sum += inertial;
+  ++q.rows;
+  if (strain_ > kQuasiStaticFromStrain && r[Col::kSxxInternal] && r[Col::kSxxBoundary]) {
+    q.target_gaps.push_back((*r[Col::kSxxInternal] - sc) / sc);
+    q.boundary_gaps.push_back((*r[Col::kSxxInternal] - *r[Col::kSxxBoundary]) / sc);
+  }
 }
 
 void CaseObserver::on_step(const dem::World& w, const protocols::StepInfo& info) {
@@ -217,7 +273,12 @@ void CaseObserver::on_step(const dem::World& w, const protocols::StepInfo& info)
   // every stage too (the pictures of the start of shear need one).
   const bool new_stage = info.stage != stage_;
   if (new_stage) stage_start_ = std::chrono::steady_clock::now();
-  if (last_row_ < 0 || new_stage || s % case_.output.every == 0) row(w, info);
+  // In the loading stage also a row at every output.every_strain of axial strain (strain_ is the last
+  // row's), so that every confining pressure gets curves of the same resolution.
+  const double every_strain = case_.output.every_strain;
+  const bool strain_due = is_loading_stage(info.stage) && info.axial_strain >= 0.0 &&
+                          std::floor(info.axial_strain / every_strain) > std::floor(strain_ / every_strain);
+  if (last_row_ < 0 || new_stage || s % case_.output.every == 0 || strain_due) row(w, info);
   if (last_vtk_ < 0 || new_stage || (case_.output.vtk_every > 0 && s % case_.output.vtk_every == 0)) {
     vtk_.write(w);
     last_vtk_ = s;

@@ -23,6 +23,21 @@ struct PeakFigures {
   double marsal_bg = 0;
   double inertial_number = -1;
   double axial_rate = 0;
+  double sin_phi_max_internal = -1;  // the peaks of the two stress measures (the main one is sin_phi_max)
+  double sin_phi_max_boundary = -1;
+  double void_ratio_start = -1;  // at the first row of the loading stage (< 0: none yet)
+  double specific_volume_start = -1;
+};
+
+// How quasi-static the shear stage is (METHOD.md 10), from its history rows: the effective inertial
+// number of every row, and past 1 % axial strain the gaps of the internal lateral stress from the target
+// (the confining pressure) and from the boundary's lateral stress, each relative to the target.
+struct QuasiStaticRecord {
+  std::vector<double> target_gaps;    // (sxx_internal - sigma_c) / sigma_c
+  std::vector<double> boundary_gaps;  // (sxx_internal - sxx_boundary) / sigma_c
+  double inertial_number_max = 0;
+  double inertial_number_sum = 0;
+  std::int64_t rows = 0;
 };
 
 // What a checkpoint keeps of the observer, so that a resumed run writes the same files.
@@ -38,6 +53,7 @@ struct ObserverState {
   std::vector<double> sieves_m;
   analysis::GradingCurve initial_grading;
   PeakFigures peak;
+  QuasiStaticRecord quasi_static;
   double strain = 0;
   std::int64_t last_row = -1;
   std::int64_t n_events = 0;
@@ -61,6 +77,7 @@ class CaseObserver : public protocols::Observer {
   // Writes the final history row, snapshot and grading curve and commits history.csv and breaks.csv.
   void finish(const dem::World& w);
   const PeakFigures& peak() const { return peak_; }
+  const QuasiStaticRecord& quasi_static() const { return quasi_static_; }
   double solid_area_initial() const { return solid_area_initial_; }
   // Wall-clock seconds of this run, including the part before an interruption it resumed.
   double wall_time_s() const;
@@ -68,6 +85,8 @@ class CaseObserver : public protocols::Observer {
  private:
   void row(const dem::World& w, const protocols::StepInfo& info);
   void add_grading_columns(const dem::World& w, analysis::HistoryRow& r);
+  void write_peak_snapshot(const dem::World& w, double sin_phi);
+  void record_loading_row(const dem::World& w, const protocols::StepInfo& info, analysis::HistoryRow& r);
   void progress(const dem::World& w, bool force);
 
   const protocols::Case& case_;
@@ -86,6 +105,7 @@ class CaseObserver : public protocols::Observer {
   analysis::SieveSeries sieves_;
   analysis::GradingCurve initial_grading_;
   PeakFigures peak_;
+  QuasiStaticRecord quasi_static_;
   double strain_ = 0;
   std::int64_t last_row_ = -1;
   std::int64_t n_events_ = 0;

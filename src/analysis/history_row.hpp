@@ -39,6 +39,13 @@ enum class Col : int {
   kSyyBoundary,
   kHardinBr,
   kEinavBr,
+  kSxxInternal,
+  kSyyInternal,
+  kSinPhiInternal,
+  kSinPhiBoundary,
+  kBoundarySyyShare,
+  kBoundaryForceMax,
+  kInteriorForceP99,
   kCount
 };
 
@@ -48,9 +55,12 @@ inline constexpr std::array<std::string_view, static_cast<int>(Col::kCount)> kCo
     "sigma1_pa", "sigma3_pa", "p_pa", "q_pa", "p2d_pa", "sin_phi", "void_ratio", "specific_volume",
     "n_particles", "n_broken_original", "breakage_percent", "n_break_events", "marsal_bg",
     "coordination_number", "kinetic_energy_j", "max_overlap_ratio", "inertial_number", "dt_s",
-    // Extensions of INTERFACE.md: the boundary's stress (the cross-check of the Rothenburg tensor) and
-    // the relative breakage factors of Hardin and Einav.
-    "sxx_boundary_pa", "syy_boundary_pa", "hardin_br", "einav_br"};
+    // Extensions of INTERFACE.md: the boundary's stress (the cross-check of the Rothenburg tensor), the
+    // relative breakage factors of Hardin and Einav, and both stress measures side by side (the main
+    // stress columns are the one the biaxial servo holds).
+    "sxx_boundary_pa", "syy_boundary_pa", "hardin_br", "einav_br", "sxx_internal_pa", "syy_internal_pa",
+    "sin_phi_internal", "sin_phi_boundary", "boundary_syy_share", "boundary_force_max_n",
+    "interior_force_p99_n"};
 
 struct HistoryRow {
   std::string stage;

@@ -1,6 +1,7 @@
 #include "analysis/rothenburg.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace talus::analysis {
 
@@ -73,6 +74,18 @@ std::optional<double> inertial_number(double strain_rate, double d_mean_m, doubl
                                       double p_pa) {
   if (!(p_pa > 0.0)) return std::nullopt;
   return std::abs(strain_rate) * d_mean_m * std::sqrt(density_kg_m3 / p_pa);
+}
+
+double inertial_time(const dem::Particles& particles, double thickness_m, double p_pa) {
+  if (!(p_pa > 0.0) || !(thickness_m > 0.0)) return 0.0;
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < particles.size_n(); ++i) {
+    if (particles.motion[i] != dem::Motion::kFree) continue;
+    sum += std::sqrt(particles.mass[i]);
+    ++n;
+  }
+  return n ? sum / static_cast<double>(n) * std::sqrt(4.0 / (std::numbers::pi * thickness_m * p_pa)) : 0.0;
 }
 
 }  // namespace talus::analysis

@@ -82,4 +82,11 @@ StressScalars stress_scalars(const Stress2& s);
 // confining pressure). Empty if p <= 0.
 std::optional<double> inertial_number(double strain_rate, double d_mean_m, double density_kg_m3, double p_pa);
 
+// The inertial time of the masses the DEM integrates (mass scaling included), s: the mean over the free
+// particles of d_i sqrt(rho_i / p) with d_i = sqrt(4 A_i / pi) the equivalent diameter and
+// rho_i = m_i / (A_i t) the particle's own (possibly scaled) density, that is of sqrt(4 m_i / (pi t p)).
+// The effective inertial number of a strain rate is |rate| times it; for unscaled discs it is the usual
+// I = rate d sqrt(rho / p). 0 if p <= 0 or there is no free particle.
+double inertial_time(const dem::Particles& particles, double thickness_m, double p_pa);
+
 }  // namespace talus::analysis

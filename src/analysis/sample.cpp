@@ -24,7 +24,7 @@ SampleOutline sample_outline(const dem::World& w) {
   const dem::Particles& p = w.particles();
   Polygon centroids;
   for (std::size_t i = 0; i < p.size_n(); ++i) {
-    if (p.motion[i] == dem::Motion::kKinematic) centroids.push_back(p.position[i]);
+    if (dem::is_boundary(p.motion[i])) centroids.push_back(p.position[i]);
   }
   if (centroids.empty()) return o;
   o.ring = true;
@@ -94,18 +94,57 @@ Stress2 boundary_stress(const dem::World& w, const SampleOutline& o) {
   const dem::Particles& p = w.particles();
   std::vector<BranchForce> terms;
   for (std::size_t i = 0; i < p.size_n(); ++i) {
-    if (p.motion[i] == dem::Motion::kKinematic) terms.push_back({p.position[i] - o.centre, p.force[i]});
+    if (dem::is_boundary(p.motion[i])) terms.push_back({p.position[i] - o.centre, p.force[i]});
   }
   return rothenburg_stress(terms, o.area, w.params().thickness);
 }
 
+BoundaryForces boundary_forces(const dem::World& w) {
+  BoundaryForces b;
+  const dem::Particles& p = w.particles();
+  std::vector<double> interior;
+  double syy_boundary = 0.0, syy_all = 0.0;
+  for (const dem::Contact& c : w.contacts()) {
+    const double term = c.force.y * (p.position[c.j].y - p.position[c.i].y);
+    syy_all += term;
+    if (dem::is_boundary(p.motion[c.i]) || dem::is_boundary(p.motion[c.j])) {
+      syy_boundary += term;
+      b.max_force = std::max(b.max_force, length(c.force));
+    } else {
+      interior.push_back(length(c.force));
+    }
+  }
+  for (const dem::WallContact& c : w.wall_contacts()) {
+    const double term = -c.force.y * (c.geom.point.y - p.position[c.i].y);
+    syy_all += term;
+    syy_boundary += term;
+    b.max_force = std::max(b.max_force, length(c.force));
+  }
+  b.syy_share = syy_all != 0.0 ? syy_boundary / syy_all : 0.0;
+  if (!interior.empty()) {
+    const auto k = static_cast<std::size_t>(0.99 * static_cast<double>(interior.size() - 1));
+    std::nth_element(interior.begin(), interior.begin() + static_cast<std::ptrdiff_t>(k), interior.end());
+    b.interior_p99 = interior[k];
+  }
+  return b;
+}
+
 void add_sample_columns(const dem::World& w, const SampleOutline& o, const SampleReference* ref,
-                        HistoryRow& row) {
+                        HistoryRow& row, MainStress main) {
   if (!(o.area > 0.0)) return;
-  add_stress_columns(sample_stress(w, o).stress, row);
+  const Stress2 in = sample_stress(w, o).stress;
   const Stress2 b = boundary_stress(w, o);
+  add_stress_columns(main == MainStress::kInternal ? in : b, row);
+  row[Col::kSxxInternal] = in.xx;
+  row[Col::kSyyInternal] = in.yy;
+  row[Col::kSinPhiInternal] = stress_scalars(in).sin_phi;
   row[Col::kSxxBoundary] = b.xx;
   row[Col::kSyyBoundary] = b.yy;
+  row[Col::kSinPhiBoundary] = stress_scalars(b).sin_phi;
+  const BoundaryForces bf = boundary_forces(w);
+  row[Col::kBoundarySyyShare] = bf.syy_share;
+  row[Col::kBoundaryForceMax] = bf.max_force;
+  row[Col::kInteriorForceP99] = bf.interior_p99;
   const double e = void_ratio(o.area, solids_area(w, o));
   row[Col::kVoidRatio] = e;
   row[Col::kSpecificVolume] = specific_volume(e);

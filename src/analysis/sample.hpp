@@ -54,10 +54,25 @@ struct SampleReference {
   double area = 0;    // m^2
 };
 
-// Adds the columns of a sample outline: the Rothenburg stress (sxx, syy, sxy), principal values, p, q, p2d,
-// sin phi, the boundary stress, void ratio and specific volume, and, with a reference, the axial, lateral
-// and volumetric strains (shortening positive, dilation positive).
+// What the boundary carries that the interior does not (METHOD.md 10: a boundary must confine without
+// forces of its own): the share of sigma_yy's Rothenburg sum that comes from contacts with the boundary
+// (a wall, or a ring member), and the largest such contact force against the 99th percentile of the
+// contact forces between free particles.
+struct BoundaryForces {
+  double syy_share = 0;     // of the Rothenburg sigma_yy
+  double max_force = 0;     // N, largest contact force on the boundary
+  double interior_p99 = 0;  // N
+};
+BoundaryForces boundary_forces(const dem::World& w);
+
+// Which stress measure fills the main stress columns (sxx, syy, sxy, principal values, p, q, p2d, sin phi):
+// the internal (Rothenburg) one or the boundary's. Both are also written to their own columns.
+enum class MainStress { kInternal, kBoundary };
+
+// Adds the columns of a sample outline: the main stress columns, the internal and the boundary stress
+// (xx, yy, sin phi of each), void ratio and specific volume, and, with a reference, the axial, lateral and
+// volumetric strains (shortening positive, dilation positive).
 void add_sample_columns(const dem::World& w, const SampleOutline& o, const SampleReference* ref,
-                        HistoryRow& row);
+                        HistoryRow& row, MainStress main = MainStress::kInternal);
 
 }  // namespace talus::analysis

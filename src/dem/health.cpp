@@ -45,7 +45,7 @@ std::optional<HealthIssue> check_health(const World& w) {
   }
   for (const Contact& c : w.contacts()) {
     const double ratio = c.geom.depth / std::min(p.size[c.i], p.size[c.j]);
-    const bool boundary = p.motion[c.i] == Motion::kKinematic || p.motion[c.j] == Motion::kKinematic;
+    const bool boundary = is_boundary(p.motion[c.i]) || is_boundary(p.motion[c.j]);
     if (ratio > (boundary ? kBoundaryDepthLimit : kDepthLimit)) {
       return HealthIssue{step,
                          fmt::format("particles {} and {} overlap by {:.0f} % of the smaller one's size; "

@@ -16,14 +16,21 @@ struct ContactParams {
   double wall_friction = -1;   // Coulomb coefficient of particle-wall contacts (< 0: `friction`)
 };
 
+// What Cundall's local damping measures a free particle's velocity against: rest (the classical form), or
+// the world's boundary field v = diag(exx, eyy) (x - centre), the affine deformation the boundary imposes,
+// so that the damping resists the particles' fluctuations about the imposed deformation and not the
+// deformation itself (METHOD.md section 10).
+enum class DampingFrame { kRest, kBoundaryField };
+
 struct DemParams {
   ContactParams contact;
   double density = 2500.0;     // kg/m^3
   double thickness = 0.01;     // out-of-plane thickness t, m
   double local_damping = 0.0;  // Cundall non-viscous damping coefficient alpha in [0, 1)
-  double dt_safety = 0.1;      // c in dt = c * 2 sqrt(m_min / kn)
-  double target_dt = 0;        // mass scaling: if > 0, light particles get mass raised so dt >= target_dt
-  Vec2 gravity{};              // m/s^2
+  DampingFrame damping_frame = DampingFrame::kRest;
+  double dt_safety = 0.1;  // c in dt = c * 2 sqrt(m_min / kn)
+  double target_dt = 0;    // mass scaling: if > 0, light particles get mass raised so dt >= target_dt
+  Vec2 gravity{};          // m/s^2
 };
 
 }  // namespace talus::dem

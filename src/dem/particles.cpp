@@ -17,6 +17,7 @@ void append_particle(Particles& p, const NewParticle& np, double density, double
   p.position.push_back(c);
   p.angle.push_back(0.0);
   p.velocity.push_back(np.velocity);
+  p.anchor.push_back(c);
   p.omega.push_back(np.omega);
   p.force.push_back({});
   p.torque.push_back(0.0);
@@ -66,6 +67,7 @@ void remove_particles(Particles& p, const std::vector<std::uint8_t>& remove) {
   compact(p.position, remove);
   compact(p.angle, remove);
   compact(p.velocity, remove);
+  compact(p.anchor, remove);
   compact(p.omega, remove);
   compact(p.force, remove);
   compact(p.torque, remove);

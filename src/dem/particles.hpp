@@ -13,10 +13,21 @@
 
 namespace talus::dem {
 
+// How a particle moves. The kinematic kinds are the members of a boundary ring (METHOD.md section 3): they
+// follow the world's affine boundary field and do not rotate. A side member follows it only along its
+// side's normal and is free along the side, held to where the field carries it by a soft tether, so that
+// two members converging along a shortening side cannot pinch a free particle between them.
 enum class Motion : std::uint8_t {
-  kFree = 0,       // integrated from forces
-  kKinematic = 1,  // boundary particle: centroid follows the affine boundary field, no rotation
+  kFree = 0,        // integrated from forces
+  kKinematic = 1,   // centroid follows the boundary field (a corner of the ring)
+  kKinematicX = 2,  // x follows the field (left and right sides), y integrated from forces and the tether
+  kKinematicY = 3,  // y follows the field (bottom and top), x integrated from forces and the tether
 };
+
+// A member of a boundary ring (any kinematic kind).
+inline bool is_boundary(Motion m) {
+  return m != Motion::kFree;
+}
 
 struct Particles {
   // identity
@@ -29,6 +40,7 @@ struct Particles {
   std::vector<Vec2> position;  // centroid, m
   std::vector<double> angle;   // rad
   std::vector<Vec2> velocity;  // m/s
+  std::vector<Vec2> anchor;    // boundary members: where the boundary field has carried the centroid, m
   std::vector<double> omega;   // rad/s
   // loads of the current step
   std::vector<Vec2> force;     // N

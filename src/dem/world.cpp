@@ -39,7 +39,7 @@ bool key_less(std::int64_t a0, std::int64_t a1, std::int64_t b0, std::int64_t b1
 double critical_time_step(const Particles& p, const DemParams& params) {
   double m_min = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < p.size_n(); ++i) {
-    if (p.motion[i] == Motion::kFree) m_min = std::min(m_min, p.mass[i]);
+    if (p.motion[i] != Motion::kKinematic) m_min = std::min(m_min, p.mass[i]);
   }
   if (!std::isfinite(m_min)) m_min = 1.0;
   return params.dt_safety * 2.0 * std::sqrt(m_min / params.contact.kn);
@@ -179,7 +179,9 @@ void World::detect_pairs_of(std::uint32_t i, BlockContacts& out) {
   for (std::uint32_t k = neighbours_.start[i]; k < neighbours_.start[i + 1]; ++k) {
     contact_of_pair_[k] = kNoContact;  // set by gather_block if the pair is in contact
     const std::uint32_t j = neighbours_.j[k];
-    if (p_.motion[i] == Motion::kKinematic && p_.motion[j] == Motion::kKinematic) continue;
+    // Two boundary members do not interact: the ring is the apparatus (its members may overlap as a side
+    // shortens), only its contacts with the sample count.
+    if (is_boundary(p_.motion[i]) && is_boundary(p_.motion[j])) continue;
     const double rr = p_.radius[i] + p_.radius[j];
     if (length_squared(p_.position[j] - p_.position[i]) >= rr * rr) continue;
     // A pair apart is usually still apart along last step's separating edge: one cross product per
@@ -222,7 +224,7 @@ Vec2 World::history_of(const Contact& c, std::uint32_t pair) const {
 }
 
 void World::detect_walls_of(std::uint32_t i, const ContactParams& cp, BlockContacts& out) {
-  if (p_.motion[i] == Motion::kKinematic) return;
+  if (is_boundary(p_.motion[i])) return;
   Overlap ov;
   for (int k = 0; k < static_cast<int>(walls_.size()); ++k) {
     const Wall& w = walls_[static_cast<std::size_t>(k)];
@@ -346,18 +348,24 @@ void World::sum_loads_of(std::uint32_t i) {
 void World::integrate_particle(std::uint32_t i) {
   const double dt = dt_;
   if (p_.motion[i] == Motion::kKinematic) {
-    const Vec2 r = p_.position[i] - field_.center;
-    p_.velocity[i] = {field_.exx * r.x, field_.eyy * r.y};
+    p_.velocity[i] = field_.velocity(p_.position[i]);
     p_.omega[i] = 0.0;
     p_.position[i] += dt * p_.velocity[i];
+    p_.anchor[i] = p_.position[i];
+    return;
+  }
+  if (p_.motion[i] != Motion::kFree) {
+    integrate_side_member(i);
     return;
   }
   Vec2 F = p_.force[i] + p_.mass[i] * params_.gravity;
   double T = p_.torque[i];
-  // Cundall's local damping: each component is reduced by alpha |F| against the velocity.
+  // Cundall's local damping: each component is reduced by alpha |F| against the velocity, measured
+  // against rest or against the boundary field at the particle's centroid (DampingFrame).
   const double alpha = params_.local_damping;
   if (alpha > 0.0) {
-    const Vec2 v = p_.velocity[i];
+    Vec2 v = p_.velocity[i];
+    if (params_.damping_frame == DampingFrame::kBoundaryField) v -= field_.velocity(p_.position[i]);
     F.x -= alpha * std::abs(F.x) * (v.x > 0.0 ? 1.0 : v.x < 0.0 ? -1.0 : 0.0);
     F.y -= alpha * std::abs(F.y) * (v.y > 0.0 ? 1.0 : v.y < 0.0 ? -1.0 : 0.0);
     const double w = p_.omega[i];
@@ -368,6 +376,36 @@ void World::integrate_particle(std::uint32_t i) {
   p_.omega[i] += dt * T / p_.inertia[i];
   p_.position[i] += dt * p_.velocity[i];
   p_.angle[i] += dt * p_.omega[i];
+}
+
+// A side member of a ring: its anchor moves with the boundary field; along its side's normal the member
+// sits on the anchor, along the side it is integrated from its contact forces plus the tether
+// k (anchor - x) - c v_rel with c = 2 sqrt(k m) (critically damped about the anchor's motion, so the tether
+// adds no oscillation of its own) and local damping as a free particle's. It does not rotate.
+void World::integrate_side_member(std::uint32_t i) {
+  const double dt = dt_;
+  Vec2& a = p_.anchor[i];
+  a += dt * field_.velocity(a);
+  const Vec2 v_field = field_.velocity(p_.position[i]);
+  const bool along_y = p_.motion[i] == Motion::kKinematicX;  // the free direction
+  const double x = along_y ? p_.position[i].y : p_.position[i].x;
+  const double v = along_y ? p_.velocity[i].y : p_.velocity[i].x;
+  const double v_rel = v - (along_y ? v_field.y : v_field.x);
+  const double k = field_.tether;
+  double F = (along_y ? p_.force[i].y : p_.force[i].x) + k * ((along_y ? a.y : a.x) - x) -
+             2.0 * std::sqrt(k * p_.mass[i]) * v_rel;
+  const double alpha = params_.local_damping;
+  F -= alpha * std::abs(F) * (v_rel > 0.0 ? 1.0 : v_rel < 0.0 ? -1.0 : 0.0);
+  const double v_new = v + dt * F / p_.mass[i];
+  const double x_new = x + dt * v_new;
+  if (along_y) {
+    p_.velocity[i] = {v_field.x, v_new};
+    p_.position[i] = {a.x, x_new};
+  } else {
+    p_.velocity[i] = {v_new, v_field.y};
+    p_.position[i] = {x_new, a.y};
+  }
+  p_.omega[i] = 0.0;
 }
 
 std::vector<SplitIds> World::apply_splits(std::span<const Split> splits) {
@@ -497,6 +535,10 @@ std::uint64_t World::state_hash() const {
     h.add(p_.force[i].x);
     h.add(p_.force[i].y);
     h.add(p_.torque[i]);
+    if (is_boundary(p_.motion[i])) {
+      h.add(p_.anchor[i].x);
+      h.add(p_.anchor[i].y);
+    }
   }
   for (const Contact& c : contacts_) {
     h.add(c.id_i);

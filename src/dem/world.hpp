@@ -52,11 +52,15 @@ struct SplitIds {
   std::int64_t b = 0;
 };
 
-// Velocity field of the kinematic boundary particles: v = diag(exx, eyy) (x - center).
+// Velocity field of the kinematic boundary particles: v = diag(exx, eyy) (x - center). A side member of a
+// ring (Motion::kKinematicX / kKinematicY) is held along its side to its anchor, the point the field has
+// carried it to, by a spring of stiffness `tether` (N/m) and a matching dashpot.
 struct AffineField {
   Vec2 center;
   double exx = 0;  // 1/s, negative shortens
   double eyy = 0;
+  double tether = 0;  // N/m
+  Vec2 velocity(Vec2 x) const { return {exx * (x.x - center.x), eyy * (x.y - center.y)}; }
 };
 
 struct StepStats {
@@ -155,6 +159,7 @@ class World {
   void gather_block(std::size_t b);
   void sum_loads_of(std::uint32_t i);
   void integrate_particle(std::uint32_t i);
+  void integrate_side_member(std::uint32_t i);
   void hand_over_histories(const std::vector<SplitIds>& ids, std::span<const Split> splits);
 
   DemParams params_;

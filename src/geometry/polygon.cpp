@@ -145,6 +145,19 @@ Polygon transformed(std::span<const Vec2> p, double c, double s, Vec2 t) {
   return out;
 }
 
+bool contains(std::span<const Vec2> p, Vec2 q) {
+  bool inside = false;
+  const std::size_t n = p.size();
+  for (std::size_t k = 0, prev = n - 1; k < n; prev = k++) {
+    const Vec2 a = p[prev];
+    const Vec2 b = p[k];
+    // The edge straddles the ray's line (half-open in y, so a vertex on the line counts once) and crosses
+    // it to the right of q.
+    if ((a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y)) inside = !inside;
+  }
+  return inside;
+}
+
 Polygon regular_polygon(int n, double r, Vec2 c, double phase) {
   Polygon out;
   out.reserve(static_cast<std::size_t>(n));

@@ -45,6 +45,9 @@ Aabb bounding_box(std::span<const Vec2> p);
 double min_feret_width(std::span<const Vec2> p);
 // Largest distance from the centroid to a vertex (radius of the centroid-centred bounding circle).
 double bounding_radius(std::span<const Vec2> p, Vec2 about);
+// Whether point q lies inside the simple polygon p (either orientation, convex or not), by the parity of
+// the crossings of a ray from q towards +x; a point on the boundary may count either way.
+bool contains(std::span<const Vec2> p, Vec2 q);
 
 // Problems that make a vertex list unusable as a particle or FE body.
 enum class PolygonIssue { kNone, kTooFewVertices, kNonFinite, kRepeatedVertex, kZeroArea, kNonConvex };

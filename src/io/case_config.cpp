@@ -1,6 +1,7 @@
 #include "io/case_config.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "io/fea_spec.hpp"
 
@@ -57,6 +58,9 @@ void read_material(TomlView t, dem::DemParams& d) {
   d.contact.area_ref_length = t.number("area_ref_length", Dim::kLength, 0.0, Range::non_negative());
   d.contact.viscous_damping = t.number("viscous_damping", Dim::kNone, 0.0, Range::closed(0.0, 1.0));
   d.local_damping = t.number("local_damping", Dim::kNone, 0.7, Range::half_open(0.0, 1.0));
+  d.damping_frame = t.choice("local_damping_frame", {"affine", "rest"}, "affine") == "affine"
+                        ? dem::DampingFrame::kBoundaryField
+                        : dem::DampingFrame::kRest;
   t.finish();
 }
 
@@ -89,6 +93,13 @@ void read_biaxial(TomlView& t, protocols::TestParams& p) {
   p.servo_gain = t.number("servo_gain", Dim::kNone, 0.3, {0.0, 1.0, false, true});
   p.servo_integral = t.number("servo_integral", Dim::kNone, 0.1, Range::closed(0.0, 1.0));
   p.servo_max_rate = t.number("servo_max_rate", Dim::kStrainRate, 0.0, Range::non_negative());
+  // Walls carry exactly the traction they apply, so their servo holds their own stress; a ring (or a
+  // membrane) is held to the sample's internal stress as in the reference.
+  const std::string auto_servo = p.boundary == Boundary::kWalls ? "boundary" : "internal";
+  p.servo_stress = t.choice("servo_stress", {"internal", "boundary"}, auto_servo) == "internal"
+                       ? protocols::ServoStress::kInternal
+                       : protocols::ServoStress::kBoundary;
+  p.ring_tether = t.number("ring_tether", Dim::kNone, 20.0, Range::positive());
   p.servo_tolerance = t.number("servo_tolerance", Dim::kFraction, 0.01, {0.0, 0.5, false, true});
   p.max_unbalanced = t.number("max_unbalanced", Dim::kNone, 0.01, {0.0, 1.0, false, true});
   p.hold_steps = t.integer("hold_steps", 500, 1);
@@ -147,6 +158,25 @@ void read_breakage_tables(TomlView& root, protocols::BreakageConfig& b, double t
   b.params.support = support == "paper" ? breakage::Support::kPaper : breakage::Support::kEquilibrium;
 }
 
+// A biaxial sample bounded by a ring of its own particles needs enough particles inside the ring. After
+// compaction the sample is a box of n particles of about one mean size d squared each, at a porosity of
+// about 0.15; the ring takes the particles within 0.3 of their size of a wall, about 3.6 sqrt(n f) of them
+// with f = (1 + a)^2 / (4 a) for a box of height / width a (measured: 26 of 60, 50 of 200, 92 of 500
+// particles for a = 1). Refused when the ring would take half the sample or more: n < 52 f.
+void check_ring_sample(TomlView sample, const dem::GenerationParams& g, const protocols::TestParams& t) {
+  if (t.kind != protocols::TestKind::kBiaxial || t.boundary != protocols::Boundary::kParticles) return;
+  const double a = g.box_aspect;
+  const double f = (1.0 + a) * (1.0 + a) / (4.0 * a);
+  const int n_min = static_cast<int>(std::ceil(52.0 * f));
+  if (g.n_particles >= n_min) return;
+  const double ring = std::min(3.6 * std::sqrt(g.n_particles * f), static_cast<double>(g.n_particles));
+  sample.fail("n_particles",
+              "too few particles for a biaxial test bounded by a ring of particles (about " +
+                  std::to_string(static_cast<int>(ring)) + " of " + std::to_string(g.n_particles) +
+                  " would be boundary members)",
+              "at least " + std::to_string(n_min) + ", or test.boundary = \"walls\"");
+}
+
 LoadedCase load(TomlDocument doc, const std::vector<std::string>& overrides) {
   for (const std::string& o : overrides) doc.set_override(o);
   LoadedCase out;
@@ -156,10 +186,12 @@ LoadedCase load(TomlDocument doc, const std::vector<std::string>& overrides) {
   read_sample(root.table("sample"), c.sample, c.dem.thickness);
   read_material(root.table("material"), c.dem);
   read_test(root.table("test"), c.test);
+  check_ring_sample(root.table("sample"), c.sample, c.test);
   read_dem(root.table("dem"), c.dem, c.test.kind);
   read_breakage_tables(root, c.breakage, c.dem.thickness);
   TomlView output = root.table("output");
   c.output.every = output.integer("every", 1000, 1);
+  c.output.every_strain = output.number("every_strain", Dim::kFraction, 0.001, Range::positive());
   c.output.vtk_every = output.integer("vtk_every", 0, 0);
   c.output.checkpoint_every = output.integer("checkpoint_every", 0, 0);
   output.finish();

@@ -10,7 +10,7 @@ namespace talus::io {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'A', 'L', 'U', 'S', 'C', 'K', 'P'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
 
 std::uint64_t fnv1a(const std::string& s) {
   std::uint64_t h = 1469598103934665603ULL;
@@ -30,6 +30,7 @@ void put_particles(BinaryWriter& w, const dem::Particles& p) {
   w.put_vector(p.position);
   w.put_vector(p.angle);
   w.put_vector(p.velocity);
+  w.put_vector(p.anchor);
   w.put_vector(p.omega);
   w.put_vector(p.force);
   w.put_vector(p.torque);
@@ -54,6 +55,7 @@ dem::Particles get_particles(BinaryReader& r) {
   p.position = r.get_vector<Vec2>();
   p.angle = r.get_vector<double>();
   p.velocity = r.get_vector<Vec2>();
+  p.anchor = r.get_vector<Vec2>();
   p.omega = r.get_vector<double>();
   p.force = r.get_vector<Vec2>();
   p.torque = r.get_vector<double>();

@@ -72,7 +72,7 @@ std::string particles_vtp(const dem::World& w) {
   std::vector<std::int64_t> boundary;
   for (std::size_t i = 0; i < p.size_n(); ++i) {
     broken.push_back(p.generation[i] > 0 ? 1 : 0);
-    boundary.push_back(p.motion[i] == dem::Motion::kKinematic ? 1 : 0);
+    boundary.push_back(dem::is_boundary(p.motion[i]) ? 1 : 0);
   }
   std::vector<double> stress;
   std::vector<double> mean_stress;

@@ -23,16 +23,52 @@ std::vector<std::uint32_t> select_ring(const dem::World& w, double gap_fraction)
   return ring;
 }
 
-void switch_to_ring(dem::World& w, std::span<const std::uint32_t> ring) {
+dem::Motion ring_motion(const dem::World& w, std::uint32_t i, double gap_fraction) {
+  const dem::Particles& p = w.particles();
+  bool near[4] = {false, false, false, false};
+  for (int k = 0; k < 4; ++k) {
+    const dem::Wall& wall = w.walls()[static_cast<std::size_t>(k)];
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const Vec2 v : p.world(i)) nearest = std::min(nearest, dot(wall.normal, v - wall.point));
+    near[k] = nearest <= gap_fraction * p.size[i];
+  }
+  const bool side = near[kLeft] || near[kRight];
+  const bool end = near[kBottom] || near[kTop];
+  return side && end ? dem::Motion::kKinematic : side ? dem::Motion::kKinematicX : dem::Motion::kKinematicY;
+}
+
+void switch_to_ring(dem::World& w, std::span<const std::uint32_t> ring, double tether) {
   const analysis::SampleOutline box = analysis::sample_outline(w);
+  std::vector<dem::Motion> motion;
+  for (const std::uint32_t i : ring) motion.push_back(ring_motion(w, i, kRingGapFraction));
   dem::Particles& p = w.particles();
-  for (const std::uint32_t i : ring) {
-    p.motion[i] = dem::Motion::kKinematic;
+  for (std::size_t k = 0; k < ring.size(); ++k) {
+    const std::uint32_t i = ring[k];
+    p.motion[i] = motion[k];
     p.velocity[i] = {};
     p.omega[i] = 0.0;
+    p.anchor[i] = p.position[i];
   }
-  w.boundary_field() = {box.centre, 0.0, 0.0};
+  w.boundary_field() = {box.centre, 0.0, 0.0, tether};
   w.walls().clear();
+}
+
+std::optional<std::string> find_escape(const dem::World& w) {
+  const analysis::SampleOutline o = analysis::sample_outline(w);
+  const dem::Particles& p = w.particles();
+  const Vec2 lo = o.centre - 0.5 * Vec2{o.width, o.height};
+  const Vec2 hi = o.centre + 0.5 * Vec2{o.width, o.height};
+  for (std::uint32_t i = 0; i < p.size_n(); ++i) {
+    if (p.motion[i] != dem::Motion::kFree) continue;
+    const Vec2 x = p.position[i];
+    const bool inside =
+        o.ring ? contains(o.hull, x) : x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y;
+    if (!inside) {
+      return "particle " + std::to_string(p.id[i]) + " left the specimen (its centroid at (" +
+             std::to_string(x.x) + ", " + std::to_string(x.y) + ") m is outside the boundary)";
+    }
+  }
+  return std::nullopt;
 }
 
 BoundaryLoad boundary_load(const dem::World& w, const analysis::SampleOutline& o) {
@@ -54,8 +90,8 @@ BoundaryLoad boundary_load(const dem::World& w, const analysis::SampleOutline& o
   const dem::Particles& p = w.particles();
   double sxx = 0.0, syy = 0.0;
   for (const dem::Contact& c : w.contacts()) {
-    const bool ki = p.motion[c.i] == dem::Motion::kKinematic;
-    const bool kj = p.motion[c.j] == dem::Motion::kKinematic;
+    const bool ki = dem::is_boundary(p.motion[c.i]);
+    const bool kj = dem::is_boundary(p.motion[c.j]);
     if (ki == kj) continue;  // inner-inner (ring-ring contacts are not computed)
     const Vec2 rr = p.position[ki ? c.i : c.j] - o.centre;
     const Vec2 n = c.geom.normal;
@@ -95,10 +131,22 @@ struct Run {
   Stepper stepper;
 };
 
+// Every this many steps of the confining and shear stages the protocol checks that no particle left the
+// specimen (a fraction of the steps a particle needs to cross a gap of its own size).
+constexpr std::int64_t kEscapeCheckEvery = 50;
+
+// Fails the run if a particle has left the specimen (checked every kEscapeCheckEvery steps).
+void check_escape(Run& r) {
+  if (r.w.step_count() % kEscapeCheckEvery != 0) return;
+  if (auto escape = find_escape(r.w))
+    r.stepper.fail("step " + std::to_string(r.w.step_count()) + ": " + *escape);
+}
+
 // Steps once, reports, and says whether the run may go on.
 bool advance(Run& r, const StepInfo& info) {
   r.stepper.step(r.w, r.obs, r.st.axial_strain);
   if (r.w.walls().size() >= 4) update_box_lengths(r.w.walls());
+  if (r.st.stage >= kConfining) check_escape(r);
   return r.stepper.report(r.w, r.obs, info);
 }
 
@@ -141,63 +189,69 @@ bool relaxation(Run& r) {
 
 // Sets the boundary for the next step from the stresses of the last one. Laterally the servo holds the
 // confining pressure; axially it does too (confining) or the boundary shortens at `axial_rate` (shear,
-// engineering rate: the boundary's true rate grows as the sample shortens). Returns the boundary's
-// lateral and axial stresses.
-Vec2 control_boundary(Run& r, double axial_rate) {
+// engineering rate: the boundary's true rate grows as the sample shortens). The servo reads the stress
+// TestParams::servo_stress names, on the boundary's immediate stiffness either way (the internal stress
+// follows the boundary's through the same contacts). Returns the lateral and axial stresses of both
+// measures (Pa, compression positive).
+// The world's boundary field is the boundary's affine deformation rate for a walled sample too: local
+// damping measures the particles' velocities against it (dem::DampingFrame).
+struct StressReading {
+  Vec2 internal;
+  Vec2 boundary;
+};
+StressReading control_boundary(Run& r, double axial_rate) {
   const TestParams& t = r.c.test;
   const double sc = t.confining_pressure;
   const double dt = r.w.dt();
   const analysis::SampleOutline o = analysis::sample_outline(r.w);
   const BoundaryLoad load = boundary_load(r.w, o);
+  const analysis::Stress2 in = analysis::sample_stress(r.w, o).stress;
+  const StressReading reading{{in.xx, in.yy}, {load.sxx, load.syy}};
+  const Vec2 sigma = t.servo_stress == ServoStress::kInternal ? reading.internal : reading.boundary;
   Servo sx{r.st.learned_x};
   Servo sy{r.st.learned_y};
-  const double exx = sx.rate(load.sxx, sc, load.kxx, t.servo_gain, t.servo_integral, dt, r.st.max_rate);
+  const double exx = sx.rate(sigma.x, sc, load.kxx, t.servo_gain, t.servo_integral, dt, r.st.max_rate);
   const double eyy = axial_rate > 0.0
                          ? -axial_rate * r.st.h0 / o.height
-                         : sy.rate(load.syy, sc, load.kyy, t.servo_gain, t.servo_integral, dt, r.st.max_rate);
+                         : sy.rate(sigma.y, sc, load.kyy, t.servo_gain, t.servo_integral, dt, r.st.max_rate);
   r.st.learned_x = sx.learned_rate;
   r.st.learned_y = sy.learned_rate;
-  if (o.ring) {
-    dem::AffineField& f = r.w.boundary_field();
-    f.exx = exx;
-    f.eyy = eyy;
-  } else {
+  dem::AffineField& f = r.w.boundary_field();
+  f.exx = exx;
+  f.eyy = eyy;
+  if (!o.ring) {
+    f.center = o.centre;
     // Each wall of a pair moves by half the change of the box size (positive speeds move inwards).
     auto& walls = r.w.walls();
     for (dem::Wall& wall : walls) wall.control = dem::WallControl::kVelocity;
     walls[kLeft].velocity = walls[kRight].velocity = -0.5 * exx * o.width;
     walls[kBottom].velocity = walls[kTop].velocity = -0.5 * eyy * o.height;
   }
-  return {load.sxx, load.syy};
+  return reading;
 }
 
-// Mean particle size (min Feret width), m: the d of the inertial number.
-double mean_size(const dem::World& w) {
-  const auto& size = w.particles().size;
-  double d = 0.0;
-  for (double s : size) d += s;
-  return size.empty() ? 0.0 : d / static_cast<double>(size.size());
-}
-
-// The axial strain rate of the shear stage: explicit, or that of the target inertial number
-// I = rate d sqrt(rho / p) at the confining pressure (rho the particle density, not a scaled one).
+// The axial strain rate of the shear stage: explicit, or that of the target effective inertial number
+// at the confining pressure, I = rate x analysis::inertial_time (the masses the DEM integrates, so mass
+// scaling slows the shear rather than making it less quasi-static).
 double shear_rate(const Case& c, const dem::World& w) {
   const TestParams& t = c.test;
   if (t.strain_rate > 0.0) return t.strain_rate;
-  return t.inertial_number / (mean_size(w) * std::sqrt(c.dem.density / t.confining_pressure));
+  return t.inertial_number / analysis::inertial_time(w.particles(), c.dem.thickness, t.confining_pressure);
 }
 
 // 3. Isotropic confining: the boundary becomes the ring (or stays the walls) and the servo brings both
-// boundary stresses to the confining pressure and holds them there, within the tolerance and in
-// equilibrium, for hold_steps steps.
+// stresses, internal and boundary, to the confining pressure and holds them there, within the tolerance
+// and in equilibrium, for hold_steps steps.
 bool confining(Run& r) {
   const TestParams& t = r.c.test;
   if (r.st.stage_steps == 0) {
-    if (t.boundary == Boundary::kParticles) switch_to_ring(r.w, select_ring(r.w));
+    if (t.boundary == Boundary::kParticles) {
+      switch_to_ring(r.w, select_ring(r.w), t.ring_tether * t.confining_pressure * r.c.dem.thickness);
+    }
     r.w.set_friction(r.c.dem.contact.friction);
     r.st.shear_rate = shear_rate(r.c, r.w);
     r.st.inertial_number =
-        *analysis::inertial_number(r.st.shear_rate, mean_size(r.w), r.c.dem.density, t.confining_pressure);
+        r.st.shear_rate * analysis::inertial_time(r.w.particles(), r.c.dem.thickness, t.confining_pressure);
     // The lateral boundary must keep pace with the dilation of shear. A cap of k times the axial rate
     // allows a dilatancy angle of atan((k - 1) / (k + 1)) (30 degrees for k = 3), which dense samples
     // exceed in bursts (the servo then sat at its cap and the lateral stress rose by up to 9 %); ten
@@ -208,9 +262,13 @@ bool confining(Run& r) {
   }
   r.stepper.set_breakage(t.breakage_in_confining);
   while (r.st.stage_steps < t.stage_max_steps) {
-    const Vec2 sigma = control_boundary(r, 0.0);
-    const double gap = std::max(std::abs(sigma.x / t.confining_pressure - 1.0),
-                                std::abs(sigma.y / t.confining_pressure - 1.0));
+    // Reached when both measures, the one the servo holds and the other, are on target: their agreement
+    // is the sample's equilibrium with its boundary.
+    const StressReading sigma = control_boundary(r, 0.0);
+    auto off = [&](Vec2 s) {
+      return std::max(std::abs(s.x / t.confining_pressure - 1.0), std::abs(s.y / t.confining_pressure - 1.0));
+    };
+    const double gap = std::max(off(sigma.internal), off(sigma.boundary));
     const bool ok = gap <= t.servo_tolerance && r.w.stats().unbalanced_force_ratio <= t.max_unbalanced;
     r.st.held = ok ? r.st.held + 1 : 0;
     if (r.st.held >= t.hold_steps) {
@@ -227,10 +285,10 @@ bool confining(Run& r) {
 std::string shear(Run& r) {
   const TestParams& t = r.c.test;
   r.stepper.set_breakage(true);
-  const StepInfo info{"shear", r.st.shear_rate, r.st.inertial_number};
+  StepInfo info{"shear", r.st.shear_rate, r.st.inertial_number, r.st.axial_strain};
   if (r.st.stage_steps == 0) {
     r.st.h0 = analysis::sample_outline(r.w).height;
-    r.st.axial_strain = 0.0;
+    r.st.axial_strain = info.axial_strain = 0.0;
     // The state strains are measured from, reported before the first shear step.
     r.obs.on_step(r.w, info);
   }
@@ -240,7 +298,8 @@ std::string shear(Run& r) {
     r.stepper.step(r.w, r.obs, r.st.axial_strain);
     if (r.w.walls().size() >= 4) update_box_lengths(r.w.walls());
     // The strain of this step is part of the state a checkpoint of this step holds.
-    r.st.axial_strain = (r.st.h0 - analysis::sample_outline(r.w).height) / r.st.h0;
+    r.st.axial_strain = info.axial_strain = (r.st.h0 - analysis::sample_outline(r.w).height) / r.st.h0;
+    check_escape(r);
     if (!r.stepper.report(r.w, r.obs, info)) return "interrupted";
   }
   return "max_steps";
@@ -265,8 +324,7 @@ RunOutcome run_biaxial(const Case& c, dem::World& world, Observer& obs, Protocol
     r.stepper.next_stage();
   }
   RunOutcome out = r.stepper.finish(world, shear(r));
-  for (const dem::Motion m : world.particles().motion)
-    out.n_boundary_particles += m == dem::Motion::kKinematic;
+  for (const dem::Motion m : world.particles().motion) out.n_boundary_particles += dem::is_boundary(m);
   return out;
 }
 

@@ -2,7 +2,9 @@
 // The four-stage biaxial test of METHOD.md section 10: compaction, relaxation, isotropic confining and
 // shear at constant lateral stress, with a ring of kinematic boundary particles (the reference) or four
 // rigid walls.
+#include <optional>
 #include <span>
+#include <string>
 
 #include "analysis/sample.hpp"
 #include "protocols/run.hpp"
@@ -18,11 +20,23 @@ RunOutcome run_biaxial(const Case& c, dem::World& world, Observer& obs);
 // The boundary ring of a walled sample: the particles that touch a wall or come within `gap_fraction`
 // of their own size of one (their nearest vertex, measured along the wall normal). With every particle
 // next to a wall taken, the ring has no gap an inner particle could escape through. Returns indices.
-std::vector<std::uint32_t> select_ring(const dem::World& w, double gap_fraction = 0.3);
+inline constexpr double kRingGapFraction = 0.3;
+std::vector<std::uint32_t> select_ring(const dem::World& w, double gap_fraction = kRingGapFraction);
 
-// Turns the walled sample into one bounded by the ring: the ring particles become kinematic at rest, the
-// boundary field is centred on the box centre, and the walls are removed.
-void switch_to_ring(dem::World& w, std::span<const std::uint32_t> ring);
+// The motion of ring member i of a walled sample: next to a side wall only, a member of the left or right
+// side (kKinematicX: the field moves it in x, it is free along y); next to the bottom or top only, of those
+// (kKinematicY); next to both, a corner (kKinematic).
+dem::Motion ring_motion(const dem::World& w, std::uint32_t i, double gap_fraction);
+
+// Turns the walled sample into one bounded by the ring: the ring particles become boundary members at rest
+// (side members tethered along their side with stiffness `tether`, N/m), the boundary field is centred on
+// the box centre, and the walls are removed.
+void switch_to_ring(dem::World& w, std::span<const std::uint32_t> ring, double tether);
+
+// The first free particle (in id order) whose centroid lies outside the sample's outline (the box, or
+// the hull of the ring members' centroids), as a message naming it, or empty. A particle that leaves the
+// specimen is no longer confined by the pressure the test reports.
+std::optional<std::string> find_escape(const dem::World& w);
 
 // What the servo reads from the boundary: its stresses (Pa, compression positive: the mean wall stresses
 // of the two wall pairs, or the ring's analysis::boundary_stress) and their immediate stiffnesses, the rate

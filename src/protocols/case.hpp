@@ -16,6 +16,11 @@ enum class TestKind { kDeposition, kCompression, kBiaxial };
 // four rigid walls.
 enum class Boundary { kParticles, kWalls };
 
+// The stress the biaxial servo holds at the confining pressure: the sample's internal (Rothenburg) stress,
+// as the reference does ("the average amount of internal stresses of particles reaches the pre-defined
+// confining pressure"), or the stress the boundary carries.
+enum class ServoStress { kInternal, kBoundary };
+
 struct TestParams {
   TestKind kind = TestKind::kDeposition;
   // deposition: run until the kinetic energy has fallen by settle_ratio from its peak (after at least
@@ -44,9 +49,13 @@ struct TestParams {
   double servo_gain = 0.3;         // fraction of the stress gap closed per step on the boundary stiffness
   double servo_integral = 0.1;     // fraction of the proportional rate the servo learns per step
   double servo_max_rate = 0.0;     // 1/s: cap on the servo's boundary strain rate (0: 10 x shear rate)
-  double servo_tolerance = 0.01;   // relative: confining is reached when both stresses are this close
-  double max_unbalanced = 0.01;    // relaxation and confining end below this unbalanced force ratio
-  std::int64_t hold_steps = 500;   // confining: steps the target must hold before shear starts
+  ServoStress servo_stress = ServoStress::kInternal;
+  // The tether of the ring's side members, as a multiple of sigma_3 t (N/m): a member pushed along its side
+  // by a typical contact force sigma_3 d t moves d / ring_tether from its anchor.
+  double ring_tether = 20.0;
+  double servo_tolerance = 0.01;          // relative: confining is reached when both stresses are this close
+  double max_unbalanced = 0.01;           // relaxation and confining end below this unbalanced force ratio
+  std::int64_t hold_steps = 500;          // confining: steps the target must hold before shear starts
   std::int64_t stage_max_steps = 200000;  // relaxation and confining: give up waiting after this
   bool breakage_in_confining = true;
   // Friction of the walls (compaction, relaxation, and the whole test with boundary = walls): 0, the
@@ -57,6 +66,7 @@ struct TestParams {
 
 struct OutputParams {
   std::int64_t every = 1000;          // steps between history rows
+  double every_strain = 0.001;        // loading stage: also a row at every such increment of axial strain
   std::int64_t vtk_every = 0;         // steps between VTK snapshots (0: first and last only)
   std::int64_t checkpoint_every = 0;  // steps between checkpoints (0: none)
 };

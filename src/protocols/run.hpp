@@ -17,6 +17,7 @@ struct StepInfo {
   std::string_view stage;       // e.g. "deposition", "compression", "confining", "shear"
   double axial_rate = 0;        // engineering axial strain rate imposed in this stage, 1/s (0: none)
   double inertial_number = -1;  // of the imposed axial rate at the confining pressure (< 0: not defined)
+  double axial_strain = -1;     // of the loading stage after this step (< 0: not measured by the protocol)
 };
 
 class Observer {

@@ -38,6 +38,7 @@ class Stepper {
   // checkpoint: the last one written is the last good state.
   bool report(const dem::World& world, Observer& obs, const StepInfo& info) {
     obs.on_step(world, info);
+    if (!failure_.empty()) return false;
     if (world.step_count() % kHealthEvery == 0) {
       if (auto issue = dem::check_health(world)) {
         failure_ = "step " + std::to_string(issue->step) + ": " + issue->what;
@@ -52,6 +53,9 @@ class Stepper {
     }
     return !stop;
   }
+  // Ends the run as failed for `why` (a protocol's own check, e.g. a particle that left the specimen):
+  // the next report() stops it, and finish() reports it as the health check's failures are.
+  void fail(std::string why) { failure_ = std::move(why); }
   // Starts the next stage of the protocol.
   void next_stage() {
     ++st_.stage;

@@ -148,11 +148,58 @@ TEST_F(CliBiaxial, SummaryAgreesWithHistoryAndBreaks) {
   const double a0 = s["solid_area_initial_m2"].get<double>();
   EXPECT_NEAR(s["solid_area_final_m2"].get<double>(), a0, 1e-12 * a0);
   EXPECT_EQ(s["confining_pressure_pa"].get<double>(), 2e6);
-  // Mass scaling only adds mass, and the effective inertial number grows with its square root.
-  const double factor = s["mass_scaling_factor_final"].get<double>();
-  EXPECT_GE(factor, 1.0);
-  EXPECT_NEAR(s["inertial_number_effective_final"].get<double>(),
-              s["inertial_number"].get<double>() * std::sqrt(factor), 1e-12);
+  // Mass scaling only adds mass.
+  EXPECT_GE(s["mass_scaling_factor_final"].get<double>(), 1.0);
+}
+
+// The quasi-static figures of summary.json recomputed from history.csv (METHOD.md 10): the largest and
+// the mean effective inertial number over the shear rows, and past 1 % axial strain the mean and the 95th
+// percentile of |gap| of the internal lateral stress from the confining pressure and from the boundary's.
+TEST_F(CliBiaxial, QuasiStaticFiguresFollowFromTheHistory) {
+  ASSERT_EQ(rc_, 0);
+  const Table h = read_table(dir_ / "history.csv");
+  const auto s = nlohmann::json::parse(slurp(dir_ / "summary.json"));
+  const double sc = 2e6;
+  double i_max = 0.0, i_sum = 0.0;
+  int n = 0;
+  std::vector<double> target, boundary;
+  for (std::size_t r = 0; r < h.rows.size(); ++r) {
+    if (h.rows[r][h.col("stage")] != "shear") continue;
+    i_max = std::max(i_max, h.num(r, "inertial_number"));
+    i_sum += h.num(r, "inertial_number");
+    ++n;
+    // The default servo holds the internal stress, so the main columns are the internal ones.
+    EXPECT_EQ(h.num(r, "sxx_pa"), h.num(r, "sxx_internal_pa")) << r;
+    if (h.num(r, "axial_strain") <= 0.01) continue;
+    target.push_back((h.num(r, "sxx_internal_pa") - sc) / sc);
+    boundary.push_back((h.num(r, "sxx_internal_pa") - h.num(r, "sxx_boundary_pa")) / sc);
+  }
+  ASSERT_GT(target.size(), 20U);  // a row at every 0.1 % of axial strain
+  auto mean = [](const std::vector<double>& x) {
+    double m = 0.0;
+    for (double v : x) m += v;
+    return m / static_cast<double>(x.size());
+  };
+  auto p95 = [](std::vector<double> x) {
+    for (double& v : x) v = std::abs(v);
+    std::sort(x.begin(), x.end());
+    return x[static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(x.size()))) - 1];
+  };
+  EXPECT_NEAR(s["effective_inertial_number"].get<double>(), i_max, 1e-9 * i_max);
+  EXPECT_NEAR(s["effective_inertial_number_mean"].get<double>(), i_sum / n, 1e-9 * i_max);
+  EXPECT_NEAR(s["stress_gap_mean"].get<double>(), mean(target), 1e-9);
+  EXPECT_NEAR(s["stress_gap_p95"].get<double>(), p95(target), 1e-9);
+  EXPECT_NEAR(s["boundary_stress_gap_mean"].get<double>(), mean(boundary), 1e-9);
+  EXPECT_NEAR(s["boundary_stress_gap_p95"].get<double>(), p95(boundary), 1e-9);
+  EXPECT_EQ(s["quasi_static_rows"].get<std::size_t>(), target.size());
+  const bool verdict = i_max <= 1e-3 && std::abs(mean(target)) <= 0.02 && std::abs(mean(boundary)) <= 0.02;
+  EXPECT_EQ(s["quasi_static"].get<bool>(), verdict);
+  // The specific volume at the start of shear is the first shear row's.
+  for (std::size_t r = 0; r < h.rows.size(); ++r) {
+    if (h.rows[r][h.col("stage")] != "shear") continue;
+    EXPECT_NEAR(s["specific_volume_start_of_shear"].get<double>(), h.num(r, "specific_volume"), 1e-12);
+    break;
+  }
 }
 
 // The grading files and Marsal's Bg recomputed from their definitions (METHOD.md section 4): sieving

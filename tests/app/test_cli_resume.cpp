@@ -167,12 +167,12 @@ TEST_F(CliResume, UnstableRunFailsWithAMessageNamingStepAndParticles) {
   // A time step far above the critical one (dt_safety 1 is 2 sqrt(m/k)), no damping: the explicit
   // scheme blows up within the compaction.
   const fs::path dir = base_ / "unstable";
-  const int rc =
-      talus_test::talus(std::string("run ") + TALUS_EXAMPLES +
-                            "/demo.toml --quiet --set sample.n_particles=30 --set dem.dt_safety=1.0 "
-                            "--set dem.target_dt=0 --set material.local_damping=0 --out " +
-                            dir.string(),
-                        base_ / "unstable.log");
+  const int rc = talus_test::talus(
+      std::string("run ") + TALUS_EXAMPLES +
+          "/demo.toml --quiet --set sample.n_particles=30 --set test.boundary=walls --set dem.dt_safety=1.0 "
+          "--set dem.target_dt=0 --set material.local_damping=0 --out " +
+          dir.string(),
+      base_ / "unstable.log");
   EXPECT_EQ(rc, 1);
   const std::string msg = slurp(base_ / "unstable.log");
   EXPECT_NE(msg.find("failed at step"), std::string::npos) << msg;

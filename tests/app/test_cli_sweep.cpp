@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <algorithm>
 
 #include "cli_helpers.hpp"
 
@@ -27,14 +28,15 @@ namespace {
 
 const fs::path kRoot = talus_test::scratch_path("talus_cli_sweep");
 
-// Under a second a case: a loose 24-particle sample, short stages, 1 % axial strain; a checkpoint every
-// 2000 steps, so a killed sweep has something to resume.
+// Under a second a case: a loose 24-particle sample between walls (too few for a ring of particles), short
+// stages, 1 % axial strain; a checkpoint every 2000 steps, so a killed sweep has something to resume.
 const char* const kBase = R"(name = "tiny"
 [sample]
 n_particles = 24
 seed = 3
 [test]
 kind = "biaxial"
+boundary = "walls"
 confining_pressure = "1 MPa"
 axial_strain_max = 0.01
 inertial_number = 0.01
@@ -120,7 +122,15 @@ TEST_F(CliSweep, EveryCaseInItsFolderAndSweepCsvInCaseOrder) {
   EXPECT_NE(slurp(kRoot / "j1" / kCases[3] / "config.resolved.toml").find("threads = 1"), std::string::npos);
   EXPECT_NE(slurp(kRoot / "j1" / "sweep.resolved.toml").find("name = \"" + kCases[2] + "\""),
             std::string::npos);
-  EXPECT_FALSE(fs::exists(kRoot / "j1" / "logs"));  // nothing to say: no log kept
+  // A case's log is kept only when it said something: here each tiny case warns that its shear (at
+  // inertial number 0.01, for speed) was not quasi-static, and says nothing else.
+  if (fs::exists(kRoot / "j1" / "logs")) {
+    for (const auto& e : fs::directory_iterator(kRoot / "j1" / "logs")) {
+      const std::string log = slurp(e.path());
+      EXPECT_NE(log.find("warning: the shear was not quasi-static"), std::string::npos) << e.path();
+      EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 1) << log;
+    }
+  }
 }
 
 TEST_F(CliSweep, TwoJobsGiveTheSameResults) {

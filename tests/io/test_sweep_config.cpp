@@ -29,7 +29,7 @@ class SweepConfig : public ::testing::Test {
         std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::create_directories(g_dir);
     std::ofstream(g_dir / "base.toml")
-        << "name = \"base\"\n[sample]\nn_particles = 30\n[test]\nkind = \"biaxial\"\n";
+        << "name = \"base\"\n[sample]\nn_particles = 60\n[test]\nkind = \"biaxial\"\nboundary = \"walls\"\n";
   }
   void TearDown() override {
     std::error_code ec;

@@ -196,6 +196,9 @@ Case small_case(Boundary boundary, std::uint64_t seed) {
   c.breakage.enabled = false;
   c.test.kind = TestKind::kBiaxial;
   c.test.boundary = boundary;
+  // As the case loader's default: walls hold their own stress, a ring the sample's internal stress.
+  c.test.servo_stress =
+      boundary == Boundary::kWalls ? protocols::ServoStress::kBoundary : protocols::ServoStress::kInternal;
   c.test.confining_pressure = 1e6;
   c.test.compaction_friction = 0.0;
   c.test.strain_rate = 0.5;
@@ -223,7 +226,7 @@ BiaxialRun run(Boundary boundary, std::uint64_t seed = 3) {
   r.out = run_biaxial(r.c, w, r.rec);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.escaped_final = escaped_particles(w);
-  for (const dem::Motion m : w.particles().motion) r.kinematic_final += m == dem::Motion::kKinematic;
+  for (const dem::Motion m : w.particles().motion) r.kinematic_final += dem::is_boundary(m);
   return r;
 }
 
@@ -282,26 +285,30 @@ void check_run(const BiaxialRun& r, Boundary boundary) {
     EXPECT_NEAR(x->ryy / x->byy, 1.0, 0.02) << when;
   }
 
-  // Confining: both boundary stresses within 1 % of the confining pressure over the last hold_steps steps,
-  // and at the end, in equilibrium, within 0.1 % (the servo reaches its target, not just the band).
+  // Confining: both stresses the servo holds (the internal ones by default, TestParams::servo_stress)
+  // within 1 % of the confining pressure over the last hold_steps steps, and at the end, in equilibrium,
+  // within 0.1 % (the servo reaches its target, not just the band).
+  const bool internal = t.servo_stress == protocols::ServoStress::kInternal;
+  auto held_xx = [&](const Record& x) { return internal ? x.rxx : x.bxx; };
+  auto held_yy = [&](const Record& x) { return internal ? x.ryy : x.byy; };
   const auto hold = static_cast<std::size_t>(t.hold_steps);
   ASSERT_GE(conf_end, hold);
   double worst = 0.0;
   for (std::size_t k = conf_end - hold; k < conf_end; ++k) {
-    worst = std::max({worst, rel(recs[k].bxx, sc), rel(recs[k].byy, sc)});
+    worst = std::max({worst, rel(held_xx(recs[k]), sc), rel(held_yy(recs[k]), sc)});
   }
   std::printf("confining: largest servo error over the last %zu steps %.4f %%, at the end (%.4f, %.4f) %%\n",
-              hold, 100.0 * worst, 100.0 * rel(confined.bxx, sc), 100.0 * rel(confined.byy, sc));
+              hold, 100.0 * worst, 100.0 * rel(held_xx(confined), sc), 100.0 * rel(held_yy(confined), sc));
   EXPECT_LE(worst, 0.01);
-  EXPECT_LE(rel(confined.bxx, sc), 1e-3);
-  EXPECT_LE(rel(confined.byy, sc), 1e-3);
+  EXPECT_LE(rel(held_xx(confined), sc), 1e-3);
+  EXPECT_LE(rel(held_yy(confined), sc), 1e-3);
 
   // Shear. The first shear record is the state before the first step (the one strains start from).
   const std::size_t shear0 = conf_end;
   const Record& start = recs[shear0];
   const Record& last = recs.back();
   EXPECT_EQ(start.step, confined.step);
-  // The lateral boundary stress, averaged over windows of 200 steps, stays within 2 % of the confining
+  // The lateral stress the servo holds, averaged over windows of 200 steps, stays within 2 % of the confining
   // pressure. Tolerance: the PI servo closes 20 % of a gap per step and learns the dilation rate, so its
   // systematic lag is nil; what is left is the noise of an 80-particle sample (single steps scatter by
   // up to about 3 %, contact rearrangements last some hundreds of steps), measured at 0.7-0.9 % for
@@ -317,8 +324,8 @@ void check_run(const BiaxialRun& r, Boundary boundary) {
   for (std::size_t k0 = shear0 + 1; k0 + 200 <= recs.size(); k0 += 200) {
     double mean = 0.0;
     for (std::size_t k = k0; k < k0 + 200; ++k) {
-      mean += recs[k].bxx / 200.0;
-      worst_step = std::max(worst_step, rel(recs[k].bxx, sc));
+      mean += held_xx(recs[k]) / 200.0;
+      worst_step = std::max(worst_step, rel(held_xx(recs[k]), sc));
     }
     worst_window = std::max(worst_window, rel(mean, sc));
     ++windows;
