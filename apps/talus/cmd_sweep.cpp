@@ -2,12 +2,15 @@
 // into DIR/CASE_NAME/, side by side on the local cores (--jobs) or spread over MPI ranks (rank r takes
 // cases r, r + size, ... of those that do not repeat an earlier case's configuration); rank 0 then gathers
 // every case's figures into DIR/sweep.csv, in the order the cases are defined, so the results do not depend
-// on how the cases were spread. Run again into the same DIR, a sweep skips the cases that completed and
+// on how the cases were spread, and the statistics over the seeds of each configuration into
+// DIR/sweep_aggregate.csv. Run again into the same DIR, a sweep skips the cases that completed and
 // reruns the others.
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
+#include <string_view>
 #include <thread>
 
 #include <fmt/format.h>
@@ -17,6 +20,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "io/files.hpp"
+#include "io/sweep_aggregate.hpp"
 #include "io/sweep_config.hpp"
 #include "sweep_cases.hpp"
 
@@ -130,13 +134,6 @@ void gather_statuses(const fs::path& out, const Ranks& r, Statuses& status) {
   }
 }
 
-std::string csv_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 std::string figure_text(const nlohmann::json& v) {
   if (v.is_number_integer()) return std::to_string(v.get<std::int64_t>());
   if (v.is_number()) return talus::io::format_double(v.get<double>());
@@ -145,25 +142,61 @@ std::string figure_text(const nlohmann::json& v) {
   return "";
 }
 
-std::string sweep_csv(const SweepPlan& plan, const fs::path& out, const Statuses& status) {
+std::string status_of(const Statuses& status, std::size_t i) {
+  const auto it = status.find(i);
+  return it == status.end() ? "unknown" : it->second;
+}
+
+// Each case's summary.json, null for a case that did not complete.
+std::vector<nlohmann::json> read_summaries(const SweepPlan& plan, const fs::path& out,
+                                           const Statuses& status) {
+  std::vector<nlohmann::json> s;
+  for (std::size_t i = 0; i < plan.cases.size(); ++i)
+    s.push_back(status_of(status, i) == "completed"
+                    ? read_json_file(out / plan.cases[i].name / "summary.json")
+                    : nlohmann::json{});
+  return s;
+}
+
+std::string sweep_csv(const SweepPlan& plan, const Statuses& status,
+                      const std::vector<nlohmann::json>& summaries) {
+  using talus::io::csv_cell;
   std::string s = "case,status";
   for (const std::string& k : plan.columns) s += "," + csv_cell(k);
   for (const char* f : kFigures) s += std::string(",") + f;
   s += "\n";
   for (std::size_t i = 0; i < plan.cases.size(); ++i) {
     const SweepCase& c = plan.cases[i];
-    const auto it = status.find(i);
-    const std::string st = it == status.end() ? "unknown" : it->second;
-    s += csv_cell(c.name) + "," + st;
+    s += csv_cell(c.name) + "," + status_of(status, i);
     for (const std::string& v : c.column_values) s += "," + csv_cell(v);
-    const nlohmann::json summary =
-        st == "completed" ? read_json_file(out / c.name / "summary.json") : nlohmann::json{};
+    const nlohmann::json& summary = summaries[i];
     for (const char* f : kFigures)
       s += "," +
            (summary.is_object() && summary.contains(f) ? csv_cell(figure_text(summary[f])) : std::string{});
     s += "\n";
   }
   return s;
+}
+
+// The seed statistics of every figure of sweep.csv but the wall time, which varies between identical
+// runs: without it sweep_aggregate.csv is the same file whenever the same sweep is run.
+std::string aggregate_csv(const SweepPlan& plan, const Statuses& status,
+                          const std::vector<nlohmann::json>& summaries) {
+  std::vector<std::string> figures;
+  for (const char* f : kFigures) {
+    if (std::string_view(f) != "wall_time_s") figures.emplace_back(f);
+  }
+  std::vector<talus::io::CaseFigures> cases;
+  for (std::size_t i = 0; i < plan.cases.size(); ++i) {
+    talus::io::CaseFigures c;
+    c.completed = status_of(status, i) == "completed" && summaries[i].is_object();
+    for (const std::string& f : figures) {
+      const bool has = c.completed && summaries[i].contains(f) && summaries[i][f].is_number();
+      c.values.push_back(has ? std::optional<double>(summaries[i][f].get<double>()) : std::nullopt);
+    }
+    cases.push_back(std::move(c));
+  }
+  return talus::io::sweep_aggregate_csv(plan, figures, cases);
 }
 
 void check_out_dir(const fs::path& out) {
@@ -177,10 +210,13 @@ void check_out_dir(const fs::path& out) {
   }
 }
 
-// Rank 0: everything into sweep.csv, and a line on how the sweep went.
+// Rank 0: everything into sweep.csv and the seed statistics into sweep_aggregate.csv, and a line on how
+// the sweep went.
 int write_table(const SweepPlan& plan, const fs::path& out, Statuses& status, const Ranks& r,
                 const talus::app::SweepSettings& s, double seconds) {
-  talus::io::write_file_atomic(out / "sweep.csv", sweep_csv(plan, out, status));
+  const std::vector<nlohmann::json> summaries = read_summaries(plan, out, status);
+  talus::io::write_file_atomic(out / "sweep.csv", sweep_csv(plan, status, summaries));
+  talus::io::write_file_atomic(out / "sweep_aggregate.csv", aggregate_csv(plan, status, summaries));
   std::error_code ec;
   if (fs::is_empty(out / "logs", ec) && !ec) fs::remove(out / "logs", ec);
   const bool ok = all_completed(status) && status.size() == plan.cases.size();

@@ -278,7 +278,9 @@ void add_product(const Reader& r, const SweepFile& f, std::vector<SweepCase>& ca
       const toml::node& value = *v.values->get((n / stride) % v.values->size());
       if (c.name.empty()) c.line = line_of(value);
       assign(c.overrides, {v.key, toml_text(r, v.key, value), line_of(value)});
-      c.name += (c.name.empty() ? "" : "_") + v.label + "=" + name_part(r, v.key, value);
+      const std::string part = v.label + "=" + name_part(r, v.key, value);
+      c.name += (c.name.empty() ? "" : "_") + part;
+      if (v.key != kSeedKey) c.configuration_name += (c.configuration_name.empty() ? "" : "_") + part;
     }
     cases.push_back(std::move(c));
   }
@@ -301,6 +303,7 @@ SweepCase read_case(const Reader& r, const toml::table& t, std::size_t index, Sw
   if (const toml::node* n = t.get("name")) {
     if (!n->is_string()) r.fail(line_of(*n), path + ".name", "found " + type_of(*n), "a string");
     c.name = n->as_string()->get();
+    c.configuration_name = c.name;
     if (!safe_name(c.name))
       r.fail(line_of(*n), path + ".name", "'" + c.name + "' is not a safe folder name",
              "letters, digits and . _ + - =, not starting with . or -, at most 200 characters");
@@ -309,8 +312,9 @@ SweepCase read_case(const Reader& r, const toml::table& t, std::size_t index, Sw
     for (const Entry& e : own) ++leaves[e.key.substr(e.key.rfind('.') + 1)];
     for (const Entry& e : own) {
       const std::string leaf = e.key.substr(e.key.rfind('.') + 1);
-      c.name += (c.name.empty() ? "" : "_") + (leaves[leaf] > 1 ? e.key : leaf) + "=" +
-                name_part(r, e.key, *e.value);
+      const std::string part = (leaves[leaf] > 1 ? e.key : leaf) + "=" + name_part(r, e.key, *e.value);
+      c.name += (c.name.empty() ? "" : "_") + part;
+      if (e.key != kSeedKey) c.configuration_name += (c.configuration_name.empty() ? "" : "_") + part;
     }
     if (c.name.empty()) r.fail(c.line, path, "a case without a name or a set table", "name = \"...\"");
   }
@@ -386,10 +390,17 @@ std::string results_key(toml::table t) {
   return os.str();
 }
 
+// The same without the seed: cases with the same key are seeds of one configuration.
+std::string configuration_key(toml::table t) {
+  if (toml::table* sample = t["sample"].as_table()) sample->erase("seed");
+  return results_key(std::move(t));
+}
+
 // Loads every case's configuration as `talus run` will, so that nothing runs unless all cases are valid;
-// marks the cases that repeat an earlier one.
+// marks the cases that repeat an earlier one, and gathers the seeds of each configuration.
 void validate(SweepPlan& plan) {
-  std::map<std::string, int> first;  // results key -> first case with it
+  std::map<std::string, int> first;          // results key -> first case with it
+  std::map<std::string, int> configuration;  // configuration key -> its index
   for (SweepCase& c : plan.cases) {
     try {
       LoadedCase loaded = load_case(plan.base.string(), c.run_overrides());
@@ -407,6 +418,16 @@ void validate(SweepPlan& plan) {
     const int index = static_cast<int>(&c - plan.cases.data());
     const auto [it, fresh] = first.emplace(results_key(resolved), index);
     if (!fresh) c.same_as = it->second;
+    const auto [at, added] =
+        configuration.emplace(configuration_key(resolved), static_cast<int>(plan.configurations.size()));
+    if (added) {
+      const std::string stem = plan.base.stem().string();
+      plan.configurations.push_back({c.configuration_name.empty() ? stem : c.configuration_name, {}});
+    }
+    c.configuration = at->second;
+    if (c.same_as < 0)
+      plan.configurations[static_cast<std::size_t>(c.configuration)].cases.push_back(
+          static_cast<std::size_t>(index));
   }
 }
 
@@ -428,6 +449,7 @@ SweepPlan build(const std::string& text, const std::string& name, const fs::path
   if (plan.cases.empty()) {
     SweepCase single;
     single.name = name_part(r, "base", toml::value<std::string>(f.base.stem().string()));
+    single.configuration_name = single.name;
     single.overrides = f.common;
     plan.cases.push_back(std::move(single));
   }

@@ -29,8 +29,24 @@ struct SweepCase {
   // Breakage is on: such a case takes 5-50 times as long as the same case without it, so the sweep starts
   // these first and the short ones fill the cores at the end (the order changes no result).
   bool breakage = false;
+  // The configuration this case is a seed of (an index into SweepPlan::configurations): cases whose
+  // configurations differ only in `sample.seed` are repeats of one configuration.
+  int configuration = -1;
+  // The name its configuration gets if this case is the first of it: the case name without its seed part
+  // (names derived from the values), or the case's own name.
+  std::string configuration_name;
   // The `--set` arguments of `talus run` for this case, the case name included.
   std::vector<std::string> run_overrides() const;
+};
+
+// The key whose values make repeats of one configuration.
+inline constexpr const char* kSeedKey = "sample.seed";
+
+// Cases that differ only in their seed, summarised together in sweep_aggregate.csv.
+struct SweepConfiguration {
+  std::string name;                // the configuration_name of its first case
+  std::vector<std::size_t> cases;  // its cases in definition order, without repeats of an earlier case
+                                   // (SweepCase::same_as), whose results are copies, not another sample
 };
 
 struct SweepPlan {
@@ -38,6 +54,7 @@ struct SweepPlan {
   std::filesystem::path base;        // the base case file (absolute)
   std::vector<std::string> columns;  // every set or varied key, in the order the sweep file first names it
   std::vector<SweepCase> cases;      // the cartesian product of [vary] (first key slowest), then [[case]]
+  std::vector<SweepConfiguration> configurations;  // in the order of their first case
 };
 
 // Reads and validates a sweep file; throws InputError naming FILE:LINE: KEY.

@@ -9,7 +9,9 @@
 
 #include "cli_helpers.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -266,6 +268,79 @@ TEST_F(CliSweep, AKilledSweepRunAgainGivesTheSameResults) {
   EXPECT_EQ(without_wall_time(slurp(out / "sweep.csv")), reference());
   for (const std::string& c : kCases)
     EXPECT_EQ(slurp(out / c / "history.csv"), slurp(kRoot / "j1" / c / "history.csv")) << c;
+}
+
+// Cells of a sweep.csv row (no quoted cells in these tables).
+std::vector<std::string> cells_of(const std::string& row) {
+  std::vector<std::string> out;
+  std::size_t from = 0;
+  for (std::size_t at; (at = row.find(',', from)) != std::string::npos; from = at + 1)
+    out.push_back(row.substr(from, at - from));
+  out.push_back(row.substr(from));
+  return out;
+}
+
+TEST_F(CliSweep, SeedsOfAConfigurationAreAggregatedOverTheCompletedCases) {
+  // Two pressures, three seeds each; one case cannot start (a file where its folder goes), so its
+  // configuration has two completed seeds.
+  write(kRoot / "seeds.toml",
+        "base = \"tiny.toml\"\n[set]\n\"breakage.enabled\" = false\n"
+        "[vary]\n\"test.confining_pressure\" = [\"2 MPa\", \"8 MPa\"]\n"
+        "\"sample.seed\" = [3, 4, 5]\n");
+  const fs::path out = kRoot / "seeds";
+  fs::create_directories(out);
+  write(out / "confining_pressure=8MPa_seed=5", "in the way\n");
+  EXPECT_EQ(talus("sweep " + (kRoot / "seeds.toml").string() + " --out " + out.string() + " --quiet",
+                  kRoot / "seeds.log"),
+            1);
+  const std::vector<std::string> rows = lines_of(slurp(out / "sweep.csv"));
+  const std::vector<std::string> agg = lines_of(slurp(out / "sweep_aggregate.csv"));
+  ASSERT_EQ(rows.size(), 7U) << slurp(kRoot / "seeds.log");
+  ASSERT_EQ(agg.size(), 3U);
+  const std::vector<std::string> head = cells_of(agg[0]);
+  EXPECT_EQ(agg[0].substr(0, agg[0].find(",phi_max_deg_mean")),
+            "configuration,n_cases,n_seeds,breakage.enabled,test.confining_pressure");
+  EXPECT_EQ(agg[0].find("wall_time_s"), std::string::npos);  // it varies between identical runs
+  const std::vector<std::string> columns = cells_of(rows[0]);
+  const std::vector<std::string> figures = {"phi_max_deg", "q_max_pa", "breakage_percent_final",
+                                            "marsal_bg_final", "n_break_events"};
+  // By hand from sweep.csv: mean, sample sd, and mean -+ t sd / sqrt(n), with t(0.975) = tan(0.475 pi)
+  // for one degree of freedom and sqrt(2 0.95^2 / (1 - 0.95^2)) for two.
+  const double pi = 3.14159265358979323846;
+  const double t_of[] = {0.0, std::tan(0.475 * pi), std::sqrt(2.0 * 0.9025 / (1.0 - 0.9025))};
+  for (int g = 0; g < 2; ++g) {
+    const std::vector<std::string> a = cells_of(agg[static_cast<std::size_t>(g + 1)]);
+    EXPECT_EQ(a[0], g == 0 ? "confining_pressure=2MPa" : "confining_pressure=8MPa");
+    EXPECT_EQ(a[1], "3");
+    EXPECT_EQ(a[2], g == 0 ? "3" : "2");
+    EXPECT_EQ(a[4], g == 0 ? "2000000" : "8000000");
+    for (const std::string& f : figures) {
+      const std::size_t col =
+          static_cast<std::size_t>(std::find(columns.begin(), columns.end(), f) - columns.begin());
+      ASSERT_LT(col, columns.size()) << f;
+      std::vector<double> v;
+      for (int k = 0; k < 3; ++k) {
+        const std::vector<std::string> r = cells_of(rows[static_cast<std::size_t>(1 + 3 * g + k)]);
+        if (r[1] == "completed") v.push_back(std::stod(r[col]));
+      }
+      ASSERT_EQ(v.size(), g == 0 ? 3U : 2U);
+      double mean = 0, ss = 0;
+      for (double x : v) mean += x / static_cast<double>(v.size());
+      for (double x : v) ss += (x - mean) * (x - mean);
+      const double sd = std::sqrt(ss / static_cast<double>(v.size() - 1));
+      const double half = t_of[v.size() - 1] * sd / std::sqrt(static_cast<double>(v.size()));
+      const std::size_t at =
+          static_cast<std::size_t>(std::find(head.begin(), head.end(), f + "_mean") - head.begin());
+      ASSERT_LT(at + 3, head.size()) << f;
+      const double tol = 1e-9 * (std::abs(mean) + sd + 1.0);
+      EXPECT_NEAR(std::stod(a[at]), mean, tol) << f;
+      EXPECT_NEAR(std::stod(a[at + 1]), sd, tol) << f;
+      EXPECT_NEAR(std::stod(a[at + 2]), mean - half, tol) << f;
+      EXPECT_NEAR(std::stod(a[at + 3]), mean + half, tol) << f;
+    }
+  }
+  // The seeds were really different samples: φmax differs between them.
+  EXPECT_NE(cells_of(rows[1])[5], cells_of(rows[2])[5]);
 }
 
 TEST_F(CliSweep, BadSweepFilesExitTwoWithOneLineAndWriteNothing) {

@@ -114,6 +114,39 @@ TEST_F(SweepConfig, CasesThatRepeatAnEarlierConfigurationAreMarked) {
   EXPECT_EQ(p.cases[3].same_as, -1);
 }
 
+TEST_F(SweepConfig, CasesThatDifferOnlyInTheirSeedAreOneConfiguration) {
+  // Two pressures times three seeds, then a named case at 2 MPa with seed 4 (a fourth seed of the first
+  // configuration), one that repeats "confining_pressure=8MPa_seed=2" (a copy, not another seed) and one
+  // that differs by its rock.
+  const SweepPlan p = load(
+      "base = \"base.toml\"\n"
+      "[vary]\n\"test.confining_pressure\" = [\"2 MPa\", \"8 MPa\"]\n\"sample.seed\" = [1, 2, 3]\n"
+      "[[case]]\nname = \"fourth\"\nset = { \"test.confining_pressure\" = \"2e6 Pa\", \"sample.seed\" = 4 }\n"
+      "[[case]]\nname = \"copy\"\nset = { \"test.confining_pressure\" = \"8 MPa\", \"sample.seed\" = 2 }\n"
+      "[[case]]\nset = { \"test.confining_pressure\" = \"8 MPa\", \"rock.sigma_c\" = \"150 MPa\", "
+      "\"sample.seed\" = 2 }\n");
+  ASSERT_EQ(p.cases.size(), 9U);
+  EXPECT_EQ(p.cases[0].name, "confining_pressure=2MPa_seed=1");
+  ASSERT_EQ(p.configurations.size(), 3U);
+  EXPECT_EQ(p.configurations[0].name, "confining_pressure=2MPa");
+  EXPECT_EQ(p.configurations[0].cases, (std::vector<std::size_t>{0, 1, 2, 6}));
+  EXPECT_EQ(p.configurations[1].name, "confining_pressure=8MPa");
+  EXPECT_EQ(p.configurations[1].cases, (std::vector<std::size_t>{3, 4, 5}));  // not the copy
+  EXPECT_EQ(p.cases[7].same_as, 4);
+  EXPECT_EQ(p.cases[7].configuration, 1);
+  EXPECT_EQ(p.configurations[2].name, "confining_pressure=8MPa_sigma_c=150MPa");
+  EXPECT_EQ(p.configurations[2].cases, (std::vector<std::size_t>{8}));
+  EXPECT_EQ(p.cases[8].configuration, 2);
+}
+
+TEST_F(SweepConfig, OnlySeedsVariedGiveOneConfigurationNamedAfterTheBase) {
+  const SweepPlan p = load("base = \"base.toml\"\n[vary]\n\"sample.seed\" = [5, 6]\n");
+  EXPECT_EQ(names(p), (std::vector<std::string>{"seed=5", "seed=6"}));
+  ASSERT_EQ(p.configurations.size(), 1U);
+  EXPECT_EQ(p.configurations[0].name, "base");
+  EXPECT_EQ(p.cases[1].column_values, (std::vector<std::string>{"6"}));
+}
+
 TEST_F(SweepConfig, ValuesKeepTheirTomlTypeAndNestedTablesAreDottedKeys) {
   const SweepPlan p = load(
       "base = \"base.toml\"\n"
