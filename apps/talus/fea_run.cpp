@@ -224,6 +224,18 @@ nlohmann::ordered_json fea_result_json(const io::FeaSpec& spec, const FeaOutcome
   j["first_plastic"] = d.n_plastic > 0 ? first(d.first) : nlohmann::ordered_json(nullptr);
   j["min_sf_element"] = d.first.element >= 0 ? first(d.first) : nlohmann::ordered_json(nullptr);
   j["load_sum_n"] = vec(d.load_sum);
+  // What the spec applies, for the figure: each load at the boundary point it acts on, and the given
+  // supports (the `paper` and `equilibrium` supports are chosen by the analysis from the loads).
+  j["loads"] = nlohmann::ordered_json::array();
+  for (const io::FeaLoad& l : spec.loads)
+    j["loads"].push_back({{"at", vec(out.model->boundary_point(out.model->arc_position(l.at)))},
+                          {"force", vec(l.force)},
+                          {"width", l.width}});
+  j["supports"] = nlohmann::ordered_json::array();
+  for (const io::FeaFix& f : spec.fixes)
+    j["supports"].push_back({{"at", vec(out.model->boundary_point(out.model->arc_position(f.at)))},
+                             {"fix", f.fix_x && f.fix_y ? "xy" : f.fix_x ? "x" : "y"},
+                             {"width", f.width}});
   double scale = 0.0;
   for (const auto& l : spec.loads) scale += length(l.force);
   j["load_scale_n"] = scale;
