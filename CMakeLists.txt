@@ -30,6 +30,7 @@ find_package(CLI11 REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(apps/talus)
+add_subdirectory(python)
 
 if(TALUS_BUILD_TESTS)
   enable_testing()

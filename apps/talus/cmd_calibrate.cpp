@@ -1,10 +1,9 @@
 // `talus calibrate LABTESTS.toml [--out DIR] [--force] [--no-plot]`: Rat and Ind at the failure load of
 // each lab test, their means per test type and straight-line trends against nu, sigma_c and the
-// deviatoric stress (METHOD.md sections 7 and 10). Figures by python/plot_calibration.py.
+// deviatoric stress (METHOD.md sections 7 and 10). Figures by the Python package (talus.plot.calibration).
 #include <fmt/format.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -15,6 +14,7 @@
 #include "fea_run.hpp"
 #include "io/files.hpp"
 #include "io/lab_tests.hpp"
+#include "python_launcher.hpp"
 
 namespace {
 
@@ -57,11 +57,6 @@ nlohmann::ordered_json linear_fit(const std::vector<double>& x, const std::vecto
   f["intercept"] = my - b * mx;
   f["r2"] = syy > 0.0 ? sxy * sxy / (sxx * syy) : 1.0;
   return f;
-}
-
-fs::path python_dir() {
-  if (const char* env = std::getenv("TALUS_PYTHON_DIR")) return env;
-  return fs::path(TALUS_SOURCE_DIR) / "python";
 }
 
 int calibrate(const CalibrateOptions& o) {
@@ -114,11 +109,9 @@ int calibrate(const CalibrateOptions& o) {
                  m["n"].get<int>(), m["rat"].get<double>(), m["ind"].get<double>());
   }
   if (o.no_plot) return 0;
-  const char* py = std::getenv("TALUS_PYTHON");
-  const std::string cmd = std::string(py ? py : "/usr/bin/python3") + " '" +
-                          (python_dir() / "plot_calibration.py").string() + "' '" + out.string() + "'";
-  if (std::system(cmd.c_str()) != 0) {
-    fmt::print(stderr, "talus: error: figures failed ({}); the CSV and summary are in {}\n", cmd,
+  if (talus::app::run_python_module("talus.plot", {out.string()}) != 0) {
+    fmt::print(stderr,
+               "talus: error: the figures failed (python3 -m talus.plot); the CSV and summary are in {}\n",
                out.string());
     return 1;
   }

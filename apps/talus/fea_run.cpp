@@ -234,7 +234,9 @@ nlohmann::ordered_json fea_result_json(const io::FeaSpec& spec, const FeaOutcome
   j["supports"] = nlohmann::ordered_json::array();
   for (const io::FeaFix& f : spec.fixes)
     j["supports"].push_back({{"at", vec(out.model->boundary_point(out.model->arc_position(f.at)))},
-                             {"fix", f.fix_x && f.fix_y ? "xy" : f.fix_x ? "x" : "y"},
+                             {"fix", f.fix_x && f.fix_y ? "xy"
+                                     : f.fix_x          ? "x"
+                                                        : "y"},
                              {"width", f.width}});
   double scale = 0.0;
   for (const auto& l : spec.loads) scale += length(l.force);

@@ -17,11 +17,12 @@ from . import vtk
 
 
 def _csv(path, **kw):
-    """A CSV file as a DataFrame, or None when the file does not exist. Empty cells are NaN."""
+    """A CSV file as a DataFrame, or None when the file does not exist. Empty cells are NaN. Numbers are
+    read back to the same doubles the file was written from (pandas' default parser is not exact)."""
     if not os.path.exists(path):
         return None
     with open(path, newline="", encoding="utf-8") as f:
-        return pd.read_csv(f, **kw)
+        return pd.read_csv(f, float_precision="round_trip", **kw)
 
 
 def _json(path):

@@ -9,9 +9,9 @@ namespace talus::analysis {
 
 struct RepeatStatistics {
   std::size_t n = 0;
-  double mean = 0;     // NaN when n = 0
-  double sd = 0;       // sample standard deviation (divisor n - 1); NaN when n < 2
-  double ci_low = 0;   // mean -+ t(level, n - 1) sd / sqrt(n); NaN when n < 2
+  double mean = 0;    // NaN when n = 0
+  double sd = 0;      // sample standard deviation (divisor n - 1); NaN when n < 2
+  double ci_low = 0;  // mean -+ t(level, n - 1) sd / sqrt(n); NaN when n < 2
   double ci_high = 0;
 };
 

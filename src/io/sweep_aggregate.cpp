@@ -29,7 +29,8 @@ std::string sweep_aggregate_csv(const SweepPlan& plan, const std::vector<std::st
   for (const std::string& k : plan.columns) {
     if (k != kSeedKey) s += "," + csv_cell(k);
   }
-  for (const std::string& f : figures) s += "," + f + "_mean," + f + "_sd," + f + "_ci95_low," + f + "_ci95_high";
+  for (const std::string& f : figures)
+    s += "," + f + "_mean," + f + "_sd," + f + "_ci95_low," + f + "_ci95_high";
   s += "\n";
   for (const SweepConfiguration& g : plan.configurations) {
     std::size_t completed = 0;

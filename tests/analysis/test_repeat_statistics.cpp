@@ -25,7 +25,7 @@ TEST(StudentT, QuantilesEqualPublishedTables) {
   const struct {
     int dof;
     double t;
-  } table[] = {{3, 3.182446305}, {4, 2.776445105}, {9, 2.262157163}, {10, 2.228138852},
+  } table[] = {{3, 3.182446305},  {4, 2.776445105},  {9, 2.262157163},   {10, 2.228138852},
                {29, 2.045229642}, {30, 2.042272456}, {100, 1.983971518}, {1000, 1.962339081}};
   for (const auto& r : table) EXPECT_NEAR(student_t_quantile(0.95, r.dof), r.t, 1e-9) << r.dof;
   EXPECT_NEAR(student_t_quantile(0.99, 5), 4.032142984, 1e-9);  // the 99.5 % quantile

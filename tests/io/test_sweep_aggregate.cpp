@@ -30,7 +30,8 @@ std::vector<std::string> split(const std::string& text, char sep) {
 SweepPlan plan_of(const std::string& sweep) {
   const fs::path dir = talus_test::scratch_path("talus_test_sweep_aggregate");
   fs::create_directories(dir);
-  std::ofstream(dir / "base.toml") << "name = \"base\"\n[sample]\nn_particles = 30\n[test]\nkind = \"biaxial\"\n";
+  std::ofstream(dir / "base.toml")
+      << "name = \"base\"\n[sample]\nn_particles = 30\n[test]\nkind = \"biaxial\"\n";
   SweepPlan p = load_sweep_text(sweep, "sweep.toml", dir);
   fs::remove_all(dir);
   return p;
@@ -45,10 +46,10 @@ TEST(SweepAggregate, StatisticsOverTheCompletedSeedsOfEachConfiguration) {
   // Figures a, b; at 1 MPa seeds 1-4 give a = 1, 2, 3, 4 and b only for seeds 1, 2; at 2 MPa seed 3 did
   // not complete (its values must not count) and seed 4 has no a.
   const auto some = [](double v) { return std::optional<double>(v); };
-  const std::vector<CaseFigures> cases = {
-      {true, {some(1), some(10)}}, {true, {some(2), some(14)}},          {true, {some(3), std::nullopt}},
-      {true, {some(4), std::nullopt}}, {true, {some(5), some(1)}},      {true, {some(7), some(1)}},
-      {false, {some(100), some(100)}}, {true, {std::nullopt, some(1)}}};
+  const std::vector<CaseFigures> cases = {{true, {some(1), some(10)}},     {true, {some(2), some(14)}},
+                                          {true, {some(3), std::nullopt}}, {true, {some(4), std::nullopt}},
+                                          {true, {some(5), some(1)}},      {true, {some(7), some(1)}},
+                                          {false, {some(100), some(100)}}, {true, {std::nullopt, some(1)}}};
   const std::vector<std::string> rows = split(sweep_aggregate_csv(plan, {"a", "b"}, cases), '\n');
   ASSERT_EQ(rows.size(), 3U);
   EXPECT_EQ(rows[0],
@@ -92,6 +93,7 @@ TEST(SweepAggregate, OneSeedHasAMeanAndNoSpread) {
       split(sweep_aggregate_csv(plan, {"a"}, {{true, {std::optional<double>(3.5)}}}), '\n');
   ASSERT_EQ(rows.size(), 2U);
   EXPECT_EQ(rows[1], "confining_pressure=1MPa,1,1,1000000,3.5,,,");
-  const std::vector<std::string> none = split(sweep_aggregate_csv(plan, {"a"}, {{false, {std::nullopt}}}), '\n');
+  const std::vector<std::string> none =
+      split(sweep_aggregate_csv(plan, {"a"}, {{false, {std::nullopt}}}), '\n');
   EXPECT_EQ(none[1], "confining_pressure=1MPa,1,0,1000000,,,,");
 }

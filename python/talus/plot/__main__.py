@@ -15,7 +15,8 @@ def main(argv=None):
     except (ValueError, FileNotFoundError) as e:
         print("talus plot: error: {}".format(e), file=sys.stderr)
         return 2
-    print("talus plot: {} figures in {}/figures".format(len(written), args.folder.rstrip("/")), file=sys.stderr)
+    n = len(written)
+    print("talus plot: {} figure{} in {}/figures".format(n, "" if n == 1 else "s", args.folder.rstrip("/")), file=sys.stderr)
     return 0
 
 

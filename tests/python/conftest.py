@@ -1,0 +1,45 @@
+"""Small runs for the tests of the Python package, made by the tests themselves with the talus program
+($TALUS_BIN, set by ctest; else build/bin/talus of this source tree), once per test file."""
+import os
+import subprocess
+
+import pytest
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+TALUS = os.environ.get("TALUS_BIN", os.path.join(ROOT, "build", "bin", "talus"))
+EXAMPLES = os.environ.get("TALUS_EXAMPLES", os.path.join(ROOT, "examples"))
+
+
+def talus(*args):
+    """Runs the talus program; fails the test with its output when it exits non-zero."""
+    r = subprocess.run([TALUS, *args], capture_output=True, text=True)
+    assert r.returncode == 0, "talus {} failed:\n{}{}".format(" ".join(args), r.stdout, r.stderr)
+    return r
+
+
+def run_case(out, example, *sets):
+    talus("run", os.path.join(EXAMPLES, example), "--out", str(out), "--quiet",
+          *[a for s in sets for a in ("--set", s)])
+    return str(out)
+
+
+# The demo at 60 particles sheared to 3 %: about 1.5 s; snapshots every 500 steps for the pictures.
+DEMO_SETS = ("sample.n_particles=60", "test.axial_strain_max=0.03", "output.vtk_every=500")
+
+
+@pytest.fixture(scope="module")
+def demo(tmp_path_factory):
+    return run_case(tmp_path_factory.mktemp("demo") / "run", "demo.toml", *DEMO_SETS)
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    """A sweep of two pressures times three seeds of the 40-particle demo at 2 % strain (about 6 s)."""
+    d = tmp_path_factory.mktemp("study")
+    sweep = d / "study.toml"
+    sweep.write_text('base = "{}"\n[set]\n"sample.n_particles" = 40\n"test.axial_strain_max" = 0.02\n'
+                     '"output.vtk_every" = 0\n'
+                     '[vary]\n"test.confining_pressure" = ["1 MPa", "2 MPa"]\n"sample.seed" = [1, 2, 3]\n'
+                     .format(os.path.join(EXAMPLES, "demo.toml")))
+    talus("sweep", str(sweep), "--out", str(d / "out"), "--jobs", "2", "--quiet")
+    return str(d / "out")
