@@ -23,8 +23,8 @@ def run_case(out, example, *sets):
     return str(out)
 
 
-# The demo at 60 particles sheared to 3 %: about 1.5 s; snapshots every 500 steps for the pictures.
-DEMO_SETS = ("sample.n_particles=60", "test.axial_strain_max=0.03", "output.vtk_every=500")
+# The demo at 60 particles sheared to 4 %: about 1.6 s; a snapshot every 100 steps, about 20 in shear.
+DEMO_SETS = ("sample.n_particles=60", "test.axial_strain_max=0.04", "output.vtk_every=100")
 
 
 @pytest.fixture(scope="module")

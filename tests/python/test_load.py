@@ -66,7 +66,7 @@ def test_summary_and_config(demo):
         assert run.summary == json.load(f)
     assert run.config["test"]["confining_pressure"] == 2e6  # "2 MPa" resolved to Pa
     assert run.config["sample"]["n_particles"] == 60
-    assert run.config["test"]["axial_strain_max"] == 0.03
+    assert run.config["test"]["axial_strain_max"] == 0.04
 
 
 def test_snapshots_are_arrays_and_the_last_is_the_final_state(demo):
