@@ -53,7 +53,8 @@ int run_python_module(const std::string& module, const std::vector<std::string>&
   if (pid == 0) {
     setenv("PYTHONPATH", path.c_str(), 1);
     execv(python.c_str(), argv.data());
-    fmt::print(stderr, "talus: error: cannot start {} (set TALUS_PYTHON to a Python 3 interpreter)\n", python);
+    fmt::print(stderr, "talus: error: cannot start {} (set TALUS_PYTHON to a Python 3 interpreter)\n",
+               python);
     _exit(127);
   }
   int status = 0;
