@@ -80,3 +80,20 @@ def test_mean_curve_on_the_common_range():
     grid, y = sw.mean_curve([(x, 2 * x), (x[:6], 4 * x[:6])], n=6)
     np.testing.assert_allclose(grid, np.linspace(0, 0.5, 6))
     np.testing.assert_allclose(y, 3 * grid)
+
+
+def test_a_sweep_without_aggregates_draws_each_case_alone(study, tmp_path):
+    # A sweep folder written before sweep_aggregate.csv existed: each case is its own configuration.
+    import shutil
+
+    copy = tmp_path / "old"
+    shutil.copytree(study.sweep.folder, copy)
+    os.remove(copy / "sweep_aggregate.csv")
+    old = sw.Study(talus.load_sweep(copy))
+    assert len(old.configs) == 12 and old.seeds() == (1, 1)
+    ax = sw.phi_max(old).axes[0]
+    assert len(ax.containers) == 2  # with and without breakage, each case a point without an error bar
+    cases = old.sweep.completed()
+    with_breakage = cases[cases["breakage.enabled"]]["phi_max_deg"]
+    np.testing.assert_allclose(sorted(ax.containers[0].lines[0].get_ydata()), sorted(with_breakage))
+    assert ax.get_legend().get_title().get_text() == "one seed per point (no interval)"

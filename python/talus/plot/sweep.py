@@ -46,7 +46,7 @@ class Study:
         done = sweep.completed()
         agg = sweep.aggregates
         if agg is None:  # a sweep written before sweep_aggregate.csv: each case its own configuration
-            agg = done.rename(columns={"case": "configuration"}).assign(n_seeds=1)
+            agg = done.drop(columns="configuration").rename(columns={"case": "configuration"}).assign(n_seeds=1)
             for f in MIN_SPAN:
                 if f in agg:
                     agg[f + "_mean"] = agg[f]
@@ -225,8 +225,11 @@ def against_pressure(ax, study, figure_name, scale=1.0):
     ax.set_xlabel("confining pressure σ3 (MPa)")
     ax.grid(True, alpha=0.3)
     lo, hi = study.seeds()
-    what = "mean of {} seeds".format(hi if lo == hi else "{}–{}".format(lo, hi))
-    ax.legend(fontsize=7, title=what + (", 95 % interval" if hi > 1 else ""), title_fontsize=7)
+    if hi == 1:
+        what = "one seed per point (no interval)"
+    else:
+        what = "mean of {} seeds, 95 % interval".format(hi if lo == hi else "{}–{}".format(lo, hi))
+    ax.legend(fontsize=7, title=what, title_fontsize=7)
     return drawn
 
 
