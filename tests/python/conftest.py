@@ -37,7 +37,7 @@ def study(tmp_path_factory):
     """A sweep of two pressures times three seeds of the 40-particle demo at 2 % strain (about 6 s)."""
     d = tmp_path_factory.mktemp("study")
     sweep = d / "study.toml"
-    sweep.write_text('base = "{}"\n[set]\n"sample.n_particles" = 40\n"test.axial_strain_max" = 0.02\n'
+    sweep.write_text('base = "{}"\n[set]\n"sample.n_particles" = 60\n"test.axial_strain_max" = 0.02\n'
                      '"output.vtk_every" = 0\n'
                      '[vary]\n"test.confining_pressure" = ["1 MPa", "2 MPa"]\n"sample.seed" = [1, 2, 3]\n'
                      .format(os.path.join(EXAMPLES, "demo.toml")))

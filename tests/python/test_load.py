@@ -31,7 +31,8 @@ def same_cell(text, value):
 def test_dataframes_equal_their_csv_files(demo, name, attr):
     rows = csv_rows(os.path.join(demo, name))
     df = getattr(talus.load(demo), attr)
-    assert list(df.columns) == list(rows[0].keys())
+    with open(os.path.join(demo, name)) as f:
+        assert list(df.columns) == f.readline().strip().split(",")
     assert len(df) == len(rows)
     if attr == "psd_final":  # sorted by size: compare as sets of rows
         rows = sorted(rows, key=lambda r: float(r["sieve_size_m"]))

@@ -95,7 +95,12 @@ def test_grading_two_curves(run):
     np.testing.assert_allclose(ax.lines[1].get_xdata(), 1e3 * psd["sieve_size_m"][psd["sieve_size_m"] > 0])
 
 
-def test_peak_picture_titled_with_its_own_strain(run):
+def test_peak_picture_titled_with_its_own_strain(demo, tmp_path):
+    # A run without the snapshot saved at the peak draws the nearest periodic one, titled with its own strain.
+    copy = tmp_path / "run"
+    shutil.copytree(demo, copy)
+    os.remove(copy / "vtk" / "particles_peak.vtp")
+    run = talus.load(copy)
     chosen = assembly.chosen_snapshots(run)
     snap, title = chosen["peak"]
     s = shear(run)
@@ -107,14 +112,10 @@ def test_peak_picture_titled_with_its_own_strain(run):
     assert title in fig.axes[0].get_title()
 
 
-def test_peak_picture_from_the_saved_peak_snapshot(demo, tmp_path):
-    # A run with vtk/particles_peak.vtp (the snapshot saved at the peak) draws that one, titled with the
-    # peak's strain.
-    copy = tmp_path / "run"
-    shutil.copytree(demo, copy)
-    snap = talus.load(copy).snapshots[3]
-    shutil.copy(snap.particles_path, copy / "vtk" / "particles_peak.vtp")
-    run = talus.load(copy)
+def test_peak_picture_from_the_saved_peak_snapshot(demo):
+    # A run with vtk/particles_peak.vtp (the snapshot saved at the row of the peak) draws that one, titled
+    # with the peak's strain.
+    run = talus.load(demo)
     peak, title = assembly.chosen_snapshots(run)["peak"]
     assert peak.stamp == "peak" and peak.particles_path.endswith("particles_peak.vtp")
     s = shear(run)
