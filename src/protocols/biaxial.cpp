@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "analysis/rothenburg.hpp"
+#include "geometry/hull.hpp"
 #include "protocols/box.hpp"
 #include "protocols/stepper.hpp"
 
@@ -20,18 +21,35 @@ std::vector<std::uint32_t> select_ring(const dem::World& w, double gap_fraction)
     }
     if (nearest <= gap_fraction * p.size[i]) ring.push_back(i);
   }
+  // A particle whose centroid lies outside the hull of the members' centroids (a loose corner) is on the
+  // boundary too: with it left free, the ring would start with a particle outside the specimen.
+  for (bool grown = true; grown && ring.size() >= 3;) {
+    Polygon centroids;
+    for (const std::uint32_t i : ring) centroids.push_back(p.position[i]);
+    const Polygon hull = convex_hull(centroids);
+    grown = false;
+    for (std::uint32_t i = 0; i < p.size_n(); ++i) {
+      if (!std::binary_search(ring.begin(), ring.end(), i) && !contains(hull, p.position[i])) {
+        ring.insert(std::lower_bound(ring.begin(), ring.end(), i), i);
+        grown = true;
+      }
+    }
+  }
   return ring;
 }
 
 dem::Motion ring_motion(const dem::World& w, std::uint32_t i, double gap_fraction) {
   const dem::Particles& p = w.particles();
-  bool near[4] = {false, false, false, false};
+  double gap[4];
   for (int k = 0; k < 4; ++k) {
     const dem::Wall& wall = w.walls()[static_cast<std::size_t>(k)];
-    double nearest = std::numeric_limits<double>::infinity();
-    for (const Vec2 v : p.world(i)) nearest = std::min(nearest, dot(wall.normal, v - wall.point));
-    near[k] = nearest <= gap_fraction * p.size[i];
+    gap[k] = std::numeric_limits<double>::infinity();
+    for (const Vec2 v : p.world(i)) gap[k] = std::min(gap[k], dot(wall.normal, v - wall.point));
   }
+  // Next to a wall within the ring's gap, or (a member taken in for the hull's sake) nearest to it.
+  const double nearest = *std::min_element(gap, gap + 4);
+  bool near[4];
+  for (int k = 0; k < 4; ++k) near[k] = gap[k] <= gap_fraction * p.size[i] || gap[k] == nearest;
   const bool side = near[kLeft] || near[kRight];
   const bool end = near[kBottom] || near[kTop];
   return side && end ? dem::Motion::kKinematic : side ? dem::Motion::kKinematicX : dem::Motion::kKinematicY;
