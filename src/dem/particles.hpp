@@ -14,14 +14,14 @@
 namespace talus::dem {
 
 // How a particle moves. The kinematic kinds are the members of a boundary ring (METHOD.md section 3): they
-// follow the world's affine boundary field and do not rotate. A side member follows it only along its
-// side's normal and is free along the side, held to where the field carries it by a soft tether, so that
-// two members converging along a shortening side cannot pinch a free particle between them.
+// follow the world's affine boundary field and do not rotate. A member of the left or right side follows
+// it only in x and is free along the side, held to where the field carries it by a soft tether, so that
+// two members converging along the shortening side cannot pinch a free particle between them (the bottom
+// and top sides lengthen as the sample bulges: their members only diverge, and follow the field).
 enum class Motion : std::uint8_t {
   kFree = 0,        // integrated from forces
-  kKinematic = 1,   // centroid follows the boundary field (a corner of the ring)
+  kKinematic = 1,   // centroid follows the boundary field (bottom, top and corners of the ring)
   kKinematicX = 2,  // x follows the field (left and right sides), y integrated from forces and the tether
-  kKinematicY = 3,  // y follows the field (bottom and top), x integrated from forces and the tether
 };
 
 // A member of a boundary ring (any kinematic kind).

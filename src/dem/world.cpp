@@ -378,8 +378,8 @@ void World::integrate_particle(std::uint32_t i) {
   p_.angle[i] += dt * p_.omega[i];
 }
 
-// A side member of a ring: its anchor moves with the boundary field; along its side's normal the member
-// sits on the anchor, along the side it is integrated from its contact forces plus the tether
+// A side member of a ring: its anchor moves with the boundary field; in x (its side's normal) the member
+// sits on the anchor, in y (along the side) it is integrated from its contact forces plus the tether
 // k (anchor - x) - c v_rel with c = 2 sqrt(k m) (critically damped about the anchor's motion, so the tether
 // adds no oscillation of its own) and local damping as a free particle's. It does not rotate.
 void World::integrate_side_member(std::uint32_t i) {
@@ -387,24 +387,16 @@ void World::integrate_side_member(std::uint32_t i) {
   Vec2& a = p_.anchor[i];
   a += dt * field_.velocity(a);
   const Vec2 v_field = field_.velocity(p_.position[i]);
-  const bool along_y = p_.motion[i] == Motion::kKinematicX;  // the free direction
-  const double x = along_y ? p_.position[i].y : p_.position[i].x;
-  const double v = along_y ? p_.velocity[i].y : p_.velocity[i].x;
-  const double v_rel = v - (along_y ? v_field.y : v_field.x);
+  const double y = p_.position[i].y;
+  const double vy = p_.velocity[i].y;
+  const double v_rel = vy - v_field.y;
   const double k = field_.tether;
-  double F = (along_y ? p_.force[i].y : p_.force[i].x) + k * ((along_y ? a.y : a.x) - x) -
-             2.0 * std::sqrt(k * p_.mass[i]) * v_rel;
+  double F = p_.force[i].y + k * (a.y - y) - 2.0 * std::sqrt(k * p_.mass[i]) * v_rel;
   const double alpha = params_.local_damping;
   F -= alpha * std::abs(F) * (v_rel > 0.0 ? 1.0 : v_rel < 0.0 ? -1.0 : 0.0);
-  const double v_new = v + dt * F / p_.mass[i];
-  const double x_new = x + dt * v_new;
-  if (along_y) {
-    p_.velocity[i] = {v_field.x, v_new};
-    p_.position[i] = {a.x, x_new};
-  } else {
-    p_.velocity[i] = {v_new, v_field.y};
-    p_.position[i] = {x_new, a.y};
-  }
+  const double vy_new = vy + dt * F / p_.mass[i];
+  p_.velocity[i] = {v_field.x, vy_new};
+  p_.position[i] = {a.x, y + dt * vy_new};
   p_.omega[i] = 0.0;
 }
 

@@ -53,7 +53,7 @@ struct SplitIds {
 };
 
 // Velocity field of the kinematic boundary particles: v = diag(exx, eyy) (x - center). A side member of a
-// ring (Motion::kKinematicX / kKinematicY) is held along its side to its anchor, the point the field has
+// ring (Motion::kKinematicX) is held along its side to its anchor, the point the field has
 // carried it to, by a spring of stiffness `tether` (N/m) and a matching dashpot.
 struct AffineField {
   Vec2 center;

@@ -86,7 +86,7 @@ void read_biaxial(TomlView& t, protocols::TestParams& p) {
     p.strain_rate = t.number("strain_rate", Dim::kStrainRate, {}, Range::positive());
   } else {
     p.strain_rate = 0.0;
-    p.inertial_number = t.number("inertial_number", Dim::kNone, 1e-3, {0.0, 1.0, false, true});
+    p.inertial_number = t.number("inertial_number", Dim::kNone, 7.5e-4, {0.0, 1.0, false, true});
   }
   p.compaction_stress = t.number("compaction_stress", Dim::kPressure, 0.0, Range::non_negative());
   p.compaction_rate = t.number("compaction_rate", Dim::kStrainRate, 5.0, Range::positive());
@@ -104,7 +104,6 @@ void read_biaxial(TomlView& t, protocols::TestParams& p) {
   p.max_unbalanced = t.number("max_unbalanced", Dim::kNone, 0.01, {0.0, 1.0, false, true});
   p.hold_steps = t.integer("hold_steps", 500, 1);
   p.stage_max_steps = t.integer("stage_max_steps", 200000, 1);
-  p.breakage_in_confining = t.boolean("breakage_in_confining", true);
   p.wall_friction = t.number("wall_friction", Dim::kNone, 0.0, {-1.0, 10.0, true, true});
 }
 
@@ -153,6 +152,11 @@ void read_breakage_tables(TomlView& root, protocols::BreakageConfig& b, double t
   b.min_fragment_size = t.number("min_fragment_size", Dim::kLength, 0.0005, Range::positive());
   b.max_vertices = static_cast<int>(t.integer("max_vertices", 24, 4, 64));
   b.min_contacts = static_cast<int>(t.integer("min_contacts", 2, 2, 100));
+  const std::vector<std::string> names = {"compaction", "relaxation", "confining", "shear"};
+  const std::vector<std::string> stages =
+      t.choices("stages", {"compaction", "relaxation", "confining", "shear"}, {"confining", "shear"});
+  for (std::size_t k = 0; k < names.size(); ++k)
+    b.stages[k] = std::find(stages.begin(), stages.end(), names[k]) != stages.end();
   read_breakage(t, rock);
   b.params = rock.breakage;
   b.params.support = support == "paper" ? breakage::Support::kPaper : breakage::Support::kEquilibrium;

@@ -233,6 +233,40 @@ std::string TomlView::choice(std::string_view key, std::initializer_list<std::st
   return v;
 }
 
+std::vector<std::string> TomlView::choices(std::string_view key,
+                                           std::initializer_list<std::string_view> allowed,
+                                           const std::vector<std::string>& def) {
+  std::string list;
+  std::set<std::string> options;
+  for (std::string_view a : allowed) {
+    list += (list.empty() ? "an array of " : ", ") + std::string(a);
+    options.insert(std::string(a));
+  }
+  const toml::node* n = get(key);
+  std::vector<std::string> out = def;
+  if (n) {
+    const toml::array* arr = n->as_array();
+    if (!arr) fail(key, "found " + describe_type(n), list);
+    out.clear();
+    for (const toml::node& e : *arr) {
+      if (!e.is_string()) fail(key, "an element is " + describe_type(&e), list);
+      const std::string v = *e.value_exact<std::string>();
+      if (!options.count(v)) {
+        const std::string near = nearest(v, options);
+        fail(key, "unknown value '" + v + "'" + (near.empty() ? "" : "; did you mean '" + near + "'?"), list);
+      }
+      if (std::find(out.begin(), out.end(), v) != out.end()) fail(key, "'" + v + "' is listed twice", list);
+      out.push_back(v);
+    }
+  }
+  if (record_) {
+    toml::array rec;
+    for (const std::string& v : out) rec.push_back(v);
+    table_at(doc_->resolved(), prefix_).insert_or_assign(std::string(key), rec);
+  }
+  return out;
+}
+
 std::vector<double> TomlView::numbers(std::string_view key, Dim dim) {
   const toml::node* n = get(key);
   std::vector<double> out;

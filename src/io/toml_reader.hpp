@@ -44,6 +44,9 @@ class TomlView {
   std::string string(std::string_view key, std::optional<std::string> def = std::nullopt);
   std::string choice(std::string_view key, std::initializer_list<std::string_view> allowed,
                      std::optional<std::string> def = std::nullopt);
+  // An array of distinct names, each one of `allowed` (the default when absent).
+  std::vector<std::string> choices(std::string_view key, std::initializer_list<std::string_view> allowed,
+                                   const std::vector<std::string>& def);
   Vec2 point(std::string_view key, Dim dim, std::optional<Vec2> def = std::nullopt);
   std::vector<Vec2> points(std::string_view key, Dim dim);
   std::vector<double> numbers(std::string_view key, Dim dim);

@@ -52,7 +52,7 @@ dem::Motion ring_motion(const dem::World& w, std::uint32_t i, double gap_fractio
   for (int k = 0; k < 4; ++k) near[k] = gap[k] <= gap_fraction * p.size[i] || gap[k] == nearest;
   const bool side = near[kLeft] || near[kRight];
   const bool end = near[kBottom] || near[kTop];
-  return side && end ? dem::Motion::kKinematic : side ? dem::Motion::kKinematicX : dem::Motion::kKinematicY;
+  return side && !end ? dem::Motion::kKinematicX : dem::Motion::kKinematic;
 }
 
 void switch_to_ring(dem::World& w, std::span<const std::uint32_t> ring, double tether) {
@@ -169,7 +169,7 @@ bool advance(Run& r, const StepInfo& info) {
 }
 
 // 1. Compaction: the four walls close in, then servo to the compaction stress (frictionless if asked, to
-// give a dense sample); no breakage while the sample is prepared.
+// give a dense sample); breakage is checked if breakage.stages lists the stage.
 bool compaction(Run& r) {
   const TestParams& t = r.c.test;
   Compaction k;
@@ -183,7 +183,9 @@ bool compaction(Run& r) {
     if (t.compaction_friction >= 0.0) r.w.set_friction(t.compaction_friction);
     r.w.set_wall_friction(t.wall_friction);
   }
-  return compact_box(r.w, k, r.st.compaction, [&]() { return r.stepper.report(r.w, r.obs, {"compaction"}); });
+  return compact_box(
+      r.w, k, r.st.compaction, [&]() { return r.stepper.report(r.w, r.obs, {"compaction"}); },
+      [&]() { r.stepper.step(r.w, r.obs, 0.0); });
 }
 
 // 2. Relaxation: the walls stop and the particles settle until the assembly is in equilibrium.
@@ -278,7 +280,7 @@ bool confining(Run& r) {
     r.st.confining_converged = false;
     r.st.held = 0;
   }
-  r.stepper.set_breakage(t.breakage_in_confining);
+  r.stepper.set_breakage(r.c.breakage.stages[kConfining]);
   while (r.st.stage_steps < t.stage_max_steps) {
     // Reached when both measures, the one the servo holds and the other, are on target: their agreement
     // is the sample's equilibrium with its boundary.
@@ -302,7 +304,7 @@ bool confining(Run& r) {
 // Returns the reason it stopped.
 std::string shear(Run& r) {
   const TestParams& t = r.c.test;
-  r.stepper.set_breakage(true);
+  r.stepper.set_breakage(r.c.breakage.stages[kShear]);
   StepInfo info{"shear", r.st.shear_rate, r.st.inertial_number, r.st.axial_strain};
   if (r.st.stage_steps == 0) {
     r.st.h0 = analysis::sample_outline(r.w).height;
@@ -329,11 +331,12 @@ RunOutcome run_biaxial(const Case& c, dem::World& world, Observer& obs, Protocol
   Run r{c, world, obs, st, Stepper(c, st)};
   // The stage functions return false when the run was interrupted; each continues from the state.
   if (st.stage == kCompaction) {
-    r.stepper.set_breakage(false);
+    r.stepper.set_breakage(c.breakage.stages[kCompaction]);
     if (!compaction(r)) return r.stepper.finish(world, "interrupted");
     r.stepper.next_stage();
   }
   if (st.stage == kRelaxation) {
+    r.stepper.set_breakage(c.breakage.stages[kRelaxation]);
     if (!relaxation(r)) return r.stepper.finish(world, "interrupted");
     r.stepper.next_stage();
   }

@@ -24,8 +24,8 @@ inline constexpr double kRingGapFraction = 0.3;
 std::vector<std::uint32_t> select_ring(const dem::World& w, double gap_fraction = kRingGapFraction);
 
 // The motion of ring member i of a walled sample: next to a side wall only, a member of the left or right
-// side (kKinematicX: the field moves it in x, it is free along y); next to the bottom or top only, of those
-// (kKinematicY); next to both, a corner (kKinematic).
+// side (kKinematicX: the field moves it in x, it is free along y); next to the bottom or the top, or to
+// both kinds (a corner), kKinematic.
 dem::Motion ring_motion(const dem::World& w, std::uint32_t i, double gap_fraction);
 
 // Turns the walled sample into one bounded by the ring: the ring particles become boundary members at rest

@@ -35,7 +35,7 @@ void update_box_lengths(std::vector<dem::Wall>& walls) {
 }
 
 bool compact_box(dem::World& w, const Compaction& c, CompactionState& st,
-                 const std::function<bool()>& after_step) {
+                 const std::function<bool()>& after_step, const std::function<void()>& step) {
   auto& walls = w.walls();
   const double t = w.params().thickness;
   if (!st.started) {
@@ -61,7 +61,11 @@ bool compact_box(dem::World& w, const Compaction& c, CompactionState& st,
         return true;
       }
     }
-    w.step();
+    if (step) {
+      step();
+    } else {
+      w.step();
+    }
     ++st.steps;
     update_box_lengths(walls);
     double lo = std::numeric_limits<double>::infinity();

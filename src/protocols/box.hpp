@@ -40,9 +40,10 @@ std::int64_t compact_box(dem::World& w, const Compaction& c, const std::function
 // The same, resumable: `st` (fresh, or from a checkpoint taken in `after_step`) carries the stage from one
 // step to the next. Returns true when the compaction is complete (target or max_steps), false when
 // after_step asked to stop. Whether it is complete is decided before each step from the world and `st`
-// alone, so a resumed run decides as the uninterrupted one did.
+// alone, so a resumed run decides as the uninterrupted one did. `step`, if given, takes each step instead
+// of World::step (a protocol's Stepper, which may also check breakage).
 bool compact_box(dem::World& w, const Compaction& c, CompactionState& st,
-                 const std::function<bool()>& after_step);
+                 const std::function<bool()>& after_step, const std::function<void()>& step = {});
 
 // The generated sample as free particles with ids 0..n-1.
 dem::Particles particles_from_sample(const dem::Sample& s, double density, double thickness);

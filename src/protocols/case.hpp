@@ -1,5 +1,6 @@
 #pragma once
 // The plain description of one case, filled by the io layer from a case config file.
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -43,7 +44,7 @@ struct TestParams {
   // rate of the target inertial_number when strain_rate <= 0) to axial_strain_max with the lateral stress
   // held at confining_pressure.
   Boundary boundary = Boundary::kParticles;
-  double inertial_number = 1e-3;
+  double inertial_number = 7.5e-4;
   double compaction_stress = 0.0;  // Pa
   double compaction_rate = 5.0;    // 1/s: wall speed over the box size while the walls close in
   double servo_gain = 0.3;         // fraction of the stress gap closed per step on the boundary stiffness
@@ -57,11 +58,10 @@ struct TestParams {
   double max_unbalanced = 0.01;           // relaxation and confining end below this unbalanced force ratio
   std::int64_t hold_steps = 500;          // confining: steps the target must hold before shear starts
   std::int64_t stage_max_steps = 200000;  // relaxation and confining: give up waiting after this
-  bool breakage_in_confining = true;
   // Friction of the walls (compaction, relaxation, and the whole test with boundary = walls): 0, the
   // lubricated platens of a laboratory biaxial test, so the lateral wall stress is the sample's sigma_3;
   // < 0 the material friction.
-  double wall_friction = 0.0;  // the breakage check runs in the confining and shear stages
+  double wall_friction = 0.0;
 };
 
 struct OutputParams {
@@ -80,6 +80,9 @@ struct BreakageConfig {
   double min_fragment_size = 0.0005;  // comminution limit: smallest min Feret width of a fragment, m
   int max_vertices = 24;              // a fragment with more vertices vetoes the split
   int min_contacts = 2;               // particles with fewer contacts are not analysed
+  // The biaxial stages the check runs in, by index (compaction, relaxation, confining, shear): the
+  // reference checks "in each time step of the DEM analysis".
+  std::array<bool, 4> stages = {false, false, true, true};
 };
 
 struct Case {

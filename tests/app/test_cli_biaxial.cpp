@@ -242,4 +242,33 @@ TEST_F(CliBiaxial, GradingAndMarsalFromDefinitions) {
   EXPECT_NEAR(s["marsal_bg_final"].get<double>(), bg, 1e-9);
 }
 
+// breakage.stages (METHOD.md 10): with "compaction" listed a weak rock breaks while the walls close in;
+// by default (confining and shear) nothing breaks before the confining stage. The first step of each stage
+// is read from history.csv's first row of it.
+TEST(CliBiaxialStages, BreakageInCompactionOnlyWhenListed) {
+  const fs::path dir = talus_test::scratch_path("talus_cli_biaxial_stages");
+  fs::remove_all(dir);
+  auto run = [&](const std::string& name, const std::string& stages) {
+    const std::string args =
+        std::string("run ") + TALUS_EXAMPLES +
+        "/demo.toml --quiet --set sample.n_particles=60 --set test.axial_strain_max=0.002 "
+        "--set rock.sigma_c=\"15 MPa\" --set test.confining_pressure=\"4 MPa\" " +
+        stages + " --out " + (dir / name).string();
+    EXPECT_EQ(talus_test::talus(args, dir / (name + ".log")), 0) << slurp(dir / (name + ".log"));
+    const Table h = read_table(dir / name / "history.csv");
+    double relaxation_start = -1.0;
+    for (std::size_t r = 0; r < h.rows.size() && relaxation_start < 0.0; ++r) {
+      if (h.rows[r][h.col("stage")] == "relaxation") relaxation_start = h.num(r, "step");
+    }
+    const Table b = read_table(dir / name / "breaks.csv");
+    int in_compaction = 0;
+    for (std::size_t r = 0; r < b.rows.size(); ++r) in_compaction += b.num(r, "step") < relaxation_start;
+    return in_compaction;
+  };
+  fs::create_directories(dir);
+  EXPECT_GT(run("listed", "--set breakage.stages='[\"compaction\", \"shear\"]'"), 0);
+  EXPECT_EQ(run("default", ""), 0);
+  talus_test::remove_unless_failed(dir);
+}
+
 }  // namespace

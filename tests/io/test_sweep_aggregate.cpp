@@ -31,7 +31,7 @@ SweepPlan plan_of(const std::string& sweep) {
   const fs::path dir = talus_test::scratch_path("talus_test_sweep_aggregate");
   fs::create_directories(dir);
   std::ofstream(dir / "base.toml")
-      << "name = \"base\"\n[sample]\nn_particles = 30\n[test]\nkind = \"biaxial\"\n";
+      << "name = \"base\"\n[sample]\nn_particles = 30\n[test]\nkind = \"biaxial\"\nboundary = \"walls\"\n";
   SweepPlan p = load_sweep_text(sweep, "sweep.toml", dir);
   fs::remove_all(dir);
   return p;
