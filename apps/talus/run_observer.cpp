@@ -44,7 +44,14 @@ std::string encode_observer_state(const ObserverState& s) {
   io::BinaryWriter w;
   w.put(s.history_bytes);
   w.put(s.breaks_bytes);
-  w.put_vector(s.vtk_times);
+  w.put<std::uint64_t>(s.snapshots.size());
+  for (const io::SnapshotRecord& v : s.snapshots) {
+    w.put(v.step);
+    w.put(v.time_s);
+    w.put_string(v.info.stage);
+    w.put(v.info.loading);
+    w.put(v.info.axial_strain);
+  }
   w.put_string(s.stage);
   w.put(s.axial_rate);
   w.put(s.inertial_number);
@@ -65,6 +72,10 @@ std::string encode_observer_state(const ObserverState& s) {
   w.put(s.last_vtk);
   w.put(s.solid_area_initial);
   w.put(s.wall_time_s);
+  w.put(s.has_motion_reference);
+  w.put_vector(s.motion_reference.id);
+  w.put_vector(s.motion_reference.centroid);
+  w.put_vector(s.motion_reference.angle);
   return w.bytes();
 }
 
@@ -73,7 +84,16 @@ ObserverState decode_observer_state(const std::string& bytes) {
   ObserverState s;
   s.history_bytes = r.get<std::uint64_t>();
   s.breaks_bytes = r.get<std::uint64_t>();
-  s.vtk_times = r.get_vector<double>();
+  const auto n_snapshots = r.get<std::uint64_t>();
+  for (std::uint64_t k = 0; k < n_snapshots; ++k) {
+    io::SnapshotRecord v;
+    v.step = r.get<std::int64_t>();
+    v.time_s = r.get<double>();
+    v.info.stage = r.get_string();
+    v.info.loading = r.get<bool>();
+    v.info.axial_strain = r.get<double>();
+    s.snapshots.push_back(v);
+  }
   s.stage = r.get_string();
   s.axial_rate = r.get<double>();
   s.inertial_number = r.get<double>();
@@ -94,6 +114,10 @@ ObserverState decode_observer_state(const std::string& bytes) {
   s.last_vtk = r.get<std::int64_t>();
   s.solid_area_initial = r.get<double>();
   s.wall_time_s = r.get<double>();
+  s.has_motion_reference = r.get<bool>();
+  s.motion_reference.id = r.get_vector<std::int64_t>();
+  s.motion_reference.centroid = r.get_vector<Vec2>();
+  s.motion_reference.angle = r.get_vector<double>();
   return s;
 }
 
@@ -120,10 +144,11 @@ CaseObserver::CaseObserver(const protocols::Case& c, const std::filesystem::path
   start_ = stage_start_ = last_progress_ = std::chrono::steady_clock::now();
   if (resume) {
     const ObserverState& r = *resume;
-    vtk_.restore(r.vtk_times);
+    vtk_.restore(r.snapshots);
     stage_ = last_stage_ = r.stage;
     last_info_ = {last_stage_, r.axial_rate, r.inertial_number};
     if (r.has_reference) ref_ = r.reference;
+    if (r.has_motion_reference) motion_ref_ = r.motion_reference;
     sieves_.sizes_m = r.sieves_m;
     initial_grading_ = r.initial_grading;
     peak_ = r.peak;
@@ -151,7 +176,7 @@ void CaseObserver::on_checkpoint(const dem::World& w, const protocols::ProtocolS
   ObserverState s;
   s.history_bytes = history_.offset();
   s.breaks_bytes = breaks_.offset();
-  s.vtk_times = vtk_.times();
+  s.snapshots = vtk_.records();
   s.stage = stage_;
   s.axial_rate = last_info_.axial_rate;
   s.inertial_number = last_info_.inertial_number;
@@ -167,6 +192,8 @@ void CaseObserver::on_checkpoint(const dem::World& w, const protocols::ProtocolS
   s.last_vtk = last_vtk_;
   s.solid_area_initial = solid_area_initial_;
   s.wall_time_s = wall_time_s();
+  s.has_motion_reference = motion_ref_.has_value();
+  if (motion_ref_) s.motion_reference = *motion_ref_;
   io::write_checkpoint(out_, io::make_checkpoint(w, st, encode_observer_state(s)));
 }
 
@@ -216,11 +243,32 @@ void CaseObserver::row(const dem::World& w, const protocols::StepInfo& info) {
 // at the true peak of the history, not the nearest periodic snapshot.
 void CaseObserver::write_peak_snapshot(const dem::World& w, double sin_phi) {
   std::filesystem::create_directories(out_ / "vtk");
-  io::write_file_atomic(out_ / "vtk" / "particles_peak.vtp", io::particles_vtp(w));
-  io::write_file_atomic(out_ / "vtk" / "contacts_peak.vtp", io::contacts_vtp(w));
+  const io::SnapshotInfo info = snapshot_info(w);
+  const analysis::ParticleMotion motion = motion_now(w);
+  io::write_file_atomic(out_ / "vtk" / "particles_peak.vtp", io::particles_vtp(w, info, &motion));
+  io::write_file_atomic(out_ / "vtk" / "contacts_peak.vtp", io::contacts_vtp(w, info));
   io::write_file_atomic(out_ / "vtk" / "peak.json",
                         fmt::format("{{\n  \"step\": {},\n  \"axial_strain\": {},\n  \"sin_phi\": {}\n}}\n",
                                     w.step_count(), io::format_double(strain_), io::format_double(sin_phi)));
+}
+
+// The stage of the snapshot of the current state and, in the loading stage, its axial strain (the
+// history's definition: from the sample's height at the start of the stage).
+io::SnapshotInfo CaseObserver::snapshot_info(const dem::World& w) const {
+  io::SnapshotInfo info{stage_, is_loading_stage(stage_) && ref_.has_value(), 0.0};
+  if (info.loading && ref_->height > 0.0)
+    info.axial_strain = (ref_->height - analysis::sample_outline(w).height) / ref_->height;
+  return info;
+}
+
+analysis::ParticleMotion CaseObserver::motion_now(const dem::World& w) const {
+  return analysis::motion_since(motion_ref_ ? *motion_ref_ : analysis::MotionReference{}, w.particles());
+}
+
+void CaseObserver::write_snapshot(const dem::World& w) {
+  const analysis::ParticleMotion motion = motion_now(w);
+  vtk_.write(w, snapshot_info(w), &motion);
+  last_vtk_ = w.step_count();
 }
 
 // The peak figures and the quasi-static record of a row of the loading stage, and its effective inertial
@@ -273,21 +321,27 @@ void CaseObserver::on_step(const dem::World& w, const protocols::StepInfo& info)
   // every stage too (the pictures of the start of shear need one).
   const bool new_stage = info.stage != stage_;
   if (new_stage) stage_start_ = std::chrono::steady_clock::now();
+  // The particles' displacements and rotations are measured from the start of the loading stage.
+  if (is_loading_stage(info.stage) && (new_stage || !motion_ref_))
+    motion_ref_ = analysis::motion_reference(w.particles());
   // In the loading stage also a row at every output.every_strain of axial strain (strain_ is the last
   // row's), so that every confining pressure gets curves of the same resolution.
   const double every_strain = case_.output.every_strain;
   const bool strain_due = is_loading_stage(info.stage) && info.axial_strain >= 0.0 &&
                           std::floor(info.axial_strain / every_strain) > std::floor(strain_ / every_strain);
   if (last_row_ < 0 || new_stage || s % case_.output.every == 0 || strain_due) row(w, info);
-  if (last_vtk_ < 0 || new_stage || (case_.output.vtk_every > 0 && s % case_.output.vtk_every == 0)) {
-    vtk_.write(w);
-    last_vtk_ = s;
-  }
+  if (last_vtk_ < 0 || new_stage || (case_.output.vtk_every > 0 && s % case_.output.vtk_every == 0))
+    write_snapshot(w);
   last_info_ = info;
   progress(w, false);
 }
 
-void CaseObserver::on_breaks(const dem::World&, const std::vector<protocols::BreakEvent>& events) {
+void CaseObserver::on_breaks(const dem::World& w, const std::vector<protocols::BreakEvent>& events) {
+  if (motion_ref_) {
+    for (const protocols::BreakEvent& e : events)
+      analysis::inherit_reference(*motion_ref_, w.particles(), e.parent_id, e.parent_angle, e.child_a_id,
+                                  e.child_b_id);
+  }
   auto& out = breaks_.stream();
   using io::format_double;
   for (const protocols::BreakEvent& e : events) {
@@ -305,7 +359,7 @@ void CaseObserver::on_breaks(const dem::World&, const std::vector<protocols::Bre
 void CaseObserver::finish(const dem::World& w) {
   if (last_row_ != w.step_count()) row(w, last_info_);
   breaks_.commit();
-  if (last_vtk_ != w.step_count()) vtk_.write(w);
+  if (last_vtk_ != w.step_count()) write_snapshot(w);
   history_.commit();
   const analysis::GradingCurve final_grading = analysis::grading_curve(
       analysis::sieve_particles(sieves_, w.particles(), w.params().thickness, case_.dem.density));

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "analysis/breakage_factors.hpp"
+#include "analysis/particle_motion.hpp"
 #include "analysis/sample.hpp"
 #include "io/history_writer.hpp"
 #include "io/vtk_writer.hpp"
@@ -44,7 +45,7 @@ struct QuasiStaticRecord {
 struct ObserverState {
   std::uint64_t history_bytes = 0;  // lengths of the unfinished history.csv and breaks.csv
   std::uint64_t breaks_bytes = 0;
-  std::vector<double> vtk_times;
+  std::vector<io::SnapshotRecord> snapshots;
   std::string stage;
   double axial_rate = 0;
   double inertial_number = -1;
@@ -59,7 +60,9 @@ struct ObserverState {
   std::int64_t n_events = 0;
   std::int64_t last_vtk = -1;
   double solid_area_initial = 0;
-  double wall_time_s = 0;  // of the run before it was interrupted
+  double wall_time_s = 0;             // of the run before it was interrupted
+  bool has_motion_reference = false;  // the particles' reference of the loading stage (snapshot fields)
+  analysis::MotionReference motion_reference;
 };
 std::string encode_observer_state(const ObserverState& s);
 ObserverState decode_observer_state(const std::string& bytes);
@@ -86,6 +89,9 @@ class CaseObserver : public protocols::Observer {
   void row(const dem::World& w, const protocols::StepInfo& info);
   void add_grading_columns(const dem::World& w, analysis::HistoryRow& r);
   void write_peak_snapshot(const dem::World& w, double sin_phi);
+  void write_snapshot(const dem::World& w);
+  io::SnapshotInfo snapshot_info(const dem::World& w) const;
+  analysis::ParticleMotion motion_now(const dem::World& w) const;
   void record_loading_row(const dem::World& w, const protocols::StepInfo& info, analysis::HistoryRow& r);
   void progress(const dem::World& w, bool force);
 
@@ -102,6 +108,7 @@ class CaseObserver : public protocols::Observer {
   double solid_area_initial_ = 0;
   double wall_before_ = 0;
   std::optional<analysis::SampleReference> ref_;
+  std::optional<analysis::MotionReference> motion_ref_;  // taken at the start of the loading stage
   analysis::SieveSeries sieves_;
   analysis::GradingCurve initial_grading_;
   PeakFigures peak_;

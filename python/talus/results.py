@@ -39,15 +39,19 @@ def _vertices(text):
 
 class Snapshot:
     """One VTK snapshot of the assembly: `time_s` (simulation time, s), `stamp` (the file's number, or
-    "peak" for the snapshot at the peak of sin φ), and the paths `particles_path`, `contacts_path`
-    (None when absent). `particles()` and `contacts()` read the files (talus.vtk.PolyData: points in m,
-    polygons, cell arrays)."""
+    "peak" for the snapshot at the peak of sin φ), `step`, `stage` and `axial_strain` (of the loading
+    stage; None outside it or where the run did not record it), and the paths `particles_path`,
+    `contacts_path` (None when absent). `particles()` and `contacts()` read the files
+    (talus.vtk.PolyData: points in m, polygons, cell and field arrays)."""
 
-    def __init__(self, time_s, stamp, particles_path, contacts_path):
+    def __init__(self, time_s, stamp, particles_path, contacts_path, step=None, stage=None, axial_strain=None):
         self.time_s = time_s
         self.stamp = stamp
         self.particles_path = particles_path
         self.contacts_path = contacts_path
+        self.step = step
+        self.stage = stage
+        self.axial_strain = axial_strain
 
     def particles(self):
         return vtk.PolyData(self.particles_path)
@@ -141,7 +145,8 @@ class Run:
 
     @functools.cached_property
     def snapshots(self):
-        return [Snapshot(e["time_s"], e["stamp"], e["particles"], e["contacts"])
+        return [Snapshot(e["time_s"], e["stamp"], e["particles"], e["contacts"], e["step"], e["stage"],
+                         e["axial_strain"])
                 for e in vtk.read_series(self.path("vtk"))]
 
     @functools.cached_property
@@ -150,7 +155,9 @@ class Run:
             p = os.path.join(d, "particles_peak.vtp")
             if os.path.exists(p):
                 c = os.path.join(d, "contacts_peak.vtp")
-                return Snapshot(None, "peak", p, c if os.path.exists(c) else None)
+                info = _json(os.path.join(d, "peak.json"))
+                return Snapshot(None, "peak", p, c if os.path.exists(c) else None, info.get("step"),
+                                None, info.get("axial_strain"))
         return None
 
     def __repr__(self):

@@ -6,71 +6,73 @@
 
 #include "analysis/measure.hpp"
 #include "io/files.hpp"
+#include "io/vtk_xml.hpp"
 
 namespace talus::io {
 namespace {
 
-void header(std::ostringstream& os, std::size_t n_points, std::size_t n_lines, std::size_t n_polys) {
-  os << "<?xml version=\"1.0\"?>\n"
-     << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-     << "<PolyData>\n"
-     << fmt::format(
-            "<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" "
-            "NumberOfPolys=\"{}\">\n",
-            n_points, n_lines, n_polys);
+std::string piece(std::size_t n_points, std::size_t n_lines, std::size_t n_polys) {
+  return fmt::format(
+      "<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" "
+      "NumberOfPolys=\"{}\">\n",
+      n_points, n_lines, n_polys);
 }
 
-void footer(std::ostringstream& os) {
-  os << "</Piece>\n</PolyData>\n</VTKFile>\n";
+// The step, simulation time and (in the loading stage) axial strain of the snapshot, as field data a
+// ParaView user sees in the spreadsheet view of any one file.
+void field_data(VtkXmlFile& f, const dem::World& w, const SnapshotInfo& info) {
+  f.text("<FieldData>\n");
+  f.field("step", std::vector<std::int64_t>{w.step_count()});
+  f.field("time_s", std::vector<double>{w.time()});
+  if (info.loading) f.field("axial_strain", std::vector<double>{info.axial_strain});
+  f.text("</FieldData>\n");
 }
 
-template <class T>
-void array(std::ostringstream& os, const char* type, const char* name, int components,
-           const std::vector<T>& v) {
-  os << "<DataArray type=\"" << type << "\" Name=\"" << name << "\" NumberOfComponents=\"" << components
-     << "\" format=\"ascii\">\n";
-  for (std::size_t k = 0; k < v.size(); ++k) {
-    os << (k % 9 ? " " : (k ? "\n" : "")) << fmt::format("{}", v[k]);
-  }
-  os << "\n</DataArray>\n";
-}
-
-void points(std::ostringstream& os, const std::vector<Vec2>& pts) {
+void points(VtkXmlFile& f, const std::vector<Vec2>& pts) {
   std::vector<double> xyz;
   xyz.reserve(3 * pts.size());
-  for (Vec2 p : pts) {
-    xyz.push_back(p.x);
-    xyz.push_back(p.y);
-    xyz.push_back(0.0);
-  }
-  os << "<Points>\n";
-  array(os, "Float64", "Points", 3, xyz);
-  os << "</Points>\n";
+  for (Vec2 p : pts) xyz.insert(xyz.end(), {p.x, p.y, 0.0});
+  f.text("<Points>\n");
+  f.array("Points", 3, xyz);
+  f.text("</Points>\n");
 }
 
-void cells(std::ostringstream& os, const char* tag, const std::vector<std::int64_t>& conn,
+void cells(VtkXmlFile& f, const char* tag, const std::vector<std::int64_t>& conn,
            const std::vector<std::int64_t>& offsets) {
-  os << "<" << tag << ">\n";
-  array(os, "Int64", "connectivity", 1, conn);
-  array(os, "Int64", "offsets", 1, offsets);
-  os << "</" << tag << ">\n";
+  f.text(fmt::format("<{}>\n", tag));
+  f.array("connectivity", 1, conn);
+  f.array("offsets", 1, offsets);
+  f.text(fmt::format("</{}>\n", tag));
+}
+
+// A 2D vector field as VTK's 3-component vectors (z = 0), so ParaView can draw it with glyphs.
+std::vector<double> vectors(const std::vector<Vec2>& v) {
+  std::vector<double> xyz;
+  xyz.reserve(3 * v.size());
+  for (Vec2 a : v) xyz.insert(xyz.end(), {a.x, a.y, 0.0});
+  return xyz;
 }
 
 }  // namespace
 
-std::string particles_vtp(const dem::World& w) {
+std::string particles_file(std::size_t k) {
+  return fmt::format("particles_{:06d}.vtp", k);
+}
+std::string contacts_file(std::size_t k) {
+  return fmt::format("contacts_{:06d}.vtp", k);
+}
+
+std::string particles_vtp(const dem::World& w, const SnapshotInfo& info,
+                          const analysis::ParticleMotion* motion) {
   const dem::Particles& p = w.particles();
+  const std::size_t n = p.size_n();
   std::vector<std::int64_t> conn;
   std::vector<std::int64_t> offsets;
-  for (std::size_t i = 0; i < p.size_n(); ++i) {
-    for (std::uint32_t k = 0; k < p.count[i]; ++k) conn.push_back(p.offset[i] + k);
-    offsets.push_back(static_cast<std::int64_t>(conn.size()));
-  }
-  std::vector<std::int64_t> id(p.id.begin(), p.id.end());
-  std::vector<std::int64_t> generation(p.generation.begin(), p.generation.end());
   std::vector<std::int64_t> broken;
   std::vector<std::int64_t> boundary;
-  for (std::size_t i = 0; i < p.size_n(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = 0; k < p.count[i]; ++k) conn.push_back(p.offset[i] + k);
+    offsets.push_back(static_cast<std::int64_t>(conn.size()));
     broken.push_back(p.generation[i] > 0 ? 1 : 0);
     boundary.push_back(dem::is_boundary(p.motion[i]) ? 1 : 0);
   }
@@ -80,23 +82,28 @@ std::string particles_vtp(const dem::World& w) {
     stress.insert(stress.end(), {s.xx, s.yy, s.xy});
     mean_stress.push_back(0.5 * (s.xx + s.yy));
   }
-  std::ostringstream os;
-  header(os, p.world_vertices.size(), 0, p.size_n());
-  points(os, p.world_vertices);
-  cells(os, "Polys", conn, offsets);
-  os << "<CellData Scalars=\"generation\">\n";
-  array(os, "Int64", "id", 1, id);
-  array(os, "Int64", "generation", 1, generation);
-  array(os, "Int64", "broken", 1, broken);
-  array(os, "Int64", "boundary", 1, boundary);
-  array(os, "Float64", "stress", 3, stress);  // sxx, syy, sxy in Pa, compression positive
-  array(os, "Float64", "mean_stress", 1, mean_stress);
-  os << "</CellData>\n";
-  footer(os);
-  return os.str();
+  const analysis::ParticleMotion none{std::vector<Vec2>(n), std::vector<double>(n, 0.0)};
+  const analysis::ParticleMotion& m = motion ? *motion : none;
+  VtkXmlFile f("PolyData");
+  field_data(f, w, info);
+  f.text(piece(p.world_vertices.size(), 0, n));
+  points(f, p.world_vertices);
+  cells(f, "Polys", conn, offsets);
+  f.text("<CellData Scalars=\"generation\" Vectors=\"displacement\">\n");
+  f.array("id", 1, p.id);
+  f.array("generation", 1, std::vector<std::int64_t>(p.generation.begin(), p.generation.end()));
+  f.array("broken", 1, broken);
+  f.array("boundary", 1, boundary);
+  f.array("stress", 3, stress);  // sxx, syy, sxy in Pa, compression positive
+  f.array("mean_stress", 1, mean_stress);
+  f.array("velocity", 3, vectors(p.velocity));          // m/s
+  f.array("displacement", 3, vectors(m.displacement));  // m, since the start of the loading stage
+  f.array("rotation", 1, m.rotation);                   // rad, counter-clockwise, since then
+  f.text("</CellData>\n</Piece>\n");
+  return f.finish();
 }
 
-std::string contacts_vtp(const dem::World& w) {
+std::string contacts_vtp(const dem::World& w, const SnapshotInfo& info) {
   const dem::Particles& p = w.particles();
   std::vector<Vec2> pts;
   std::vector<std::int64_t> conn;
@@ -117,55 +124,64 @@ std::string contacts_vtp(const dem::World& w) {
   for (const dem::Contact& c : w.contacts()) line(p.position[c.i], p.position[c.j], c.fn, length(c.ft), 0);
   for (const dem::WallContact& c : w.wall_contacts())
     line(p.position[c.i], c.geom.point, c.fn, length(c.ft), 1);
-  std::ostringstream os;
-  header(os, pts.size(), offsets.size(), 0);
-  points(os, pts);
-  cells(os, "Lines", conn, offsets);
-  os << "<CellData Scalars=\"normal_force_n\">\n";
-  array(os, "Float64", "normal_force_n", 1, fn);
-  array(os, "Float64", "tangential_force_n", 1, ft);
-  array(os, "Int64", "wall_contact", 1, kind);
-  os << "</CellData>\n";
-  footer(os);
-  return os.str();
+  VtkXmlFile f("PolyData");
+  field_data(f, w, info);
+  f.text(piece(pts.size(), offsets.size(), 0));
+  points(f, pts);
+  cells(f, "Lines", conn, offsets);
+  f.text("<CellData Scalars=\"normal_force_n\">\n");
+  f.array("normal_force_n", 1, fn);
+  f.array("tangential_force_n", 1, ft);
+  f.array("wall_contact", 1, kind);
+  f.text("</CellData>\n</Piece>\n");
+  return f.finish();
 }
 
 VtkSeries::VtkSeries(std::filesystem::path dir) : dir_(std::move(dir)) {
   std::filesystem::create_directories(dir_);
 }
 
-std::vector<double> VtkSeries::times() const {
-  std::vector<double> t;
-  for (const Entry& e : entries_) t.push_back(e.time);
-  return t;
+void VtkSeries::restore(const std::vector<SnapshotRecord>& records) {
+  records_ = records;
 }
 
-namespace {
-std::string stamp(std::size_t k) {
-  return fmt::format("{:06d}", k);
-}
-}  // namespace
-
-void VtkSeries::restore(const std::vector<double>& times) {
-  entries_.clear();
-  for (std::size_t k = 0; k < times.size(); ++k)
-    entries_.push_back({times[k], "particles_" + stamp(k) + ".vtp", "contacts_" + stamp(k) + ".vtp"});
+void VtkSeries::write(const dem::World& w, const SnapshotInfo& info, const analysis::ParticleMotion* motion) {
+  const std::size_t k = records_.size();
+  write_file_atomic(dir_ / particles_file(k), particles_vtp(w, info, motion));
+  write_file_atomic(dir_ / contacts_file(k), contacts_vtp(w, info));
+  records_.push_back({w.step_count(), w.time(), info});
+  write_index();
 }
 
-void VtkSeries::write(const dem::World& w) {
-  const std::size_t k = entries_.size();
-  Entry e{w.time(), "particles_" + stamp(k) + ".vtp", "contacts_" + stamp(k) + ".vtp"};
-  write_file_atomic(dir_ / e.particles, particles_vtp(w));
-  write_file_atomic(dir_ / e.contacts, contacts_vtp(w));
-  entries_.push_back(e);
-  std::ostringstream os;
-  os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
-  for (const Entry& x : entries_) {
-    os << fmt::format("<DataSet timestep=\"{}\" part=\"0\" file=\"{}\"/>\n", x.time, x.particles);
-    os << fmt::format("<DataSet timestep=\"{}\" part=\"1\" file=\"{}\"/>\n", x.time, x.contacts);
+// series.pvd over every snapshot (time value: the snapshot's number), series_STAGE.pvd over those of the
+// loading stage (time value: the axial strain, which grows monotonically while the sample shortens), and
+// snapshots.csv.
+void VtkSeries::write_index() const {
+  const char* head = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
+  const char* tail = "</Collection>\n</VTKFile>\n";
+  auto datasets = [](const std::string& time, std::size_t k) {
+    return fmt::format("<DataSet timestep=\"{}\" part=\"0\" file=\"{}\"/>\n", time, particles_file(k)) +
+           fmt::format("<DataSet timestep=\"{}\" part=\"1\" file=\"{}\"/>\n", time, contacts_file(k));
+  };
+  std::string all = head;
+  std::string loading = head;
+  std::string loading_stage;
+  std::ostringstream csv;
+  csv << "snapshot,step,time_s,stage,axial_strain,particles_file,contacts_file\n";
+  for (std::size_t k = 0; k < records_.size(); ++k) {
+    const SnapshotRecord& r = records_[k];
+    all += datasets(std::to_string(k), k);
+    if (r.info.loading) {
+      loading += datasets(format_double(r.info.axial_strain), k);
+      loading_stage = r.info.stage;
+    }
+    csv << k << ',' << r.step << ',' << format_double(r.time_s) << ',' << r.info.stage << ','
+        << (r.info.loading ? format_double(r.info.axial_strain) : "") << ',' << particles_file(k) << ','
+        << contacts_file(k) << '\n';
   }
-  os << "</Collection>\n</VTKFile>\n";
-  write_file_atomic(dir_ / "series.pvd", os.str());
+  write_file_atomic(dir_ / "series.pvd", all + tail);
+  if (!loading_stage.empty()) write_file_atomic(dir_ / ("series_" + loading_stage + ".pvd"), loading + tail);
+  write_file_atomic(dir_ / "snapshots.csv", csv.str());
 }
 
 }  // namespace talus::io

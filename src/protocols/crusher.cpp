@@ -32,6 +32,7 @@ BreakEvent break_event(const dem::World& world, std::uint32_t i, double axial_st
   e.axial_strain = axial_strain;
   e.parent_id = p.id[i];
   e.generation = p.generation[i];
+  e.parent_angle = p.angle[i];
   e.rat = d.rat;
   e.ind = d.ind;
   e.first_mode = d.first.mode;

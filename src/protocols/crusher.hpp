@@ -26,7 +26,8 @@ struct BreakEvent {
   std::int64_t parent_id = 0;
   std::int64_t child_a_id = 0;
   std::int64_t child_b_id = 0;
-  int generation = 0;  // of the parent
+  int generation = 0;         // of the parent
+  double parent_angle = 0.0;  // rad: the parent's angle when it broke (its fragments start at angle 0)
   double rat = 0;
   double ind = 0;
   breakage::FailureMode first_mode = breakage::FailureMode::kNone;

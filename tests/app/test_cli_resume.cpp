@@ -97,6 +97,16 @@ class CliResume : public ::testing::Test {
     for (const char* f : {"history.csv", "breaks.csv", "particles_final.csv", "psd_final.csv"}) {
       EXPECT_EQ(slurp(base_ / "ref" / f), slurp(dir / f)) << f << " differs from the uninterrupted run";
     }
+    // The snapshots too, with their fields measured from the start of shear (the displacement reference
+    // is part of the checkpoint), the series files and the peak snapshot.
+    int n_vtk = 0;
+    for (const auto& e : fs::directory_iterator(base_ / "ref" / "vtk")) {
+      const fs::path name = e.path().filename();
+      EXPECT_EQ(slurp(e.path()), slurp(dir / "vtk" / name)) << "vtk/" << name.string() << " differs";
+      ++n_vtk;
+    }
+    EXPECT_GT(n_vtk, 10);
+    EXPECT_TRUE(fs::exists(dir / "vtk" / "series_shear.pvd"));
   }
   static inline fs::path base_;
   static inline int ref_rc_ = -1;
