@@ -32,6 +32,17 @@ def demo(tmp_path_factory):
     return run_case(tmp_path_factory.mktemp("demo") / "run", "demo.toml", *DEMO_SETS)
 
 
+# The same with a weaker rock (σc = 120 MPa) sheared to 3 %: about two dozen breakage events from 1 % on,
+# for the figures that mark broken particles (about 6 s).
+BREAKING_SETS = ("sample.n_particles=60", "test.axial_strain_max=0.03", "output.vtk_every=100",
+                 'rock.sigma_c=120 MPa')
+
+
+@pytest.fixture(scope="module")
+def breaking(tmp_path_factory):
+    return run_case(tmp_path_factory.mktemp("breaking") / "run", "demo.toml", *BREAKING_SETS)
+
+
 @pytest.fixture(scope="module")
 def study(tmp_path_factory):
     """A sweep of two pressures times three seeds of the 40-particle demo at 2 % strain (about 6 s)."""

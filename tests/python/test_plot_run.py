@@ -158,4 +158,6 @@ def test_talus_plot_draws_every_figure_into_a_folder_with_awkward_characters(dem
     names = sorted(os.listdir(copy / "figures"))
     assert names == sorted(["energy.png", "biaxial_stress_strain.png", "biaxial_stress_ratio.png",
                             "biaxial_volumetric_breakage.png", "biaxial_paths.png", "grading.png",
-                            "assembly_start.png", "assembly_peak.png", "assembly_end.png", "shear.gif"])
+                            "assembly_start.png", "assembly_peak.png", "assembly_end.png", "shear.gif",
+                            "shear_trajectories.png", "shear_nonaffine.png", "shear_rotation.png",
+                            "shear_strain.png"])

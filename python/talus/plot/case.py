@@ -4,7 +4,7 @@ writes them all into `out`."""
 import os
 import sys
 
-from . import assembly, biaxial
+from . import assembly, biaxial, shear_bands
 from .common import column, figure, has_data, log_limits, save
 
 
@@ -89,6 +89,14 @@ def _draw_biaxial(run, out, fmt):
         if snapshot is not None:
             written.append(save(assembly.picture(run, snapshot, title), out,
                                 "assembly_{}.{}".format(moment, fmt)))
+    if shear_bands.has_fields(run):
+        for name, draw_one in (("shear_trajectories", shear_bands.trajectories),
+                               ("shear_nonaffine", shear_bands.nonaffine_map),
+                               ("shear_rotation", shear_bands.rotation_map),
+                               ("shear_strain", shear_bands.strain_map)):
+            written.append(save(draw_one(run), out, "{}.{}".format(name, fmt)))
+    else:
+        print("talus plot: the snapshots hold no displacement field; shear-band figures skipped", file=sys.stderr)
     gif = os.path.join(out, "shear.gif")
     if assembly.animation(run, gif):
         written.append(gif)

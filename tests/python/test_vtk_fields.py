@@ -1,0 +1,102 @@
+"""The binary snapshots of a run (talus.vtk): the appended zlib encoding read back, the series files'
+time values, and the motion fields measured from the start of shear checked against the particles'
+own centroids (the polygons) and against particles_final.csv."""
+import csv
+import os
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+import talus
+from talus import vtk
+
+
+@pytest.fixture(scope="module")
+def run(demo):
+    return talus.load(demo)
+
+
+def pvd_times(path):
+    return [float(d.get("timestep")) for d in ET.parse(path).getroot().iter("DataSet") if d.get("part") == "0"]
+
+
+def test_snapshots_are_binary_appended_and_compressed(run):
+    with open(run.snapshots[0].particles_path, "rb") as f:
+        data = f.read()
+    head = data[:data.index(b"<AppendedData")].decode()
+    assert 'compressor="vtkZLibDataCompressor"' in head and 'header_type="UInt64"' in head
+    assert 'format="ascii"' not in head and head.count('format="appended"') >= 12
+    assert b'<AppendedData encoding="raw">\n_' in data
+
+
+def test_series_time_values(run):
+    folder = os.path.join(run.folder, "vtk")
+    with open(os.path.join(folder, "snapshots.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    # series.pvd: the snapshot number, monotone over every stage.
+    assert pvd_times(os.path.join(folder, "series.pvd")) == [float(r["snapshot"]) for r in rows]
+    # series_shear.pvd: the axial strain of the shear snapshots, rising from 0.
+    shear = [float(r["axial_strain"]) for r in rows if r["stage"] == "shear"]
+    assert pvd_times(os.path.join(folder, "series_shear.pvd")) == shear
+    assert shear[0] == 0.0 and np.all(np.diff(shear) > 0)
+    assert {r["stage"] for r in rows} == {"compaction", "relaxation", "confining", "shear"}
+    assert all(r["axial_strain"] == "" for r in rows if r["stage"] != "shear")
+    steps = [int(r["step"]) for r in rows]
+    assert steps == sorted(steps)
+    # Each file's field data agrees with the index.
+    last = run.snapshots[-1].particles()
+    assert last.field_data["step"][0] == steps[-1]
+    assert last.field_data["axial_strain"][0] == shear[-1]
+    assert "axial_strain" not in run.snapshots[0].particles().field_data
+
+
+def test_motion_fields_zero_before_shear_and_centroid_differences_in_it(run):
+    before = [s for s in run.snapshots if s.stage != "shear"]
+    for s in before[::max(1, len(before) // 5)]:
+        cd = s.particles().cell_data
+        assert not np.any(cd["displacement"]) and not np.any(cd["rotation"])
+    shear = [s for s in run.snapshots if s.stage == "shear"]
+    start, end = shear[0].particles(), shear[-1].particles()
+    assert not np.any(start.cell_data["displacement"])
+    assert np.abs(end.cell_data["displacement"]).max() > 1e-4  # the sample shortened by 4 %
+    assert not np.any(end.cell_data["displacement"][:, 2])
+    # The displacement of a particle there at the start is its centroid's change since. The polygons are
+    # those of the step's start, so a centroid is the polygon's plus the step's velocity times dt (the
+    # leapfrog's x(n+1) = x(n) + dt v(n+1/2)).
+    dt = float(run.history["dt_s"].iloc[-1])
+
+    def centres(p):
+        return p.centroids() + dt * p.cell_data["velocity"][:, :2]
+
+    a = dict(zip(start.cell_data["id"], centres(start)))
+    b = dict(zip(end.cell_data["id"], zip(centres(end), end.cell_data["displacement"][:, :2])))
+    common = [i for i in b if i in a]
+    assert len(common) > 40
+    for i in common:
+        np.testing.assert_allclose(b[i][1], b[i][0] - a[i], rtol=0, atol=1e-12)
+    # And in particles_final.csv's terms: final x, y minus the reference, for the free particles.
+    final = run.particles.set_index("id")
+    for i, d in zip(end.cell_data["id"], end.cell_data["displacement"][:, :2]):
+        if i in final.index and i in a:
+            np.testing.assert_allclose(final.loc[i, ["x", "y"]].to_numpy(dtype=float) - a[i], d, rtol=0,
+                                       atol=1e-12)
+    # The ring particles do not rotate; the free ones do.
+    rot, bnd = end.cell_data["rotation"], end.cell_data["boundary"].astype(bool)
+    assert not np.any(rot[bnd]) and np.abs(rot[~bnd]).max() > 1e-3
+    assert end.cell_data["velocity"].shape == (len(rot), 3)
+
+
+def test_ascii_files_of_older_runs_still_read(tmp_path):
+    p = tmp_path / "old.vtp"
+    p.write_text('<?xml version="1.0"?>\n<VTKFile type="PolyData" version="1.0" byte_order="LittleEndian">\n'
+                 '<PolyData>\n<Piece NumberOfPoints="3" NumberOfPolys="1">\n<Points>\n'
+                 '<DataArray type="Float64" Name="Points" NumberOfComponents="3" format="ascii">'
+                 '0 0 0 1 0 0 0 1 0</DataArray>\n</Points>\n<Polys>\n'
+                 '<DataArray type="Int64" Name="connectivity" format="ascii">0 1 2</DataArray>\n'
+                 '<DataArray type="Int64" Name="offsets" format="ascii">3</DataArray>\n</Polys>\n'
+                 '<CellData>\n<DataArray type="Int64" Name="id" format="ascii">7</DataArray>\n</CellData>\n'
+                 '</Piece>\n</PolyData>\n</VTKFile>\n')
+    d = vtk.PolyData(p)
+    assert d.cell_data["id"].tolist() == [7]
+    np.testing.assert_allclose(d.centroids(), [[1 / 3, 1 / 3]])
