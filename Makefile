@@ -15,7 +15,7 @@ TALUS := build/bin/talus
 # One Debian package per line of need; `make deps` installs only those that are missing.
 DEB_PACKAGES := g++ cmake ninja-build make git pkg-config \
   libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev \
-  libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libfmt-dev \
+  libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libfmt-dev zlib1g-dev \
   libgtest-dev libgmock-dev googletest libbenchmark-dev libomp-dev \
   libopenmpi-dev openmpi-bin clang libclang-rt-dev clang-format \
   python3 python3-numpy python3-matplotlib python3-pil python3-pandas python3-pytest
