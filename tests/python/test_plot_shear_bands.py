@@ -102,11 +102,19 @@ def test_pictures_at_the_peak_and_at_the_end(run):
     assert [a.get_title() for a in axes] == [
         "rotation: peak of sin φ at εa = {:.2f} %".format(100 * peak_strain),
         "rotation: end of shear at εa = {:.2f} %".format(m["end"][1])]
-    # Diverging, symmetric about zero, up to the largest rotation of either picture.
+    # Diverging, symmetric about zero, to the 98th percentile of |rotation| over both pictures' particles.
     bar = fig.axes[-1]
     lo, hi = bar.get_ylim()
-    top = max(np.degrees(np.abs(s.particles().cell_data["rotation"])).max() for s, _ in m.values())
-    assert lo == pytest.approx(-hi) and hi == pytest.approx(top)
+    rot = np.degrees(np.abs(np.concatenate([s.particles().cell_data["rotation"] for s, _ in m.values()])))
+    assert lo == pytest.approx(-hi) and hi == pytest.approx(np.percentile(rot, 98))
+    assert 0 < hi <= rot.max()
+    # Diverging: strong counter-clockwise rotations red, clockwise blue, none (the ring) white.
+    end = [c for c in panels(fig)[1].collections if isinstance(c, PolyCollection)][0].get_facecolor()
+    cd = m["end"][0].particles().cell_data
+    deg = np.degrees(cd["rotation"])
+    assert (end[deg > 0.5 * hi, 0] > end[deg > 0.5 * hi, 2]).all() and (deg > 0.5 * hi).any()
+    assert (end[deg < -0.5 * hi, 2] > end[deg < -0.5 * hi, 0]).all() and (deg < -0.5 * hi).any()
+    assert (end[cd["boundary"] == 1, :3] > 0.9).all()
     assert bar.get_ylabel().startswith("rotation since the start of shear (°")
     for ax, (snap, _) in zip(axes, (m["peak"], m["end"])):
         coll = [c for c in ax.collections if isinstance(c, PolyCollection)][0]

@@ -18,6 +18,9 @@ from .biaxial import case_label, shear_rows
 from .common import column, figure
 
 BROKEN_EDGE = "red"
+# The rotation map's colour range: ± this percentile of |rotation| over both pictures, so that a few small
+# fragments spinning far more than the rest do not wash the map out (those beyond it are saturated).
+ROTATION_PERCENTILE = 98.0
 OUTLINE_GREY = "0.8"
 # Neighbours of a particle for its local deformation gradient: centroids within this many median particle
 # sizes in the reference (start of shear) configuration.
@@ -239,11 +242,11 @@ def nonaffine_map(run):
 
 def rotation_map(run):
     """shear_rotation: at the peak and at the end of shear, each particle filled by its rotation since the
-    start of shear (degrees, counter-clockwise positive), on a diverging colour map symmetric about zero
-    (one range for both pictures)."""
+    start of shear (degrees, counter-clockwise positive), on a diverging colour map symmetric about zero,
+    one range for both pictures: ± rotation_range(run)."""
     fig, axes, panels = _two_panels(run)
     data = [load_fields(run, snap) for _, snap, _ in panels]
-    top = max((float(np.degrees(np.abs(f["rotation"])).max(initial=0.0)) for f in data), default=0.0) or 1.0
+    top = rotation_range(data)
     norm = Normalize(-top, top)
     cmap = colormaps["RdBu_r"]
     for ax, (moment, snap, strain), f in zip(axes, panels, data):
@@ -251,10 +254,19 @@ def rotation_map(run):
         _frame_axes(ax, f["polys"])
         _panel_title(ax, moment, strain, "rotation")
         _legend(ax)
-    fig.colorbar(ScalarMappable(norm, cmap), ax=axes, shrink=0.7,
-                 label="rotation since the start of shear (°, counter-clockwise +)")
+    fig.colorbar(ScalarMappable(norm, cmap), ax=axes, shrink=0.7, extend="both",
+                 label="rotation since the start of shear (°, counter-clockwise +; ±{:g}th percentile)".format(
+                     ROTATION_PERCENTILE))
     fig.suptitle(case_label(run) + ": particle rotation")
     return fig
+
+
+def rotation_range(data):
+    """The rotation map's half range (degrees): the ROTATION_PERCENTILE of |rotation| over the particles of
+    every picture (1 when nothing rotates)."""
+    rot = np.concatenate([np.degrees(np.abs(f["rotation"])) for f in data]) if data else np.zeros(0)
+    top = float(np.percentile(rot, ROTATION_PERCENTILE)) if rot.size else 0.0
+    return top if top > 0 else 1.0
 
 
 def strain_map(run):
