@@ -10,6 +10,7 @@
 
 #include "io/files.hpp"
 #include "io/results.hpp"
+#include "progress_estimate.hpp"
 #include "run_observer.hpp"
 
 namespace talus::app {
@@ -120,6 +121,20 @@ nlohmann::ordered_json summary(const protocols::Case& c, const protocols::RunOut
   return s;
 }
 
+// The one line that ends a run that did not fail: how it ended, where the results are, and for an
+// interrupted run how to continue it.
+std::string stop_message(const protocols::RunOutcome& outcome, const CaseObserver& obs,
+                         const std::filesystem::path& out) {
+  if (!outcome.completed) {
+    return fmt::format(
+        "talus: interrupted at step {} ({} stage) after {}; the checkpoint is saved: "
+        "`talus resume {}` continues the run",
+        outcome.steps, obs.stage(), format_duration(obs.wall_time_s()), out.string());
+  }
+  return fmt::format("talus: completed in {} ({} steps, {}); results in {}",
+                     format_duration(obs.wall_time_s()), outcome.steps, outcome.stop_reason, out.string());
+}
+
 }  // namespace
 
 int run_case_into(const protocols::Case& c, const std::filesystem::path& out, bool quiet,
@@ -153,10 +168,7 @@ int run_case_into(const protocols::Case& c, const std::filesystem::path& out, bo
                s["effective_inertial_number"].get<double>(), 100.0 * s["stress_gap_mean"].get<double>(),
                100.0 * s["boundary_stress_gap_mean"].get<double>());
   }
-  if (!outcome.failed && !quiet) {
-    fmt::print(stderr, "talus: {} ({}) after {} steps; results in {}\n", s["status"].get<std::string>(),
-               outcome.stop_reason, outcome.steps, out.string());
-  }
+  if (!outcome.failed && !quiet) fmt::print(stderr, "{}\n", stop_message(outcome, obs, out));
   return outcome.completed ? 0 : 1;
 }
 

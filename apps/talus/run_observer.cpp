@@ -1,7 +1,6 @@
 #include "run_observer.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <csignal>
@@ -115,9 +114,7 @@ CaseObserver::CaseObserver(const protocols::Case& c, const std::filesystem::path
       history_(open_history(out, resume)),
       breaks_(open_breaks(out, resume)),
       vtk_(out / "vtk"),
-      quiet_(quiet),
-      tty_(isatty(STDERR_FILENO) != 0) {
-  start_ = stage_start_ = last_progress_ = std::chrono::steady_clock::now();
+      meter_(c, quiet, resume ? resume->wall_time_s : 0.0) {
   if (resume) {
     const ObserverState& r = *resume;
     vtk_.restore(r.vtk_times);
@@ -133,7 +130,6 @@ CaseObserver::CaseObserver(const protocols::Case& c, const std::filesystem::path
     n_events_ = r.n_events;
     last_vtk_ = r.last_vtk;
     solid_area_initial_ = r.solid_area_initial;
-    wall_before_ = r.wall_time_s;
   } else {
     breaks_.stream()
         << "step,axial_strain,parent_id,child_a_id,child_b_id,rat,ind,first_mode,first_sf,line_px,line_py,"
@@ -144,7 +140,7 @@ CaseObserver::CaseObserver(const protocols::Case& c, const std::filesystem::path
 }
 
 double CaseObserver::wall_time_s() const {
-  return wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  return meter_.elapsed_s();
 }
 
 void CaseObserver::on_checkpoint(const dem::World& w, const protocols::ProtocolState& st) {
@@ -272,7 +268,6 @@ void CaseObserver::on_step(const dem::World& w, const protocols::StepInfo& info)
   // A row at every output interval and at the first step of every stage; a snapshot at the start of
   // every stage too (the pictures of the start of shear need one).
   const bool new_stage = info.stage != stage_;
-  if (new_stage) stage_start_ = std::chrono::steady_clock::now();
   // In the loading stage also a row at every output.every_strain of axial strain (strain_ is the last
   // row's), so that every confining pressure gets curves of the same resolution.
   const double every_strain = case_.output.every_strain;
@@ -284,7 +279,7 @@ void CaseObserver::on_step(const dem::World& w, const protocols::StepInfo& info)
     last_vtk_ = s;
   }
   last_info_ = info;
-  progress(w, false);
+  meter_.on_step(w, info, strain_, n_events_);
 }
 
 void CaseObserver::on_breaks(const dem::World&, const std::vector<protocols::BreakEvent>& events) {
@@ -310,28 +305,8 @@ void CaseObserver::finish(const dem::World& w) {
   const analysis::GradingCurve final_grading = analysis::grading_curve(
       analysis::sieve_particles(sieves_, w.particles(), w.params().thickness, case_.dem.density));
   io::write_file_atomic(out_ / "psd_final.csv", grading_csv(final_grading));
-  progress(w, true);
-  if (!quiet_ && tty_) std::fputc('\n', stderr);
-}
-
-void CaseObserver::progress(const dem::World& w, bool force) {
-  if (quiet_) return;
-  const auto now = std::chrono::steady_clock::now();
-  const double since = std::chrono::duration<double>(now - last_progress_).count();
-  if (!force && since < (tty_ ? 0.25 : 5.0)) return;
-  last_progress_ = now;
-  const double elapsed = std::chrono::duration<double>(now - start_).count();
-  const double rate = elapsed > 0 ? static_cast<double>(w.step_count()) / elapsed : 0.0;
-  std::string line = fmt::format("{:<11} step {:>9}  particles {:>5}  breaks {:>5}  {:.0f} steps/s",
-                                 last_info_.stage, w.step_count(), w.particles().size_n(), n_events_, rate);
-  if (is_loading_stage(last_info_.stage)) {
-    // ETA from the strain reached so far in this stage (the loading stage runs at a constant rate).
-    const double in_stage = std::chrono::duration<double>(now - stage_start_).count();
-    const double frac = strain_ / case_.test.axial_strain_max;
-    line += fmt::format("  strain {:.2f} %", 100.0 * strain_);
-    if (frac > 0.01) line += fmt::format("  ETA {:.0f} s", std::max(0.0, in_stage * (1.0 - frac) / frac));
-  }
-  std::fprintf(stderr, tty_ ? "\r%-110s" : "%s\n", line.c_str());
+  meter_.on_step(w, last_info_, strain_, n_events_, true);
+  meter_.finish();
 }
 
 }  // namespace talus::app

@@ -1,7 +1,6 @@
 #pragma once
 // The observer of a case run: history rows, breaks.csv, grading curves, VTK snapshots, progress lines,
 // and the peak figures summary.json reports.
-#include <chrono>
 #include <filesystem>
 #include <optional>
 
@@ -9,6 +8,7 @@
 #include "analysis/sample.hpp"
 #include "io/history_writer.hpp"
 #include "io/vtk_writer.hpp"
+#include "progress_meter.hpp"
 #include "protocols/case.hpp"
 #include "protocols/run.hpp"
 
@@ -79,6 +79,8 @@ class CaseObserver : public protocols::Observer {
   const PeakFigures& peak() const { return peak_; }
   const QuasiStaticRecord& quasi_static() const { return quasi_static_; }
   double solid_area_initial() const { return solid_area_initial_; }
+  // The stage of the last step.
+  const std::string& stage() const { return stage_; }
   // Wall-clock seconds of this run, including the part before an interruption it resumed.
   double wall_time_s() const;
 
@@ -87,20 +89,16 @@ class CaseObserver : public protocols::Observer {
   void add_grading_columns(const dem::World& w, analysis::HistoryRow& r);
   void write_peak_snapshot(const dem::World& w, double sin_phi);
   void record_loading_row(const dem::World& w, const protocols::StepInfo& info, analysis::HistoryRow& r);
-  void progress(const dem::World& w, bool force);
 
   const protocols::Case& case_;
   std::filesystem::path out_;
   io::HistoryWriter history_;
   io::AtomicStream breaks_;
   io::VtkSeries vtk_;
-  bool quiet_;
-  bool tty_;
   std::string stage_;
   std::string last_stage_;  // the text last_info_.stage points into
   protocols::StepInfo last_info_;
   double solid_area_initial_ = 0;
-  double wall_before_ = 0;
   std::optional<analysis::SampleReference> ref_;
   analysis::SieveSeries sieves_;
   analysis::GradingCurve initial_grading_;
@@ -110,9 +108,7 @@ class CaseObserver : public protocols::Observer {
   std::int64_t last_row_ = -1;
   std::int64_t n_events_ = 0;
   std::int64_t last_vtk_ = -1;
-  std::chrono::steady_clock::time_point start_;
-  std::chrono::steady_clock::time_point stage_start_;
-  std::chrono::steady_clock::time_point last_progress_;
+  ProgressMeter meter_;
 };
 
 // psd_*.csv: sieve_size_m, percent_passing.

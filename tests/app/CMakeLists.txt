@@ -37,3 +37,8 @@ add_dependencies(test_cli_resume talus)
 talus_add_test(test_cli_bad_input SOURCES test_cli_bad_input.cpp bad_input_rows.cpp LIBS talus_core LABEL integration WHOLE)
 target_compile_definitions(test_cli_bad_input PRIVATE TALUS_BIN="$<TARGET_FILE:talus>")
 add_dependencies(test_cli_bad_input talus)
+
+# The progress line's percentage, ETA and rate as pure functions of what the observer measured.
+talus_add_test(test_progress_estimate SOURCES test_progress_estimate.cpp ${PROJECT_SOURCE_DIR}/apps/talus/progress_estimate.cpp
+               LIBS talus_protocols fmt::fmt)
+target_include_directories(test_progress_estimate PRIVATE ${PROJECT_SOURCE_DIR}/apps/talus)

@@ -26,10 +26,10 @@ using talus_test::slurp;
 namespace {
 
 // The demo case reduced: 60 particles with breakage, 6 % axial strain, a checkpoint every 2000 steps.
-std::vector<std::string> case_args(const fs::path& out) {
+std::vector<std::string> case_args(const fs::path& out, bool quiet = true) {
   return {"run",
           std::string(TALUS_EXAMPLES) + "/demo.toml",
-          "--quiet",
+          quiet ? "--quiet" : "--threads=1",
           "--set",
           "sample.n_particles=60",
           "--set",
@@ -116,19 +116,40 @@ TEST_F(CliResume, KilledInShearAndResumedGivesTheSameFiles) {
   EXPECT_EQ(nlohmann::json::parse(slurp(dir / "summary.json"))["status"], "completed");
 }
 
+// Without --quiet: the stopped run ends with one line that says where it stopped and how to continue it;
+// the resumed run's progress rate is that of its own steps (not the absolute step over its time).
 TEST_F(CliResume, SigtermStopsWithACheckpointAndResumes) {
   ASSERT_EQ(ref_rc_, 0);
   const fs::path dir = base_ / "term";
-  const pid_t pid = spawn(case_args(dir), base_ / "term.log");
+  const pid_t pid = spawn(case_args(dir, false), base_ / "term.log");
   ASSERT_TRUE(wait_for_shear_checkpoint(pid, dir));
   kill(pid, SIGTERM);
   EXPECT_EQ(wait_exit(pid), 1) << slurp(base_ / "term.log");
   const auto s = nlohmann::json::parse(slurp(dir / "summary.json"));
   EXPECT_EQ(s["status"], "interrupted");
   EXPECT_TRUE(fs::exists(dir / "checkpoint" / "state.bin"));
-  EXPECT_EQ(talus_test::talus("resume " + dir.string() + " --quiet", base_ / "term_resume.log"), 0)
+  const std::string log = slurp(base_ / "term.log");
+  const std::string stop =
+      "talus: interrupted at step " + std::to_string(s["steps"].get<long>()) + " (shear stage) after ";
+  EXPECT_NE(log.find(stop), std::string::npos) << log;
+  EXPECT_NE(log.find("`talus resume " + dir.string() + "` continues the run\n"), std::string::npos) << log;
+  EXPECT_EQ(log.find("(interrupted)"), std::string::npos) << log;
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(talus_test::talus("resume " + dir.string(), base_ / "term_resume.log"), 0)
       << slurp(base_ / "term_resume.log");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   expect_same_results(dir);
+  // The last progress line's rate against the resumed steps over the command's whole time (which also
+  // loads the checkpoint and writes the results, so the true stepping rate is somewhat higher).
+  const std::string resumed = slurp(base_ / "term_resume.log");
+  const auto end = resumed.rfind(" steps/s");
+  ASSERT_NE(end, std::string::npos) << resumed;
+  const double rate = std::stod(resumed.substr(resumed.rfind(' ', end - 1) + 1));
+  const auto done = nlohmann::json::parse(slurp(dir / "summary.json"))["steps"].get<long>();
+  const double own = static_cast<double>(done - s["steps"].get<long>()) / seconds;
+  EXPECT_GT(rate, 0.5 * own) << resumed;
+  EXPECT_LT(rate, 3.0 * own) << resumed;
+  EXPECT_NE(resumed.find("talus: completed in "), std::string::npos) << resumed;
 }
 
 TEST_F(CliResume, CorruptNewestCheckpointFallsBackToThePreviousOne) {
