@@ -8,6 +8,7 @@
 
 #include "bench.hpp"
 #include "bench_fea.hpp"
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
 
@@ -80,7 +81,7 @@ void register_bench_command(CLI::App& app) {
   auto opts = std::make_shared<BenchOptions>();
   CLI::App* cmd = app.add_subcommand("bench", "Run built-in performance scenarios");
   cmd->add_option("--scenario", opts->names, "Scenario name (repeatable; default: all)");
-  cmd->add_option("--threads", opts->threads, "OpenMP threads")->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", opts->threads, "OpenMP threads")->check(talus::app::integer_at_least(1));
   cmd->add_flag("--json", opts->json, "One JSON object per scenario on stdout");
   cmd->add_flag("--list", opts->list, "List the scenarios");
   cmd->callback([opts]() { run(*opts); });

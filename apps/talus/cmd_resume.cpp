@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "case_runner.hpp"
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "io/case_config.hpp"
@@ -69,7 +70,7 @@ void register_resume_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("resume", "Continue an interrupted run from its last checkpoint");
   cmd->add_option("dir", opts->dir, "Result folder of the interrupted run")->required();
   cmd->add_option("--threads", opts->threads, "OpenMP threads (results do not depend on it)")
-      ->check(CLI::PositiveNumber);
+      ->check(talus::app::integer_at_least(1));
   cmd->add_flag("--quiet", opts->quiet, "No progress output");
   cmd->callback([opts]() {
     const int rc = resume(*opts);

@@ -2,6 +2,7 @@
 #include <filesystem>
 
 #include "case_runner.hpp"
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "io/case_config.hpp"
 #include "io/files.hpp"
@@ -39,7 +40,7 @@ void register_run_command(CLI::App& app) {
   cmd->add_option("case", opts->case_file, "Case config file (TOML)")->required();
   cmd->add_option("--out", opts->out, "Output folder (default out/<case file stem>)");
   cmd->add_option("--threads", opts->threads, "OpenMP threads (overrides run.threads)")
-      ->check(CLI::PositiveNumber);
+      ->check(talus::app::integer_at_least(1));
   cmd->add_option("--set", opts->overrides, "Override a config key: --set KEY=VALUE (repeatable)");
   cmd->add_flag("--force", opts->force, "Overwrite an output folder that already holds results");
   cmd->add_flag("--quiet", opts->quiet, "No progress output");

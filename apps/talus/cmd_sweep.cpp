@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "case_processes.hpp"
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "io/files.hpp"
@@ -281,9 +282,9 @@ void register_sweep_command(CLI::App& app) {
   cmd->add_option("sweep", opts->file, "Sweep file (TOML)")->required();
   cmd->add_option("--out", opts->out, "Output folder (default out/<sweep file stem>)");
   cmd->add_option("--jobs", opts->jobs, "Cases run side by side, per MPI rank (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(talus::app::integer_at_least(1));
   cmd->add_option("--threads", opts->threads, "OpenMP threads of each case (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(talus::app::integer_at_least(1));
   cmd->add_option("--part", opts->part, "Run only part I of N: cases I, I + N, ... (no sweep.csv)");
   cmd->add_flag("--force", opts->force, "Rerun every case, also those already completed");
   cmd->add_flag("--quiet", opts->quiet, "No progress output (failures are still reported)");

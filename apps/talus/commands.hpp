@@ -9,3 +9,4 @@ void register_plot_command(CLI::App& app);
 void register_fea_command(CLI::App& app);
 void register_calibrate_command(CLI::App& app);
 void register_sweep_command(CLI::App& app);
+void register_report_command(CLI::App& app);

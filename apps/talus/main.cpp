@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "cli_checks.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
 
@@ -17,6 +18,11 @@ int main(int argc, char** argv) {
   register_bench_command(app);
   register_plot_command(app);
   register_sweep_command(app);
+  register_report_command(app);
+  if (const auto unknown = talus::app::unknown_command(app, argc, argv)) {
+    std::fprintf(stderr, "talus: error: %s\n", unknown->c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -27,6 +33,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::RuntimeError& e) {
     return e.get_exit_code();  // a command that already reported its failure
+  } catch (const CLI::ValidationError& e) {
+    std::fprintf(stderr, "talus: error: %s\n", e.what());  // the check's message says what was expected
+    return 2;
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "talus: error: %s (see talus --help)\n", e.what());
     return 2;

@@ -114,7 +114,8 @@ ProgressEstimate estimate_progress(std::int64_t step, std::span<const StageOutlo
   e.eta_known = true;
   e.eta_s = left > 0.0 ? left / rate : 0.0;
   const bool now_checks = !stages.empty() && stages.front().checks_breakage;
-  for (const StageOutlook& s : stages) e.eta_lower_bound = e.eta_lower_bound || (s.checks_breakage && !now_checks);
+  for (const StageOutlook& s : stages)
+    e.eta_lower_bound = e.eta_lower_bound || (s.checks_breakage && !now_checks);
   return e;
 }
 

@@ -72,8 +72,8 @@ struct StageOutlook {
 std::vector<StageOutlook> stage_outlook(const protocols::Case& c, const RunMeasurements& m);
 
 struct ProgressEstimate {
-  bool known = false;  // false: some stage cannot be estimated yet (no percentage, no ETA)
-  double percent = 0;  // of the run's steps
+  bool known = false;      // false: some stage cannot be estimated yet (no percentage, no ETA)
+  double percent = 0;      // of the run's steps
   bool eta_known = false;  // false: no rate measured yet
   double eta_s = 0;
   bool eta_lower_bound = false;  // stages with breakage checks are still to come at an unmeasured rate

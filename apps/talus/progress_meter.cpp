@@ -28,7 +28,8 @@ double ProgressMeter::elapsed_s() const {
   return wall_before_ + std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
-StageMeasure ProgressMeter::measure(const dem::World& w, const protocols::StepInfo& info, double strain) const {
+StageMeasure ProgressMeter::measure(const dem::World& w, const protocols::StepInfo& info,
+                                    double strain) const {
   const std::string_view s = info.stage;
   if (s == "compaction") {
     double solid = 0.0;

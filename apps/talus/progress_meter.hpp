@@ -44,7 +44,7 @@ class ProgressMeter {
   std::string stage_;
   std::int64_t stage_seq_ = -1;
   std::int64_t stage_first_step_ = 0;
-  double peak_kinetic_energy_ = 0;  // deposition: the peak seen by this process
+  double peak_kinetic_energy_ = 0;      // deposition: the peak seen by this process
   std::vector<ProgressSample> window_;  // the last kWindow seconds, oldest first
 };
 

@@ -29,7 +29,7 @@ void read_sample(TomlView t, dem::GenerationParams& g, double& thickness) {
                    : dist == "log_uniform" ? dem::SizeDistribution::kLogUniform
                                            : dem::SizeDistribution::kGradation;
   if (g.distribution == dem::SizeDistribution::kGradation) {
-    const std::vector<Vec2> pts = t.points("gradation", Dim::kNone);
+    const std::vector<Vec2> pts = t.points("gradation", Dim::kLength, Dim::kNone);
     if (pts.size() < 2)
       t.fail("gradation", "needs at least two [size_m, percent_passing] points", "[[size_m, percent], ...]");
     for (std::size_t k = 0; k < pts.size(); ++k) {

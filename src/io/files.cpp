@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
 #include <system_error>
+#include <vector>
 
 #include "core/error.hpp"
 
@@ -59,19 +62,53 @@ void AtomicStream::commit() {
   if (ec) throw RunError("cannot rename " + tmp_.string() + ": " + ec.message());
 }
 
+bool is_result_entry(const std::string& name) {
+  // Every name written into an output folder by talus run, resume, fea, calibrate, sweep, plot and report
+  // (INTERFACE.md), and their atomic writers' hidden temporaries ".NAME.tmp".
+  static const std::set<std::string> kNames = {"config.resolved.toml",
+                                               "summary.json",
+                                               "history.csv",
+                                               "breaks.csv",
+                                               "particles_final.csv",
+                                               "psd_initial.csv",
+                                               "psd_final.csv",
+                                               "vtk",
+                                               "checkpoint",
+                                               "figures",
+                                               "report.html",
+                                               "result.json",
+                                               "elements.csv",
+                                               "mesh.vtu",
+                                               "calibration.csv",
+                                               "sweep.csv",
+                                               "sweep_aggregate.csv",
+                                               "sweep.resolved.toml",
+                                               "logs",
+                                               ".sweep"};
+  if (kNames.count(name)) return true;
+  const std::string tmp = ".tmp";
+  return name.size() > 1 + tmp.size() && name.front() == '.' && name.ends_with(tmp) &&
+         kNames.count(name.substr(1, name.size() - 1 - tmp.size()));
+}
+
 void prepare_output_dir(const fs::path& dir, bool force) {
   std::error_code ec;
   if (fs::exists(dir, ec)) {
     if (!fs::is_directory(dir, ec)) {
       throw InputError({dir.string(), 0, {}}, "output path exists and is not a folder", "a folder");
     }
-    if (!fs::is_empty(dir, ec)) {
-      if (!force) {
-        throw InputError({dir.string(), 0, {}}, "output folder already holds results",
-                         "a new or empty folder, or --force to overwrite");
-      }
-      for (const auto& entry : fs::directory_iterator(dir)) fs::remove_all(entry.path());
+    std::vector<fs::path> results;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      if (is_result_entry(entry.path().filename().string())) results.push_back(entry.path());
     }
+    std::sort(results.begin(), results.end());
+    if (!results.empty() && !force) {
+      throw InputError({dir.string(), 0, {}},
+                       "output folder already holds results (" + results.front().filename().string() +
+                           (results.size() > 1 ? ", ..." : "") + ")",
+                       "a new folder, one without results, or --force to overwrite them");
+    }
+    for (const fs::path& p : results) fs::remove_all(p);
   }
   fs::create_directories(dir, ec);
   if (ec) throw RunError("cannot create output folder " + dir.string() + ": " + ec.message());

@@ -31,8 +31,12 @@ class AtomicStream {
   std::ofstream out_;
 };
 
-// Creates `dir` if needed. Throws InputError if it is a non-empty folder and `force` is false; with
-// `force`, removes what is in it first.
+// Whether a folder entry's name is one that a talus command writes (a result file or folder, or the hidden
+// temporary of one): the entries an output folder is refused for, and the ones --force removes.
+bool is_result_entry(const std::string& name);
+
+// Creates `dir` if needed. Throws InputError if it holds results (is_result_entry) and `force` is false;
+// with `force`, removes those first. Anything else in it (the case file, notes) is left as it is.
 void prepare_output_dir(const std::filesystem::path& dir, bool force);
 
 // Shortest decimal text that reads back to the same double (empty for "no value").

@@ -355,11 +355,11 @@ std::vector<std::string> column_order(std::vector<Entry> keys) {
   return out;
 }
 
-// load_case reports a bad override at the base file with no line (the value came from `--set`); the
-// user wrote it in the sweep file, so that is where the message points.
+// load_case reports a bad override at `--set` (the value came from an override); the user wrote it in the
+// sweep file, so that is where the message points.
 InputError in_sweep_file(const InputError& e, const SweepPlan& plan, const SweepCase& c) {
   const InputLocation& w = e.where();
-  if (w.file != plan.base.string() || w.line != 0 || w.key.empty()) return e;
+  if (w.file != "--set" || w.key.empty()) return e;
   for (auto o = c.overrides.rbegin(); o != c.overrides.rend(); ++o) {
     if (o->key != w.key && !o->key.starts_with(w.key + ".")) continue;
     const std::string prefix = w.file + ": " + w.key + ": ";

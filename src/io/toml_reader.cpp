@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 namespace talus::io {
@@ -93,6 +94,7 @@ std::string TomlView::path(std::string_view key) const {
 }
 
 int TomlView::line_of(std::string_view key) const {
+  if (doc_->overridden_.count(path(key))) return 0;
   if (table_) {
     if (const toml::node* n = table_->get(key)) return static_cast<int>(n->source().begin.line);
     return static_cast<int>(table_->source().begin.line);
@@ -101,6 +103,7 @@ int TomlView::line_of(std::string_view key) const {
 }
 
 std::string TomlView::file_of(std::string_view key) const {
+  if (doc_->overridden_.count(path(key))) return "--set";
   if (table_) {
     if (const toml::node* n = table_->get(key); n && n->source().path) return *n->source().path;
   }
@@ -281,7 +284,7 @@ Vec2 TomlView::point(std::string_view key, Dim dim, std::optional<Vec2> def) {
   return {v[0], v[1]};
 }
 
-std::vector<Vec2> TomlView::points(std::string_view key, Dim dim) {
+std::vector<Vec2> TomlView::points(std::string_view key, Dim dim_x, Dim dim_y) {
   const toml::node* n = get(key);
   std::vector<Vec2> out;
   if (!n) return out;
@@ -299,6 +302,7 @@ std::vector<Vec2> TomlView::points(std::string_view key, Dim dim) {
       } else if (c.is_floating_point()) {
         xy[k] = *c.value_exact<double>();
       } else if (c.is_string()) {
+        const Dim dim = k == 0 ? dim_x : dim_y;
         std::string why;
         auto q = parse_quantity(*c.value_exact<std::string>(), dim, &why);
         if (!q) fail(key, why, accepted_units(dim));
@@ -343,8 +347,11 @@ void TomlView::finish() const {
     const std::string key(k.str());
     if (known_.count(key)) continue;
     const std::string near = nearest(key, known_);
-    throw InputError({v.source().path ? *v.source().path : doc_->file_,
-                      static_cast<int>(k.source().begin.line), path(key)},
+    const bool set = doc_->overridden_.count(path(key)) > 0;
+    throw InputError({set               ? std::string("--set")
+                      : v.source().path ? *v.source().path
+                                        : doc_->file_,
+                      set ? 0 : static_cast<int>(k.source().begin.line), path(key)},
                      "unknown key" + (near.empty() ? std::string{} : "; did you mean '" + path(near) + "'?"),
                      known_.empty() ? std::string{"no keys here"} : "a key listed in docs/config.md");
   }
@@ -378,6 +385,23 @@ TomlDocument TomlDocument::load(const std::string& path) {
   return parse(text, path);
 }
 
+namespace {
+// `KEY = 4 MPa` (a number and a unit, unquoted) is a TOML syntax error: the hint to write it as a
+// string, `KEY = "4 MPa"`, for the line that has one (empty otherwise).
+std::string unquoted_unit_hint(const std::string& text, int line) {
+  std::istringstream in(text);
+  std::string l;
+  for (int k = 0; k < line && std::getline(in, l); ++k) {
+  }
+  static const std::regex kValueWithUnit(
+      R"(^\s*([A-Za-z0-9_."-]+)\s*=\s*([-+]?[0-9][0-9_.]*(?:[eE][-+]?[0-9]+)?)\s*([A-Za-z%][A-Za-z0-9/%^*.]*)\s*(#.*)?$)");
+  std::smatch m;
+  if (line <= 0 || !std::regex_match(l, m, kValueWithUnit)) return {};
+  return "; a value with a unit is a string in quotes: " + m[1].str() + " = \"" + m[2].str() + " " +
+         m[3].str() + "\"";
+}
+}  // namespace
+
 TomlDocument TomlDocument::parse(std::string_view text_view, const std::string& name) {
   const std::string text(text_view);
   if (looks_binary(text)) throw InputError({name, 0, {}}, "is a binary file, not TOML text", "a TOML file");
@@ -389,8 +413,10 @@ TomlDocument TomlDocument::parse(std::string_view text_view, const std::string& 
   try {
     *doc.table_ = toml::parse(text, name);
   } catch (const toml::parse_error& e) {
-    throw InputError({name, static_cast<int>(e.source().begin.line), {}},
-                     "TOML syntax error: " + std::string(e.description()), "valid TOML");
+    const int line = static_cast<int>(e.source().begin.line);
+    throw InputError({name, line, {}},
+                     "TOML syntax error: " + std::string(e.description()) + unquoted_unit_hint(text, line),
+                     "valid TOML");
   }
   return doc;
 }
@@ -421,9 +447,12 @@ void TomlDocument::set_override(std::string_view assignment) {
     auto [it, inserted] = t->insert(part, toml::table{});
     if (!it->second.is_table())
       throw InputError({"--set", 0, key}, "'" + part + "' is not a table", "a dotted key");
+    const std::string done(parent.substr(0, parent.size() - rest.size() - (rest.empty() ? 0 : 1)));
+    if (inserted) overridden_.insert(done);
     t = it->second.as_table();
   }
   t->insert_or_assign(leaf, *parsed.get("v"));
+  overridden_.insert(key);
 }
 
 TomlView TomlDocument::root() {

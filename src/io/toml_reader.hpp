@@ -45,7 +45,9 @@ class TomlView {
   std::string choice(std::string_view key, std::initializer_list<std::string_view> allowed,
                      std::optional<std::string> def = std::nullopt);
   Vec2 point(std::string_view key, Dim dim, std::optional<Vec2> def = std::nullopt);
-  std::vector<Vec2> points(std::string_view key, Dim dim);
+  std::vector<Vec2> points(std::string_view key, Dim dim) { return points(key, dim, dim); }
+  // Pairs whose two coordinates are different quantities (a sieve size and a percentage).
+  std::vector<Vec2> points(std::string_view key, Dim dim_x, Dim dim_y);
   std::vector<double> numbers(std::string_view key, Dim dim);
   // A sub-table; an empty view (every getter falls back to its default) when absent.
   TomlView table(std::string_view key);
@@ -87,7 +89,8 @@ class TomlDocument {
   ~TomlDocument();
 
   // Applies a `--set KEY=VALUE` override before reading: VALUE is parsed as a TOML value, and taken as
-  // a plain string when it is not one (so `--set test.boundary=walls` works).
+  // a plain string when it is not one (so `--set test.boundary=walls` works). A message about the value
+  // (or a table the override created) names `--set` as its file, with no line.
   void set_override(std::string_view assignment);
   TomlView root();
   const std::string& file() const { return file_; }
@@ -101,6 +104,7 @@ class TomlDocument {
   std::string file_;
   std::unique_ptr<toml::table> table_;
   std::unique_ptr<toml::table> resolved_;
+  std::set<std::string> overridden_;  // dotted paths of the values and tables --set put in
 };
 
 // Levenshtein-nearest candidate, for "did you mean" suggestions (empty when nothing is close).

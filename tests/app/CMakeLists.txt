@@ -34,7 +34,7 @@ target_compile_definitions(test_cli_resume PRIVATE TALUS_BIN="$<TARGET_FILE:talu
 add_dependencies(test_cli_resume talus)
 
 # Bad input end to end (issue 7): one table row per bad input; exit 2, one line, nothing written.
-talus_add_test(test_cli_bad_input SOURCES test_cli_bad_input.cpp bad_input_rows.cpp LIBS talus_core LABEL integration WHOLE)
+talus_add_test(test_cli_bad_input SOURCES test_cli_bad_input.cpp bad_input_rows.cpp bad_input_rows_cli.cpp LIBS talus_core LABEL integration WHOLE)
 target_compile_definitions(test_cli_bad_input PRIVATE TALUS_BIN="$<TARGET_FILE:talus>")
 add_dependencies(test_cli_bad_input talus)
 

@@ -83,11 +83,7 @@ std::vector<Row> bad_input_rows() {
        .content = kOneMpa + "confining_presure = \"1 MPa\"\n",
        .at = "confining_presure",
        .expect = {"test.confining_presure: unknown key; did you mean 'test.confining_pressure'?"}},
-      {.name = "run_unknown_key_from_set",
-       .command = "run",
-       .content = "name = \"x\"\n",
-       .expect = {"sample.d_mni: unknown key; did you mean 'sample.d_min'?"},
-       .args = "--set sample.d_mni=0.002"},
+
       // ---- wrong types
       {.name = "run_string_for_integer",
        .command = "run",
@@ -196,11 +192,7 @@ std::vector<Row> bad_input_rows() {
        .content = "[sample]\nseed = -1\n",
        .at = "seed",
        .expect = {"sample.seed: value -1 is out of range", "(expected an integer >= 0)"}},
-      {.name = "run_out_of_range_from_set",
-       .command = "run",
-       .content = "name = \"x\"\n",
-       .expect = {"sample.d_min: value -1 m is out of range", "(expected > 0 m)"},
-       .args = "--set sample.d_min=-1"},
+
       // ---- units that do not fit the quantity
       {.name = "run_mass_for_pressure",
        .command = "run",
@@ -326,18 +318,6 @@ std::vector<Row> bad_input_rows() {
        .input = Input::kPath,
        .content = "/dev/zero",
        .expect = {"is larger than 64 MiB, not an input file", "(expected a TOML file)"}},
-      {.name = "run_malformed_set",
-       .command = "run",
-       .content = "name = \"x\"\n",
-       .expect = {"nonsense: not of the form KEY=VALUE", "(expected --set KEY=VALUE)"},
-       .args = "--set nonsense",
-       .file = "--set"},
-      {.name = "run_set_into_a_value",
-       .command = "run",
-       .content = "name = \"x\"\n",
-       .expect = {"name.x: 'name' is not a table", "(expected a dotted key)"},
-       .args = "--set name.x=1",
-       .file = "--set"},
 
       // ---- talus fea: FE-spec polygons
       {.name = "fea_non_convex_polygon",

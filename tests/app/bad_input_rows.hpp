@@ -13,6 +13,7 @@ enum class Input {
   kDirectory,  // an empty folder where a file is expected
   kFolder,     // resume: a folder holding `files`
   kPath,       // the path in `content` as it is (a device)
+  kNone,       // no input: the command line is `command` and `args` alone
 };
 
 struct Row {
@@ -27,7 +28,7 @@ struct Row {
   int exit_code = 2;
   std::string args;  // extra arguments (--set overrides)
   // The FILE the message must start with when it is not the input path; a path relative to the input
-  // folder (kFolder), or "--set".
+  // folder (kFolder), "--set" or an option's name. With kNone and no `file` the message names no file.
   std::string file;
   // Set while the current code gets this row wrong and the fix lies outside the loaders: the row still
   // runs, and its problems are printed as a KNOWN BUG instead of failing; it fails once the row passes,
@@ -36,5 +37,7 @@ struct Row {
 };
 
 std::vector<Row> bad_input_rows();
+// The rows of the command line itself: commands, option values and --set (bad_input_rows_cli.cpp).
+std::vector<Row> command_line_rows();
 
 }  // namespace talus_test

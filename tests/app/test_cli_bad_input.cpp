@@ -78,9 +78,11 @@ std::vector<std::string> check(const Row& row) {
     case Input::kPath:
       input = row.content;
       break;
+    case Input::kNone:
+      break;
   }
   const fs::path out = dir / "out";
-  std::string args = row.command + " '" + input.string() + "'";
+  std::string args = row.input == Input::kNone ? row.command : row.command + " '" + input.string() + "'";
   if (row.command == "run") args += " --out '" + out.string() + "' --quiet";
   if (row.command == "fea") args += " --out '" + out.string() + "' --quiet";
   if (row.command == "calibrate") args += " --out '" + out.string() + "' --quiet --no-plot";
@@ -106,13 +108,15 @@ std::vector<std::string> check(const Row& row) {
   if (count_lines(err) != 1 || err.back() != '\n')
     problems.push_back("stderr is not exactly one line: '" + err + "'");
   const std::string prefix = "talus: error: ";
-  std::string file = row.file.empty()              ? input.string()
-                     : row.input == Input::kFolder ? (input / row.file).string()
-                                                   : row.file;
+  std::string file = !row.file.empty()           ? row.file
+                     : row.input == Input::kNone ? std::string{}
+                                                 : input.string();
+  if (!row.file.empty() && row.input == Input::kFolder) file = (input / row.file).string();
   const std::string& text = row.input == Input::kFolder ? row.files.front().second : row.content;
   const std::size_t line = row.at.empty() ? 0 : line_of(text, row.at);
   if (!row.at.empty() && line == 0) problems.push_back("the row's `at` text is not in its content");
-  const std::string location = prefix + file + (line ? ":" + std::to_string(line) : std::string{}) + ": ";
+  const std::string location =
+      file.empty() ? prefix : prefix + file + (line ? ":" + std::to_string(line) : std::string{}) + ": ";
   if (err.rfind(location, 0) != 0)
     problems.push_back("message does not start with '" + location + "': " + err);
   for (const std::string& e : row.expect) {
@@ -141,7 +145,13 @@ TEST_P(BadInput, ExitsTwoWithOneLineAndWritesNothing) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Table, BadInput, ::testing::ValuesIn(bad_input_rows()),
+std::vector<Row> all_rows() {
+  std::vector<Row> rows = bad_input_rows();
+  for (Row& r : talus_test::command_line_rows()) rows.push_back(std::move(r));
+  return rows;
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, BadInput, ::testing::ValuesIn(all_rows()),
                          [](const ::testing::TestParamInfo<Row>& p) { return p.param.name; });
 
 // The scratch folders stay for a look when something failed.
@@ -155,7 +165,7 @@ const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new RemoveScrat
 
 TEST(BadInputTable, RowNamesAreUnique) {
   std::set<std::string> names;
-  for (const Row& r : bad_input_rows()) EXPECT_TRUE(names.insert(r.name).second) << r.name;
+  for (const Row& r : all_rows()) EXPECT_TRUE(names.insert(r.name).second) << r.name;
 }
 
 }  // namespace

@@ -126,6 +126,24 @@ TEST_F(CliRun, RefusesToOverwriteResultsAndAcceptsForce) {
   EXPECT_NE(slurp(d / "config.resolved.toml").find("max_steps = 60"), std::string::npos);
 }
 
+// A folder that holds only the user's input files is not refused: the case file run from inside its own
+// output folder stays, and its results are written beside it; --force later keeps it too.
+TEST_F(CliRun, AFolderWithOnlyInputFilesIsUsed) {
+  const fs::path d = kRoot / "inputs_only";
+  fs::create_directories(d);
+  fs::copy_file(fs::path(TALUS_EXAMPLES) / "deposition.toml", d / "case.toml");
+  std::ofstream(d / "notes.txt") << "seed 1 for the paper\n";
+  const std::string args = "run " + (d / "case.toml").string() + " --quiet --set sample.n_particles=10" +
+                           " --set test.max_steps=50 --out " + d.string();
+  EXPECT_EQ(talus(args, kRoot / "inputs.log"), 0) << slurp(kRoot / "inputs.log");
+  EXPECT_TRUE(fs::exists(d / "summary.json"));
+  EXPECT_EQ(talus(args, kRoot / "inputs2.log"), 2);  // now it holds results
+  EXPECT_NE(slurp(kRoot / "inputs2.log").find("already holds results ("), std::string::npos);
+  EXPECT_EQ(talus(args + " --force", kRoot / "inputs3.log"), 0) << slurp(kRoot / "inputs3.log");
+  EXPECT_EQ(slurp(d / "case.toml"), slurp(fs::path(TALUS_EXAMPLES) / "deposition.toml"));
+  EXPECT_EQ(slurp(d / "notes.txt"), "seed 1 for the paper\n");
+}
+
 TEST_F(CliRun, BadInputExitsTwoWithOneLineAndWritesNothing) {
   const fs::path bad = kRoot / "bad.toml";
   std::ofstream(bad) << "[sample]\nn_particles = -5\n";

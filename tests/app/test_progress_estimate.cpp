@@ -14,9 +14,9 @@ using talus::app::estimate_progress;
 using talus::app::format_duration;
 using talus::app::ProgressSample;
 using talus::app::RunMeasurements;
+using talus::app::stage_outlook;
 using talus::app::StageMeasure;
 using talus::app::StageOutlook;
-using talus::app::stage_outlook;
 using talus::app::steps_to_target;
 namespace protocols = talus::protocols;
 
@@ -34,7 +34,7 @@ TEST(StepsToTarget, LinearExtrapolationOfTheRecentPace) {
   EXPECT_DOUBLE_EQ(steps_to_target({0.05, 0.2, 1e-5}), 15000.0);
   EXPECT_DOUBLE_EQ(steps_to_target({3.0, 1.2, -1e-4}), 18000.0);  // a falling specific volume
   EXPECT_EQ(steps_to_target({0.2, 0.2, 1e-5}), 0.0);
-  EXPECT_LT(steps_to_target({0.05, 0.2, 0.0}), 0.0);   // no pace yet
+  EXPECT_LT(steps_to_target({0.05, 0.2, 0.0}), 0.0);    // no pace yet
   EXPECT_LT(steps_to_target({0.05, 0.2, -1e-5}), 0.0);  // moving away
 }
 

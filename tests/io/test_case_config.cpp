@@ -30,6 +30,24 @@ TEST(CaseConfig, DefaultsAndUnits) {
   EXPECT_DOUBLE_EQ(c.value.dem.gravity.y, -9.81);
 }
 
+// A grading curve's sizes are lengths: with units or in m, the same curve; its percentages stay plain.
+TEST(CaseConfig, GradationSizesTakeUnits) {
+  const std::string head = "[sample]\ndistribution = \"gradation\"\n";
+  const LoadedCase with_units = load_case_text(
+      head + "gradation = [[\"1 mm\", 0], [\"0.25 cm\", 40], [0.004, 100]]\n", "case.toml", {});
+  const LoadedCase si =
+      load_case_text(head + "gradation = [[0.001, 0], [0.0025, 40], [0.004, 100]]\n", "case.toml", {});
+  const auto& g = with_units.value.sample.gradation;
+  ASSERT_EQ(g.size(), 3U);
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    EXPECT_DOUBLE_EQ(g[k].size, si.value.sample.gradation[k].size) << k;
+    EXPECT_DOUBLE_EQ(g[k].percent_passing, si.value.sample.gradation[k].percent_passing) << k;
+  }
+  EXPECT_DOUBLE_EQ(with_units.value.sample.d_min, 0.001);
+  EXPECT_DOUBLE_EQ(with_units.value.sample.d_max, 0.004);
+  EXPECT_EQ(with_units.resolved_toml, si.resolved_toml);  // echoed in SI
+}
+
 TEST(CaseConfig, OverridesWinAndAreEchoedInSi) {
   const LoadedCase c = load_case_text(
       "[sample]\nn_particles = 100\n", "case.toml",

@@ -24,6 +24,43 @@ TEST(Files, RefusesAFolderWithResultsUnlessForced) {
   fs::remove_all(dir);
 }
 
+// A folder that holds only the user's own files (the case file beside its results-to-be) is not one that
+// "holds results": it is used as it is, and --force removes only what talus wrote, never those files.
+TEST(Files, InputFilesAreNotResults) {
+  const fs::path dir = talus_test::scratch_path("talus_test_files_inputs");
+  fs::remove_all(dir);
+  fs::create_directories(dir / "notes");
+  std::ofstream(dir / "case.toml") << "name = \"x\"\n";
+  io::prepare_output_dir(dir, false);
+  EXPECT_TRUE(fs::exists(dir / "case.toml"));
+  for (const char* name : {"history.csv", ".history.csv.tmp", "vtk", "report.html"}) {
+    if (std::string(name) == "vtk") {
+      fs::create_directories(dir / name);
+    } else {
+      std::ofstream(dir / name) << "";
+    }
+    try {
+      io::prepare_output_dir(dir, false);
+      ADD_FAILURE() << name << " was not taken for a result";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("already holds results"), std::string::npos) << e.what();
+    }
+    fs::remove_all(dir / name);
+  }
+  std::ofstream(dir / "history.csv") << "step\n";
+  fs::create_directories(dir / "checkpoint");
+  io::prepare_output_dir(dir, true);
+  EXPECT_FALSE(fs::exists(dir / "history.csv"));
+  EXPECT_FALSE(fs::exists(dir / "checkpoint"));
+  EXPECT_TRUE(fs::exists(dir / "case.toml"));
+  EXPECT_TRUE(fs::is_directory(dir / "notes"));
+  EXPECT_TRUE(io::is_result_entry(".summary.json.tmp"));
+  EXPECT_FALSE(io::is_result_entry(".case.toml.tmp"));
+  EXPECT_FALSE(io::is_result_entry(".tmp"));
+  EXPECT_FALSE(io::is_result_entry("history.csv.bak"));
+  fs::remove_all(dir);
+}
+
 TEST(Files, AtomicWriteLeavesNoTemporary) {
   const fs::path dir = talus_test::scratch_path("talus_test_atomic");
   fs::remove_all(dir);
