@@ -10,7 +10,8 @@ namespace talus_test {
 namespace {
 const std::string kCase = "name = \"x\"\n";
 const std::string kCommands = "(expected one of fea, calibrate, run, resume, bench, plot, sweep, report; see";
-const std::string kLengthUnits = "(expected a number in SI or a string with one of the units m, cm, mm, um, km)";
+const std::string kLengthUnits =
+    "(expected a number in SI or a string with one of the units m, cm, mm, um, km)";
 }  // namespace
 
 #pragma GCC diagnostic push
@@ -124,7 +125,8 @@ std::vector<Row> command_line_rows() {
        .expect = {"sample.gradation: unit 'kg' does not fit this quantity", kLengthUnits}},
       {.name = "run_gradation_percent_with_unit",
        .command = "run",
-       .content = "[sample]\ndistribution = \"gradation\"\ngradation = [[\"1 mm\", \"0 mm\"], [\"3 mm\", 100]]\n",
+       .content =
+           "[sample]\ndistribution = \"gradation\"\ngradation = [[\"1 mm\", \"0 mm\"], [\"3 mm\", 100]]\n",
        .at = "gradation =",
        .expect = {"sample.gradation: unit 'mm' does not fit this quantity", "(expected a plain number)"}},
   };
