@@ -27,17 +27,13 @@ namespace {
 
 // The demo case reduced: 60 particles with breakage, 6 % axial strain, a checkpoint every 2000 steps.
 std::vector<std::string> case_args(const fs::path& out, bool quiet = true) {
-  return {"run",
-          std::string(TALUS_EXAMPLES) + "/demo.toml",
-          quiet ? "--quiet" : "--threads=1",
-          "--set",
-          "sample.n_particles=60",
-          "--set",
-          "test.axial_strain_max=0.06",
-          "--set",
-          "output.checkpoint_every=2000",
-          "--out",
-          out.string()};
+  std::vector<std::string> args = {"run",   std::string(TALUS_EXAMPLES) + "/demo.toml",
+                                   "--set", "sample.n_particles=60",
+                                   "--set", "test.axial_strain_max=0.06",
+                                   "--set", "output.checkpoint_every=2000",
+                                   "--out", out.string()};
+  if (quiet) args.push_back("--quiet");
+  return args;
 }
 
 // Starts `talus ARGS` as a child process (stdout and stderr to `log`); returns its pid.

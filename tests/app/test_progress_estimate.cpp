@@ -153,7 +153,7 @@ TEST(EstimateProgress, PercentOfStepsAndEtaAtTheCurrentRate) {
 }
 
 // The rate is the steps over the seconds between samples: right after a resume from step 73932 it is the
-// resumed run's rate, not the absolute step over the process's time (about 40 times too high here).
+// resumed run's rate, not the absolute step over the process's time (about 20 times too high here).
 TEST(CurrentRate, StepsOverSecondsOfTheCurrentStage) {
   std::vector<ProgressSample> w = {{0.25, 73932 + 400, 0, 0.0}, {2.25, 73932 + 3600, 0, 0.0}};
   EXPECT_DOUBLE_EQ(current_rate(w, 0), 1600.0);
