@@ -34,6 +34,7 @@ th { background: #f4f4f4; } td.num { text-align: right; font-variant-numeric: ta
 .figures { display: flex; flex-wrap: wrap; gap: 14px; }
 figure { margin: 0; max-width: 560px; } figure img { max-width: 100%; border: 1px solid #eee; }
 figcaption { font-size: 0.85em; color: #555; }
+.wide { overflow-x: auto; max-width: 100%; }
 details { margin: 4px 0; } summary { cursor: pointer; }
 #viewer { display: flex; flex-wrap: wrap; gap: 16px; align-items: flex-start; }
 #viewer canvas { border: 1px solid #ccc; background: #fff; }
@@ -79,7 +80,8 @@ def frame_table(df):
                 v = v.item()
             cells.append(_cell(v))
         body.append("<tr>{}</tr>".format("".join(cells)))
-    return "<table><tr>{}</tr>{}</table>".format(head, "".join(body))
+    # Wide tables (a sweep's many columns) scroll inside their box rather than widen the page.
+    return '<div class="wide"><table><tr>{}</tr>{}</table></div>'.format(head, "".join(body))
 
 
 def flatten(table, prefix=""):
