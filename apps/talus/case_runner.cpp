@@ -53,6 +53,9 @@ double mean(const std::vector<double>& x) {
 // inertial number at most kMaxInertial on every row, and past 1 % axial strain the mean gap of the internal
 // lateral stress within kMaxGap of the confining pressure and of the boundary's lateral stress.
 constexpr double kMaxInertial = 1e-3;
+// Above this share of the sample in the ring a run warns (a ring takes about 3.6 sqrt(n) of n particles:
+// 19 % of 500, 25 % of 200, 46 % of 60).
+constexpr double kMaxBoundaryShare = 0.3;
 constexpr double kMaxGap = 0.02;
 void add_quasi_static(const QuasiStaticRecord& q, nlohmann::ordered_json& s) {
   const double i_mean = q.rows ? q.inertial_number_sum / static_cast<double>(q.rows) : 0.0;
@@ -101,6 +104,8 @@ nlohmann::ordered_json summary(const protocols::Case& c, const protocols::RunOut
   s["marsal_bg_final"] = peak.marsal_bg;
   if (c.test.kind == protocols::TestKind::kBiaxial) {
     s["n_boundary_particles"] = outcome.n_boundary_particles;
+    s["boundary_particle_share"] =
+        static_cast<double>(outcome.n_boundary_particles) / std::max(c.sample.n_particles, 1);
     s["compaction_converged"] = outcome.compaction_converged;
     s["relaxation_converged"] = outcome.relaxation_converged;
     s["confining_converged"] = outcome.confining_converged;
@@ -167,6 +172,16 @@ int run_case_into(const protocols::Case& c, const std::filesystem::path& out, bo
                "lower test.inertial_number\n",
                s["effective_inertial_number"].get<double>(), 100.0 * s["stress_gap_mean"].get<double>(),
                100.0 * s["boundary_stress_gap_mean"].get<double>());
+  }
+  if (s.contains("boundary_particle_share") &&
+      s["boundary_particle_share"].get<double>() > kMaxBoundaryShare) {
+    // Always said: a ring that takes this much of the sample leaves few particles to measure.
+    fmt::print(
+        stderr,
+        "talus: warning: {} of the {} particles ({:.0f} %) are boundary members of the ring (more than "
+        "{:.0f} %): a larger sample measures the material better\n",
+        outcome.n_boundary_particles, c.sample.n_particles,
+        100.0 * s["boundary_particle_share"].get<double>(), 100.0 * kMaxBoundaryShare);
   }
   if (!outcome.failed && !quiet) fmt::print(stderr, "{}\n", stop_message(outcome, obs, out));
   return outcome.completed ? 0 : 1;

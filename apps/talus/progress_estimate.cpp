@@ -62,7 +62,7 @@ std::vector<StageOutlook> biaxial(const protocols::Case& c, const RunMeasurement
     if (k == 1) out.push_back({"relaxation", std::max(kRelaxationSteps - (now ? steps : 0.0), 0.0)});
     if (k == 2) {
       out.push_back({"confining", std::max(confining_steps - (now ? steps : 0.0), 0.0), true,
-                     breaks && c.test.breakage_in_confining});
+                     breaks && c.breakage.stages[2]});
     }
     if (k == 3) out.push_back(now ? measured(loading_prior("shear", c, m), m) : loading_prior("shear", c, m));
   }

@@ -246,6 +246,12 @@ std::vector<Row> bad_input_rows() {
        .at = "n_particles",
        .expect = {"sample.n_particles: found a number", "(expected an integer)"}},
       // ---- unknown choice values
+      {.name = "run_ring_sample_too_small",
+       .command = "run",
+       .content = "[sample]\nn_particles = 40\n[test]\nkind = \"biaxial\"\n",
+       .at = "n_particles",
+       .expect = {"sample.n_particles: too few particles for a biaxial test bounded by a ring of particles",
+                  "(expected at least 52, or test.boundary = \"walls\")"}},
       {.name = "run_unknown_boundary",
        .command = "run",
        .content = kOneMpa + "boundary = \"rubber\"\n",

@@ -243,16 +243,19 @@ TEST_F(CliBiaxial, GradingAndMarsalFromDefinitions) {
 }
 
 // breakage.stages (METHOD.md 10): with "compaction" listed a weak rock breaks while the walls close in;
-// by default (confining and shear) nothing breaks before the confining stage. The first step of each stage
-// is read from history.csv's first row of it.
+// by default (confining and shear) nothing breaks before the confining stage. Walls throughout (a
+// ring needs more particles, and the fragments of so weak a rock slip out of a small one). The first step of
+// each stage is read from history.csv's first row of it.
 TEST(CliBiaxialStages, BreakageInCompactionOnlyWhenListed) {
   const fs::path dir = talus_test::scratch_path("talus_cli_biaxial_stages");
   fs::remove_all(dir);
   auto run = [&](const std::string& name, const std::string& stages) {
     const std::string args =
         std::string("run ") + TALUS_EXAMPLES +
-        "/demo.toml --quiet --set sample.n_particles=60 --set test.axial_strain_max=0.002 "
-        "--set rock.sigma_c=\"15 MPa\" --set test.confining_pressure=\"4 MPa\" " +
+        "/demo.toml --quiet --set sample.n_particles=30 --set test.axial_strain_max=0.002 "
+        "--set breakage.check_every=5 "
+        "--set rock.sigma_c=\"15 MPa\" --set test.confining_pressure=\"4 MPa\" "
+        "--set test.boundary=walls " +
         stages + " --out " + (dir / name).string();
     EXPECT_EQ(talus_test::talus(args, dir / (name + ".log")), 0) << slurp(dir / (name + ".log"));
     const Table h = read_table(dir / name / "history.csv");

@@ -15,6 +15,7 @@
 #include "analysis/sample.hpp"
 #include "geometry/hull.hpp"
 #include "protocols/biaxial.hpp"
+#include "protocols/box.hpp"
 #include "protocols/run.hpp"
 
 using namespace talus;
@@ -380,6 +381,43 @@ void check_run(const BiaxialRun& r, Boundary boundary) {
 }
 
 }  // namespace
+
+// find_escape names the first free particle whose centroid lies outside the sample's outline: the box of
+// four walls, or the hull of the ring members' centroids; a particle inside, or a boundary member, is none.
+TEST(BiaxialEscape, AFreeParticleOutsideTheOutlineIsNamed) {
+  dem::Particles p;
+  auto add = [&](std::int64_t id, Vec2 c, dem::Motion m) {
+    dem::NewParticle np;
+    np.id = id;
+    np.shape_world = rectangle(0.001, 0.001, c);
+    np.motion = m;
+    dem::append_particle(p, np, 2500.0, 0.01);
+  };
+  add(0, {0.005, 0.005}, dem::Motion::kFree);
+  add(1, {0.012, 0.005}, dem::Motion::kFree);  // right of the box's x = 0.01
+  dem::World boxed(dem::DemParams{}, p, make_box_walls(0.0, 0.01, 0.0, 0.01));
+  const auto escape = find_escape(boxed);
+  ASSERT_TRUE(escape.has_value());
+  EXPECT_NE(escape->find("particle 1 left the specimen"), std::string::npos) << *escape;
+  boxed.particles().position[1] = {0.009, 0.009};
+  EXPECT_FALSE(find_escape(boxed).has_value());
+
+  // A ring of four corner members around (0, 0)-(0.02, 0.02): a free particle at (0.01, 0.01) is inside,
+  // one at (0.03, 0.01) is out.
+  dem::Particles q;
+  std::swap(p, q);
+  add(0, {0.01, 0.01}, dem::Motion::kFree);
+  add(1, {0.0, 0.0}, dem::Motion::kKinematic);
+  add(2, {0.02, 0.0}, dem::Motion::kKinematic);
+  add(3, {0.02, 0.02}, dem::Motion::kKinematicX);
+  add(4, {0.0, 0.02}, dem::Motion::kKinematic);
+  dem::World ring(dem::DemParams{}, p);
+  EXPECT_FALSE(find_escape(ring).has_value());
+  ring.particles().position[0] = {0.03, 0.01};
+  const auto out = find_escape(ring);
+  ASSERT_TRUE(out.has_value());
+  EXPECT_NE(out->find("particle 0 left the specimen"), std::string::npos) << *out;
+}
 
 TEST(BiaxialRun, ParticleRing) {
   check_run(run(Boundary::kParticles), Boundary::kParticles);
