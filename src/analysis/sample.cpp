@@ -9,7 +9,28 @@
 
 namespace talus::analysis {
 
+namespace {
+
+// The polygon of the nodes; the chains' end nodes lie on the platens, so its two edges across the gaps
+// run along them.
+SampleOutline membrane_outline(const dem::World& w, const dem::Membrane& m) {
+  SampleOutline o;
+  o.membrane = true;
+  o.hull = m.position;
+  const auto& walls = w.walls();
+  o.height = dot(walls[static_cast<std::size_t>(m.top_wall)].point -
+                     walls[static_cast<std::size_t>(m.bottom_wall)].point,
+                 walls[static_cast<std::size_t>(m.bottom_wall)].normal);
+  o.area = signed_area(o.hull);
+  o.width = o.height > 0.0 ? o.area / o.height : 0.0;
+  o.centre = centroid(o.hull);
+  return o;
+}
+
+}  // namespace
+
 SampleOutline sample_outline(const dem::World& w) {
+  if (const dem::Membrane* m = w.membrane()) return membrane_outline(w, *m);
   SampleOutline o;
   const auto& walls = w.walls();
   if (walls.size() >= 4) {

@@ -1,10 +1,12 @@
 #pragma once
 // The outline of a biaxial sample and the stresses measured on it (METHOD.md section 4).
 //
-// A sample is bounded either by four rigid walls (protocols::BoxWall order: left, right, bottom, top) or by
-// a ring of kinematic boundary particles (dem::Motion::kKinematic). The outline of a walled sample is the
-// box; that of a ring is the convex hull of the ring particles' centroids, the area METHOD.md names
-// ("the area enclosed by the boundary particle centroids"). Pure measurement: no I/O, no control.
+// A sample is bounded by four rigid walls (protocols::BoxWall order: left, right, bottom, top), by a ring
+// of kinematic boundary particles (dem::Motion::kKinematic), or by a membrane between two platens
+// (dem/membrane.hpp). The outline of a walled sample is the box; that of a ring is the convex hull of the
+// ring particles' centroids, the area METHOD.md names ("the area enclosed by the boundary particle
+// centroids"); that of a membrane sample is the polygon of the membrane's nodes, closed by the platens.
+// Pure measurement: no I/O, no control.
 #include "analysis/measure.hpp"
 #include "dem/world.hpp"
 #include "geometry/polygon.hpp"
@@ -12,20 +14,22 @@
 namespace talus::analysis {
 
 struct SampleOutline {
-  bool ring = false;  // false: the four walls of the world
-  double width = 0;   // m: box width, or the x extent of the ring centroids
-  double height = 0;  // m
-  double area = 0;    // m^2: box area, or the area of the hull of the ring centroids
-  Vec2 centre;        // m: box centre, or the centre of the ring's extent
-  Polygon hull;       // ring only: the hull of the ring centroids, counter-clockwise
+  bool ring = false;      // false: the four walls of the world, or the membrane
+  bool membrane = false;  // the membrane and its platens
+  double width = 0;       // m: box width, the x extent of the ring centroids, or the membrane's mean
+                          //   width area / height
+  double height = 0;      // m: box height, the y extent of the ring centroids, or the platens' distance
+  double area = 0;        // m^2: box area, the area of the hull of the ring centroids, or of the membrane
+  Vec2 centre;            // m: box centre, the centre of the ring's extent, or the membrane's centroid
+  Polygon hull;  // ring: the hull of the ring centroids; membrane: its nodes (counter-clockwise, not convex)
 };
 
-// The outline of a world's sample: its walls if it has four, else its ring of kinematic particles (empty,
-// area 0, if it has neither).
+// The outline of a world's sample: its membrane if it has one, else its walls if it has four, else its
+// ring of kinematic particles (empty, area 0, if it has none).
 SampleOutline sample_outline(const dem::World& w);
 
-// Solid area inside the outline, m^2: every particle for a walled sample; for a ring, the part of each
-// particle inside the hull (exact convex clipping: the hull cuts the ring particles about in half).
+// Solid area inside the outline, m^2: every particle for a walled or membrane sample; for a ring, the part
+// of each particle inside the hull (exact convex clipping: the hull cuts the ring particles about in half).
 double solids_area(const dem::World& w, const SampleOutline& o);
 
 // The sample stress (Rothenburg, every particle-particle contact and every wall contact, compression
@@ -42,9 +46,9 @@ struct SampleStress {
 SampleStress sample_stress(const dem::World& w, const SampleOutline& o);
 
 // The stress the boundary carries, (1 / (A t)) sum sym((x - centre) (x) f), compression positive, from the
-// forces on the walls at their contact points, or from the net contact force f on each ring particle at
-// its centroid. In static equilibrium it equals sample_stress (every free particle's net force is zero);
-// the difference measures how far from equilibrium the sample is.
+// forces on the walls (platens and membrane segments included) at their contact points, or from the net
+// contact force f on each ring particle at its centroid. In static equilibrium it equals sample_stress (every
+// free particle's net force is zero); the difference measures how far from equilibrium the sample is.
 Stress2 boundary_stress(const dem::World& w, const SampleOutline& o);
 
 // The outline strains are measured from (the start of the shear stage).

@@ -57,10 +57,12 @@ std::optional<HealthIssue> check_health(const World& w) {
   for (const WallContact& c : w.wall_contacts()) {
     const double ratio = c.geom.depth / p.size[c.i];
     if (ratio > kDepthLimit) {
-      return HealthIssue{step,
-                         fmt::format("particle {} overlaps wall {} by {:.0f} % of its size; likely cause: "
-                                     "{} (or a wall or servo speed too high)",
-                                     c.id, c.wall, 100.0 * ratio, cause(w))};
+      const std::string what = is_membrane_code(c.wall)
+                                   ? fmt::format("membrane segment {}", segment_of(c.wall))
+                                   : fmt::format("wall {}", c.wall);
+      return HealthIssue{step, fmt::format("particle {} overlaps {} by {:.0f} % of its size; likely cause: "
+                                           "{} (or a wall or servo speed too high)",
+                                           c.id, what, 100.0 * ratio, cause(w))};
     }
   }
   return std::nullopt;

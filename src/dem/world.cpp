@@ -9,6 +9,7 @@
 #include "core/assert.hpp"
 #include "core/hash.hpp"
 #include "dem/blocks.hpp"
+#include "dem/membrane_contact.hpp"
 #include "geometry/separation.hpp"
 
 namespace talus::dem {
@@ -58,7 +59,7 @@ World::World(DemParams params, Particles particles, std::vector<Wall> walls)
 }
 
 WorldRestart World::restart_data() const {
-  return {time_, step_, next_id_, dt_, field_, contacts_, wall_contacts_};
+  return {time_, step_, next_id_, dt_, field_, contacts_, wall_contacts_, membrane_};
 }
 
 void World::restore(WorldRestart r) {
@@ -69,6 +70,7 @@ void World::restore(WorldRestart r) {
   field_ = r.field;
   contacts_ = std::move(r.contacts);
   wall_contacts_ = std::move(r.wall_contacts);
+  membrane_ = std::move(r.membrane);
   previous_.clear();
   previous_wall_.clear();
   neighbours_ = {};
@@ -100,6 +102,7 @@ void World::step() {
   // 3. Boundary control: wall loads in contact order, then servo walls pick their speed from the stress
   //    they just measured.
   sum_wall_loads();
+  step_membrane_loads();
   control_walls();
   // 4. Contacts gathered in particle order; each particle's force and torque summed in the order of a
   //    serial loop over the contacts (bit-identical at any thread count), then integrated (parallel).
@@ -153,6 +156,7 @@ void World::detect_contacts() {
   // Walls may have their own friction (lubricated platens of a biaxial test are frictionless).
   ContactParams wall_cp = params_.contact;
   if (wall_cp.wall_friction >= 0.0) wall_cp.friction = wall_cp.wall_friction;
+  if (membrane_) frame_membrane(*membrane_, membrane_frame_);
 #pragma omp parallel num_threads(nb)
   for_my_blocks(nb, [&](int b) {
     BlockContacts& out = blocks_[static_cast<std::size_t>(b)];
@@ -163,6 +167,10 @@ void World::detect_contacts() {
       detect_pairs_of(i, out);
       wall_begin_[i] = static_cast<std::uint32_t>(out.walls.size());  // block-local until gathered
       detect_walls_of(i, wall_cp, out);
+      // The membrane is a wall with the same friction (test.wall_friction).
+      if (membrane_)
+        membrane_contacts_of(p_, i, *membrane_, membrane_frame_, wall_cp, normal_law_, dt_, previous_wall_,
+                             out.walls);
     }
   });
 }
@@ -255,12 +263,45 @@ void World::sum_wall_loads() {
   // Blocks in order: the order of wall_contacts_.
   for (const BlockContacts& blk : blocks_) {
     for (const WallContact& c : blk.walls) {
+      if (is_membrane_code(c.wall)) continue;
       Wall& w = walls_[static_cast<std::size_t>(c.wall)];
       w.force -= c.force;
       w.normal_force += c.fn;
       ++w.n_contacts;
     }
   }
+}
+
+void World::step_membrane_loads() {
+  if (!membrane_) return;
+  // Pressure and springs, then the contact reactions serially in contact order (blocks in order).
+  own_loads(*membrane_, params_.thickness);
+  for (const BlockContacts& blk : blocks_) {
+    for (const WallContact& c : blk.walls) {
+      if (is_membrane_code(c.wall)) add_reaction(*membrane_, segment_of(c.wall), c.geom.point, c.force);
+    }
+  }
+}
+
+void World::set_boundary(std::span<const int> keep_walls, std::optional<Membrane> membrane) {
+  std::vector<Wall> walls;
+  std::vector<int> renumber(walls_.size(), -1);
+  for (const int k : keep_walls) {
+    renumber[static_cast<std::size_t>(k)] = static_cast<int>(walls.size());
+    walls.push_back(walls_[static_cast<std::size_t>(k)]);
+  }
+  std::vector<WallContact> kept;
+  for (WallContact c : wall_contacts_) {
+    if (is_membrane_code(c.wall) || renumber[static_cast<std::size_t>(c.wall)] < 0) continue;
+    c.wall = renumber[static_cast<std::size_t>(c.wall)];
+    kept.push_back(c);
+  }
+  // Sorted by (id, wall) again (keep_walls need not be ascending).
+  std::sort(kept.begin(), kept.end(),
+            [](const WallContact& a, const WallContact& b) { return key_less(a.id, a.wall, b.id, b.wall); });
+  walls_ = std::move(walls);
+  wall_contacts_ = std::move(kept);
+  membrane_ = std::move(membrane);
 }
 
 void World::control_walls() {
@@ -298,6 +339,7 @@ void World::gather_and_integrate() {
   }
   pairs_build_ = neighbours_.builds;
   for (Wall& w : walls_) w.point += (dt_ * w.velocity) * w.normal;
+  if (membrane_) integrate_membrane(*membrane_, dt_, params_.local_damping, walls_);
 }
 
 void World::gather_block(std::size_t b) {
@@ -509,6 +551,7 @@ std::uint64_t World::state_hash() const {
     h.add(w.point.y);
     h.add(w.velocity);
   }
+  if (membrane_) hash_membrane(*membrane_, h);
   h.add(time_);
   return h.value();
 }

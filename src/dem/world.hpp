@@ -1,11 +1,13 @@
 #pragma once
 // The DEM world: particles, walls, contacts with their history, and the explicit time step.
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "dem/broad_phase.hpp"
 #include "dem/contact.hpp"
+#include "dem/membrane.hpp"
 #include "dem/params.hpp"
 #include "dem/particles.hpp"
 #include "dem/walls.hpp"
@@ -25,7 +27,8 @@ struct Contact {
   bool slipped = false;
 };
 
-// A wall-particle contact; the force is the one on the particle.
+// A wall-particle contact; the force is the one on the particle. A contact with segment k of the membrane
+// is one too, with wall = kMembraneWall + k (dem/membrane.hpp).
 struct WallContact {
   std::uint32_t i = 0;
   std::int64_t id = 0;
@@ -71,8 +74,8 @@ struct StepStats {
 };
 
 // What a checkpoint needs beyond the particles, walls and parameters (which rebuild a World through its
-// constructor): the clock, the time step, the boundary field and the last step's contacts, which hold
-// the tangential spring history. The neighbour list is a cache and is rebuilt.
+// constructor): the clock, the time step, the boundary field, the membrane and the last step's contacts,
+// which hold the tangential spring history. The neighbour list is a cache and is rebuilt.
 struct WorldRestart {
   double time = 0;
   std::int64_t step = 0;
@@ -81,6 +84,7 @@ struct WorldRestart {
   AffineField field;
   std::vector<Contact> contacts;
   std::vector<WallContact> wall_contacts;
+  std::optional<Membrane> membrane;
 };
 
 class World {
@@ -104,6 +108,14 @@ class World {
   const std::vector<Contact>& contacts() const { return contacts_; }
   const std::vector<WallContact>& wall_contacts() const { return wall_contacts_; }
   AffineField& boundary_field() { return field_; }
+  // The flexible lateral boundary of a biaxial sample, if it has one (dem/membrane.hpp): its contacts with
+  // the particles are wall contacts; it is stepped with the particles.
+  const Membrane* membrane() const { return membrane_ ? &*membrane_ : nullptr; }
+  // A change of boundary between stages: keeps the walls listed (renumbered 0, 1, ... in that order) and
+  // sets the membrane (or none). Last step's contacts with the kept walls are renumbered with them (they
+  // hold the tangential history and are what the boundary measures until the next step); those with
+  // removed walls or the old membrane are dropped.
+  void set_boundary(std::span<const int> keep_walls, std::optional<Membrane> membrane);
 
   double dt() const { return dt_; }
   double time() const { return time_; }
@@ -150,6 +162,7 @@ class World {
   Vec2 history_of(const Contact& c, std::uint32_t pair) const;
   void detect_walls_of(std::uint32_t i, const ContactParams& cp, BlockContacts& out);
   void sum_wall_loads();
+  void step_membrane_loads();
   void control_walls();
   void gather_and_integrate();
   void gather_block(std::size_t b);
@@ -160,6 +173,8 @@ class World {
   DemParams params_;
   Particles p_;
   std::vector<Wall> walls_;
+  std::optional<Membrane> membrane_;
+  MembraneFrame membrane_frame_;  // this step's geometry of the membrane (scratch of the contact phase)
   AffineField field_;
   NormalLawFn normal_law_;
   Grid grid_;

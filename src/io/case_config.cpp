@@ -72,8 +72,10 @@ void read_dem(TomlView t, dem::DemParams& d, protocols::TestKind kind) {
 // The biaxial test's own keys (METHOD.md section 10).
 void read_biaxial(TomlView& t, protocols::TestParams& p) {
   using protocols::Boundary;
-  p.boundary = t.choice("boundary", {"particles", "walls"}, "particles") == "particles" ? Boundary::kParticles
-                                                                                        : Boundary::kWalls;
+  const std::string boundary = t.choice("boundary", {"particles", "walls", "membrane"}, "particles");
+  p.boundary = boundary == "particles" ? Boundary::kParticles
+               : boundary == "walls"   ? Boundary::kWalls
+                                       : Boundary::kMembrane;
   if (t.has("strain_rate") && t.has("inertial_number"))
     t.fail("inertial_number", "both strain_rate and inertial_number are given", "one of the two");
   // Only the one that sets the shear rate is read (and so echoed into config.resolved.toml): with both
@@ -95,6 +97,8 @@ void read_biaxial(TomlView& t, protocols::TestParams& p) {
   p.stage_max_steps = t.integer("stage_max_steps", 200000, 1);
   p.breakage_in_confining = t.boolean("breakage_in_confining", true);
   p.wall_friction = t.number("wall_friction", Dim::kNone, 0.0, {-1.0, 10.0, true, true});
+  if (p.boundary == Boundary::kMembrane)
+    p.membrane_stiffness = t.number("membrane_stiffness", Dim::kNone, 0.02, Range::non_negative());
 }
 
 void read_test(TomlView t, protocols::TestParams& p) {

@@ -1,6 +1,7 @@
 #include "io/checkpoint.hpp"
 
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "io/binary.hpp"
@@ -10,7 +11,7 @@ namespace talus::io {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'A', 'L', 'U', 'S', 'C', 'K', 'P'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: the membrane
 
 std::uint64_t fnv1a(const std::string& s) {
   std::uint64_t h = 1469598103934665603ULL;
@@ -67,6 +68,44 @@ dem::Particles get_particles(BinaryReader& r) {
   p.local_vertices = r.get_vector<Vec2>();
   p.world_vertices = r.get_vector<Vec2>();
   return p;
+}
+
+// A flag, then the membrane if there is one.
+void put_membrane(BinaryWriter& w, const std::optional<dem::Membrane>& m) {
+  w.put(m.has_value());
+  if (!m) return;
+  w.put_vector(m->position);
+  w.put_vector(m->velocity);
+  w.put_vector(m->force);
+  w.put_vector(m->rest_length);
+  w.put(m->n_right);
+  w.put(m->pressure);
+  w.put(m->modulus);
+  w.put(m->damping);
+  w.put(m->node_mass);
+  w.put(m->bottom_wall);
+  w.put(m->top_wall);
+}
+
+std::optional<dem::Membrane> get_membrane(BinaryReader& r, const std::string& what) {
+  if (!r.get<bool>()) return std::nullopt;
+  dem::Membrane m;
+  m.position = r.get_vector<Vec2>();
+  m.velocity = r.get_vector<Vec2>();
+  m.force = r.get_vector<Vec2>();
+  m.rest_length = r.get_vector<double>();
+  m.n_right = r.get<std::uint32_t>();
+  m.pressure = r.get<double>();
+  m.modulus = r.get<double>();
+  m.damping = r.get<double>();
+  m.node_mass = r.get<double>();
+  m.bottom_wall = r.get<int>();
+  m.top_wall = r.get<int>();
+  const std::size_t n = m.position.size();
+  if (m.velocity.size() != n || m.force.size() != n || m.rest_length.size() != n || m.n_right < 2 ||
+      m.n_right + 2 > n)
+    throw RunError(what + ": corrupt membrane");
+  return m;
 }
 
 void put_protocol(BinaryWriter& w, const protocols::ProtocolState& s) {
@@ -153,6 +192,7 @@ std::string encode_checkpoint(const Checkpoint& c) {
   w.put(c.restart.field);
   w.put_vector(c.restart.contacts);
   w.put_vector(c.restart.wall_contacts);
+  put_membrane(w, c.restart.membrane);
   put_protocol(w, c.protocol);
   w.put_string(c.observer);
   BinaryWriter file;
@@ -184,6 +224,7 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& what) 
   c.restart.field = r.get<dem::AffineField>();
   c.restart.contacts = r.get_vector<dem::Contact>();
   c.restart.wall_contacts = r.get_vector<dem::WallContact>();
+  c.restart.membrane = get_membrane(r, what);
   c.protocol = get_protocol(r);
   c.observer = r.get_string();
   if (!r.done()) throw RunError(what + ": trailing data (the file is corrupt)");

@@ -6,6 +6,7 @@
 
 #include "analysis/rothenburg.hpp"
 #include "protocols/box.hpp"
+#include "protocols/membrane_boundary.hpp"
 #include "protocols/stepper.hpp"
 
 namespace talus::protocols {
@@ -38,6 +39,7 @@ void switch_to_ring(dem::World& w, std::span<const std::uint32_t> ring) {
 BoundaryLoad boundary_load(const dem::World& w, const analysis::SampleOutline& o) {
   BoundaryLoad r;
   if (!(o.area > 0.0)) return r;
+  if (o.membrane) return membrane_boundary_load(w, o);
   const double kn = w.params().contact.kn;
   const double th = w.params().thickness;
   if (!o.ring) {
@@ -151,7 +153,9 @@ Vec2 control_boundary(Run& r, double axial_rate) {
   const BoundaryLoad load = boundary_load(r.w, o);
   Servo sx{r.st.learned_x};
   Servo sy{r.st.learned_y};
-  const double exx = sx.rate(load.sxx, sc, load.kxx, t.servo_gain, t.servo_integral, dt, r.st.max_rate);
+  // The membrane carries the confining pressure itself: no lateral servo.
+  const double exx =
+      o.membrane ? 0.0 : sx.rate(load.sxx, sc, load.kxx, t.servo_gain, t.servo_integral, dt, r.st.max_rate);
   const double eyy = axial_rate > 0.0
                          ? -axial_rate * r.st.h0 / o.height
                          : sy.rate(load.syy, sc, load.kyy, t.servo_gain, t.servo_integral, dt, r.st.max_rate);
@@ -161,6 +165,8 @@ Vec2 control_boundary(Run& r, double axial_rate) {
     dem::AffineField& f = r.w.boundary_field();
     f.exx = exx;
     f.eyy = eyy;
+  } else if (o.membrane) {
+    drive_platens(r.w, eyy, o.height);
   } else {
     // Each wall of a pair moves by half the change of the box size (positive speeds move inwards).
     auto& walls = r.w.walls();
@@ -194,6 +200,7 @@ bool confining(Run& r) {
   const TestParams& t = r.c.test;
   if (r.st.stage_steps == 0) {
     if (t.boundary == Boundary::kParticles) switch_to_ring(r.w, select_ring(r.w));
+    if (t.boundary == Boundary::kMembrane) switch_to_membrane(r.w, t);
     r.w.set_friction(r.c.dem.contact.friction);
     r.st.shear_rate = shear_rate(r.c, r.w);
     r.st.inertial_number =

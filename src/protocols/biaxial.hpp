@@ -1,7 +1,7 @@
 #pragma once
 // The four-stage biaxial test of METHOD.md section 10: compaction, relaxation, isotropic confining and
-// shear at constant lateral stress, with a ring of kinematic boundary particles (the reference) or four
-// rigid walls.
+// shear at constant lateral stress, with a ring of kinematic boundary particles (the reference), four
+// rigid walls, or a membrane between two platens (protocols/membrane_boundary.hpp).
 #include <span>
 
 #include "analysis/sample.hpp"

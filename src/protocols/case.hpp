@@ -12,9 +12,9 @@ namespace talus::protocols {
 
 enum class TestKind { kDeposition, kCompression, kBiaxial };
 
-// Boundary of a biaxial sample (METHOD.md section 3): a ring of kinematic particles (the reference) or
-// four rigid walls.
-enum class Boundary { kParticles, kWalls };
+// Boundary of a biaxial sample (METHOD.md section 3): a ring of kinematic particles (the reference), four
+// rigid walls, or a flexible membrane between two rigid platens (protocols/membrane_boundary.hpp).
+enum class Boundary { kParticles, kWalls, kMembrane };
 
 struct TestParams {
   TestKind kind = TestKind::kDeposition;
@@ -53,6 +53,10 @@ struct TestParams {
   // lubricated platens of a laboratory biaxial test, so the lateral wall stress is the sample's sigma_3;
   // < 0 the material friction.
   double wall_friction = 0.0;  // the breakage check runs in the confining and shear stages
+  // boundary = membrane: the membrane's axial stiffness E_m t_m (sheet modulus x sheet thickness, N/m) over
+  // confining_pressure x the sample height at the start of confining. Its hoop stress T / R is then at
+  // most 2 x this x its strain x the confining pressure (R >= H / 2); docs/method.md.
+  double membrane_stiffness = 0.02;
 };
 
 struct OutputParams {

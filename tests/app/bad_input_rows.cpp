@@ -258,7 +258,7 @@ std::vector<Row> bad_input_rows() {
        .command = "run",
        .content = kOneMpa + "boundary = \"rubber\"\n",
        .at = "boundary",
-       .expect = {"test.boundary: unknown value 'rubber'", "(expected one of particles, walls)"}},
+       .expect = {"test.boundary: unknown value 'rubber'", "(expected one of particles, walls, membrane)"}},
       {.name = "run_unknown_criterion",
        .command = "run",
        .content = "[breakage]\ncriterion = \"maybe\"\n",

@@ -40,8 +40,9 @@ TEST(ConfigDoc, EveryKeyReadIsDocumentedAndEveryDocumentedKeyIsRead) {
   // Cases that take the conditional branches too (a gradation, the biaxial test's keys), so every key is
   // read by one of them.
   std::set<std::string> read;
-  for (const char* text : {"[sample]\ndistribution = \"gradation\"\ngradation = [[0.002, 0], [0.004, 100]]\n",
-                           "[test]\nkind = \"biaxial\"\n"}) {
+  for (const char* text :
+       {"[sample]\ndistribution = \"gradation\"\ngradation = [[0.002, 0], [0.004, 100]]\n",
+        "[test]\nkind = \"biaxial\"\n", "[test]\nkind = \"biaxial\"\nboundary = \"membrane\"\n"}) {
     flatten(toml::parse(talus::io::load_case_text(text, "case.toml", {}).resolved_toml), "", read);
   }
   const std::set<std::string> doc = documented_keys();
