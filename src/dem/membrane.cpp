@@ -126,8 +126,7 @@ void onto_platen(const Wall& w, Vec2& x, Vec2& v) {
 
 }  // namespace
 
-void integrate_membrane(Membrane& m, double dt, double alpha, const std::vector<Wall>& walls) {
-  auto sign = [](double v) { return v > 0.0 ? 1.0 : v < 0.0 ? -1.0 : 0.0; };
+void integrate_membrane(Membrane& m, double dt, const std::vector<Wall>& walls) {
   const std::size_t n = m.position.size();
   // An end node moves across its platen with its inner neighbour (the pair has both their loads across
   // and twice the mass), so the membrane leaves the platen at a right angle: the end of a membrane
@@ -140,12 +139,8 @@ void integrate_membrane(Membrane& m, double dt, double alpha, const std::vector<
     mass_x[q] = 2.0 * m.node_mass;
   }
   for (std::size_t j = 0; j < n; ++j) {
-    Vec2 f = m.force[j];
-    const Vec2 v = m.velocity[j];
-    f.x -= alpha * std::abs(f.x) * sign(v.x);
-    f.y -= alpha * std::abs(f.y) * sign(v.y);
-    m.velocity[j].x += (dt / mass_x[j]) * f.x;
-    m.velocity[j].y += (dt / m.node_mass) * f.y;
+    m.velocity[j].x += (dt / mass_x[j]) * m.force[j].x;
+    m.velocity[j].y += (dt / m.node_mass) * m.force[j].y;
     m.position[j] += dt * m.velocity[j];
   }
   for (const std::size_t e : ends) {

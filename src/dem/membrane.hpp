@@ -98,10 +98,13 @@ Vec2 segment_velocity(const Membrane& m, std::size_t k, Vec2 at);
 // Adds to the nodes of segment k the reaction of a contact force on a particle (the force of the
 // membrane on it) acting at `at`: -force, shared by the lever rule.
 void add_reaction(Membrane& m, std::size_t k, Vec2 at, Vec2 force_on_particle);
-// Integrates the nodes over one step of length dt with the particles' scheme (semi-implicit Euler) and
-// Cundall local damping alpha. The end nodes stay on their platens (already moved this step), with the
-// platen's normal velocity, and slide along them with their inner neighbours; no node passes a platen.
-void integrate_membrane(Membrane& m, double dt, double alpha, const std::vector<Wall>& walls);
+// Integrates the nodes over one step of length dt with the particles' scheme (semi-implicit Euler), without
+// local damping: Cundall's damping, which acts against a node's velocity, would drag on the membrane as it
+// moves out with a dilating sample (a tenth of the confining pressure in a fast shear); the dashpot
+// between nodes damps their vibration instead, with internal forces that add up to nothing on the
+// membrane. The end nodes stay on their platens (already moved this step), with the platen's normal
+// velocity, and slide along them with their inner neighbours; no node passes a platen.
+void integrate_membrane(Membrane& m, double dt, const std::vector<Wall>& walls);
 
 // Adds every state variable to a hash (World::state_hash).
 void hash_membrane(const Membrane& m, StateHash& h);

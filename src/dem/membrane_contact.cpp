@@ -10,6 +10,14 @@ bool circle_meets_box(Vec2 c, double r, const Aabb& b) {
   return c.x > b.lo.x - r && c.x < b.hi.x + r && c.y > b.lo.y - r && c.y < b.hi.y + r;
 }
 
+double mean_face_length(std::span<const Vec2> poly) {
+  double perimeter = 0.0;
+  for (std::size_t k = 0; k < poly.size(); ++k) {
+    perimeter += std::sqrt(length_squared(poly[k + 1 == poly.size() ? 0 : k + 1] - poly[k]));
+  }
+  return perimeter / static_cast<double>(poly.size());
+}
+
 // Squared distance from x to the segment [a, b].
 double distance2_to_segment(Vec2 x, Vec2 a, Vec2 b) {
   const Vec2 e = b - a;
@@ -61,12 +69,27 @@ Vec2 history_of(const WallContact& c, std::span<const WallContact> previous) {
   return it != previous.end() && it->id == c.id && it->wall == c.wall ? it->ft : Vec2{};
 }
 
+// The contact line of the pieces [begin, end) of out: the sum of their chords, or sqrt of the overlap area
+// when none reaches its segment (as for a particle-particle overlap without crossings).
+ContactGeometry whole_of(const std::vector<WallContact>& out, std::size_t begin) {
+  double chords = 0.0;
+  double area = 0.0;
+  for (std::size_t q = begin; q < out.size(); ++q) {
+    chords += out[q].geom.length;
+    area += out[q].geom.area;
+  }
+  ContactGeometry whole;
+  whole.area = area;
+  whole.length = chords > 0.0 ? chords : std::sqrt(area);
+  whole.depth = area / whole.length;
+  return whole;
+}
+
 }  // namespace
 
 void membrane_contacts_of(const Particles& p, std::uint32_t i, const Membrane& m, const MembraneFrame& frame,
-                          const ContactParams& cp, NormalLawFn law, double dt,
-                          std::span<const WallContact> previous, std::vector<WallContact>& out) {
-  if (p.motion[i] == Motion::kKinematic) return;
+                          const ContactParams& cp, double dt, std::span<const WallContact> previous,
+                          std::vector<WallContact>& out) {
   const std::size_t begin = out.size();
   const std::size_t n = node_count(m);
   const std::size_t chains[2][2] = {{0, m.n_right - 1}, {m.n_right, n - 1}};
@@ -75,25 +98,19 @@ void membrane_contacts_of(const Particles& p, std::uint32_t i, const Membrane& m
       find_pieces(p, i, frame, chains[ch][0], chains[ch][1], out);
   }
   if (out.size() == begin) return;
-  // The pieces share one contact line: the sum of their chords (sqrt of the overlap area if the particle
-  // does not reach the segments themselves, as for a particle-particle overlap without crossings).
-  double chords = 0.0;
-  double area = 0.0;
-  for (std::size_t q = begin; q < out.size(); ++q) {
-    chords += out[q].geom.length;
-    area += out[q].geom.area;
-  }
-  const double line = chords > 0.0 ? chords : std::sqrt(area);
+  const ContactGeometry whole = whole_of(out, begin);
+  // The foundation's stiffness per unit length, kn / l (l the mean face length).
+  const double k_line = cp.kn / mean_face_length(p.world(i));
   const double m_eff = p.mass[i] * m.node_mass / (p.mass[i] + m.node_mass);
   for (std::size_t q = begin; q < out.size(); ++q) {
     WallContact& c = out[q];
     const std::size_t k = segment_of(c.wall);
-    c.geom.length = line;
-    c.geom.depth = c.geom.area / line;
-    const double share = c.geom.area / area;
+    const double share = c.geom.area / whole.area;
+    c.geom.length = whole.length;
+    c.geom.depth = whole.depth;
     const Vec2 v_rel = p.velocity[i] + cross(p.omega[i], c.geom.point - p.position[i]) -
                        segment_velocity(m, k, c.geom.point);
-    const double fn_spring = law(c.geom, cp);
+    const double fn_spring = k_line * c.geom.area;
     c.fn = std::max(fn_spring + share * normal_damping(c.geom.normal, v_rel, m_eff, cp), 0.0);
     ContactParams piece = cp;
     piece.ks = share * cp.ks;

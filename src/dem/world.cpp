@@ -169,8 +169,7 @@ void World::detect_contacts() {
       detect_walls_of(i, wall_cp, out);
       // The membrane is a wall with the same friction (test.wall_friction).
       if (membrane_)
-        membrane_contacts_of(p_, i, *membrane_, membrane_frame_, wall_cp, normal_law_, dt_, previous_wall_,
-                             out.walls);
+        membrane_contacts_of(p_, i, *membrane_, membrane_frame_, wall_cp, dt_, previous_wall_, out.walls);
     }
   });
 }
@@ -339,7 +338,7 @@ void World::gather_and_integrate() {
   }
   pairs_build_ = neighbours_.builds;
   for (Wall& w : walls_) w.point += (dt_ * w.velocity) * w.normal;
-  if (membrane_) integrate_membrane(*membrane_, dt_, params_.local_damping, walls_);
+  if (membrane_) integrate_membrane(*membrane_, dt_, walls_);
 }
 
 void World::gather_block(std::size_t b) {

@@ -84,10 +84,17 @@ bool finish(const Vec2* poly, std::size_t n, std::span<const Vec2> polygon, cons
 
 bool segment_overlap(std::span<const Vec2> polygon, const SegmentRegion& r, SegmentOverlap& out) {
   const std::size_t n = polygon.size();
-  if (n < 3) {
-    out = SegmentOverlap{};
-    return false;
+  out = SegmentOverlap{};
+  if (n < 3) return false;
+  // Most polygons a caller tries lie wholly in front of the line, or beyond an end: one pass over the
+  // vertices settles that without a clip.
+  bool in_front = true, before_a = true, after_b = true;
+  for (const Vec2 v : polygon) {
+    in_front = in_front && dot(r.normal, v - r.a) >= 0.0;
+    before_a = before_a && dot(r.end_a, v - r.a) <= 0.0;
+    after_b = after_b && dot(r.end_b, v - r.b) >= 0.0;
   }
+  if (in_front || before_a || after_b) return false;
   // Three clips add at most three vertices. Particles have at most 64 (breakage.max_vertices): the stack
   // holds those, larger polygons go to the heap.
   constexpr std::size_t kStack = 72;

@@ -27,12 +27,13 @@ void switch_to_membrane(dem::World& w, const TestParams& t) {
   l.pressure = t.confining_pressure;
   l.modulus = t.membrane_stiffness * t.confining_pressure * (l.y_top - l.y_bottom);
   l.node_mass = m_min;
-  // The dashpot between each segment's nodes damps their relative motion critically for the axial spring,
-  // c = 2 sqrt(k m) with k = E_m t_m t / L0. Cundall's local damping, proportional to a node's net force,
-  // leaves the membrane's soft modes all but undamped: a node sliding along a frictionless particle face
-  // or swaying into a void between particles, where pressure and contact forces nearly balance.
-  const double k = l.modulus * w.params().thickness / l.segment_length;
-  l.damping = 2.0 * std::sqrt(k * m_min);
+  // The dashpot between each segment's nodes: a tenth of the critical damping of a node on a contact
+  // spring, c = 0.1 x 2 sqrt(kn m), so a node ringing against a particle calms within a few periods, and
+  // so do its soft modes (a node sliding along a frictionless face or swaying into
+  // a void, where pressure and contact forces nearly balance and Cundall's damping, proportional to the
+  // net force, would do nothing). Its forces are internal to the membrane: they smooth its motion but add
+  // nothing to its load on the sample.
+  l.damping = 0.2 * std::sqrt(w.params().contact.kn * m_min);
   l.bottom_wall = 0;
   l.top_wall = 1;
   const int keep[] = {kBottom, kTop};
