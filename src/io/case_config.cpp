@@ -98,7 +98,7 @@ void read_biaxial(TomlView& t, protocols::TestParams& p) {
   p.breakage_in_confining = t.boolean("breakage_in_confining", true);
   p.wall_friction = t.number("wall_friction", Dim::kNone, 0.0, {-1.0, 10.0, true, true});
   if (p.boundary == Boundary::kMembrane)
-    p.membrane_stiffness = t.number("membrane_stiffness", Dim::kNone, 0.02, Range::non_negative());
+    p.membrane_stiffness = t.number("membrane_stiffness", Dim::kNone, 0.01, Range::non_negative());
 }
 
 void read_test(TomlView t, protocols::TestParams& p) {

@@ -103,7 +103,7 @@ std::string contacts_vtp(const dem::World& w) {
   std::vector<std::int64_t> offsets;
   std::vector<double> fn;
   std::vector<double> ft;
-  std::vector<std::int64_t> kind;  // 0 particle-particle, 1 particle-wall
+  std::vector<std::int64_t> kind;  // 0 particle-particle, 1 particle-wall (or membrane), 2 membrane segment
   auto line = [&](Vec2 a, Vec2 b, double n, double t, int k) {
     conn.push_back(static_cast<std::int64_t>(pts.size()));
     pts.push_back(a);
@@ -117,6 +117,13 @@ std::string contacts_vtp(const dem::World& w) {
   for (const dem::Contact& c : w.contacts()) line(p.position[c.i], p.position[c.j], c.fn, length(c.ft), 0);
   for (const dem::WallContact& c : w.wall_contacts())
     line(p.position[c.i], c.geom.point, c.fn, length(c.ft), 1);
+  // The membrane's segments, with their axial (spring) force as the normal force.
+  if (const dem::Membrane* m = w.membrane()) {
+    for (std::size_t k = 0; k < dem::node_count(*m); ++k) {
+      if (dem::is_segment(*m, k))
+        line(m->position[k], m->position[k + 1], dem::axial_force(*m, k, w.params().thickness), 0.0, 2);
+    }
+  }
   std::ostringstream os;
   header(os, pts.size(), offsets.size(), 0);
   points(os, pts);

@@ -1,6 +1,8 @@
 #pragma once
 // VTK XML PolyData snapshots for ParaView: particles_NNNNNN.vtp (polygons), contacts_NNNNNN.vtp (force
-// chains: a line from centroid to centroid per contact) and series.pvd tying them to simulation time.
+// chains: a line from centroid to centroid per contact, from centroid to contact point for a wall or
+// membrane contact, and the membrane's segments; cell array wall_contact: 0, 1 and 2) and series.pvd
+// tying them to simulation time.
 #include <filesystem>
 #include <string>
 #include <vector>

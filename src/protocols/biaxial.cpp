@@ -216,8 +216,10 @@ bool confining(Run& r) {
   r.stepper.set_breakage(t.breakage_in_confining);
   while (r.st.stage_steps < t.stage_max_steps) {
     const Vec2 sigma = control_boundary(r, 0.0);
-    const double gap = std::max(std::abs(sigma.x / t.confining_pressure - 1.0),
-                                std::abs(sigma.y / t.confining_pressure - 1.0));
+    // A membrane holds the lateral stress itself, not a servo: only the axial one has a target to reach.
+    const double gap_x =
+        t.boundary == Boundary::kMembrane ? 0.0 : std::abs(sigma.x / t.confining_pressure - 1.0);
+    const double gap = std::max(gap_x, std::abs(sigma.y / t.confining_pressure - 1.0));
     const bool ok = gap <= t.servo_tolerance && r.w.stats().unbalanced_force_ratio <= t.max_unbalanced;
     r.st.held = ok ? r.st.held + 1 : 0;
     if (r.st.held >= t.hold_steps) {

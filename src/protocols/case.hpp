@@ -56,7 +56,7 @@ struct TestParams {
   // boundary = membrane: the membrane's axial stiffness E_m t_m (sheet modulus x sheet thickness, N/m) over
   // confining_pressure x the sample height at the start of confining. Its hoop stress T / R is then at
   // most 2 x this x its strain x the confining pressure (R >= H / 2); docs/method.md.
-  double membrane_stiffness = 0.02;
+  double membrane_stiffness = 0.01;
 };
 
 struct OutputParams {

@@ -25,10 +25,9 @@ void switch_to_membrane(dem::World& w, const TestParams& t);
 // What the servo reads from a membrane sample: axially the boundary stress (analysis::boundary_stress: the
 // platens' and the membrane's contact forces) and the platens' immediate stiffness, as for walls,
 //   K_yy = kn (n_bottom + n_top) (H / 2) / (2 W t),  W the mean width;
-// laterally, where the membrane holds the confining pressure itself (K_xx = 0, no servo), the internal
-// (Rothenburg) stress, which the confining stage checks against the pressure: the membrane's own contact
-// forces carry its nodes' vibration (each as heavy as the lightest particle) and scatter by about 2 %
-// from step to step in a settled sample, against 0.2 % for the internal stress.
+// laterally, where the membrane holds the confining pressure itself (K_xx = 0, no servo, and no target
+// for the confining stage to reach), the internal (Rothenburg) stress: the membrane's own contact forces
+// carry its nodes' vibration (each as heavy as the lightest particle) and scatter more from step to step.
 BoundaryLoad membrane_boundary_load(const dem::World& w, const analysis::SampleOutline& o);
 
 // Moves each platen at half the axial boundary rate eyy (1/s, negative shortens) times the height, and

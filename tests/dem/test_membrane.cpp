@@ -102,7 +102,8 @@ TEST(Membrane, PressureLoadsAreThePressureOnTheCurrentLength) {
     EXPECT_NEAR(sum.y, expect.y, 1e-9 * length(expect));
   }
   const std::size_t j = 7;
-  const Vec2 expect = 0.5 * p * kT * (perp(m.position[j] - m.position[j - 1]) + perp(m.position[j + 1] - m.position[j]));
+  const Vec2 expect =
+      0.5 * p * kT * (perp(m.position[j] - m.position[j - 1]) + perp(m.position[j + 1] - m.position[j]));
   EXPECT_NEAR(m.force[j].x, expect.x, 1e-12);
   EXPECT_NEAR(m.force[j].y, expect.y, 1e-12);
 }
@@ -331,7 +332,8 @@ Probe push(double y_tip, double force) {
   NewParticle piston;
   const double lo = 0.008 + 1e-5, hi = 0.010 - 1e-5;
   // 7 mm long, so that it stays in the gap however far it pushes the membrane out (some 4 mm).
-  piston.shape_world = {{w - 0.007, lo}, {w - 0.0006, lo}, {w - 1e-5, y_tip}, {w - 0.0006, hi}, {w - 0.007, hi}};
+  piston.shape_world = {
+      {w - 0.007, lo}, {w - 0.0006, lo}, {w - 1e-5, y_tip}, {w - 0.0006, hi}, {w - 0.007, hi}};
   piston.id = 0;
   append_particle(parts, piston, 2500.0, kT);
   add_supports(parts, false);
@@ -383,11 +385,12 @@ TEST(MembraneContact, AParticleDrivenAgainstItDoesNotPass) {
   const double force = 5.0 * 1e6 * 0.002 * kT;
   for (const double y : {0.009, 0.00925}) {
     const Probe r = push(y, force);
-    std::printf("vertex at y = %.2f mm: deepest contact %.3f sizes, longest segment %.2f L0, travel %.3f mm, "
-                "membrane force %.2f N against %.1f N\n",
-                1e3 * y, r.deepest, r.longest, 1e3 * r.travel, r.held, force);
+    std::printf(
+        "vertex at y = %.2f mm: deepest contact %.3f sizes, longest segment %.2f L0, travel %.3f mm, "
+        "membrane force %.2f N against %.1f N\n",
+        1e3 * y, r.deepest, r.longest, 1e3 * r.travel, r.held, force);
     EXPECT_TRUE(r.stayed_inside);
-    EXPECT_LT(r.deepest, 0.25);  // mean depth A / L; the health check stops a run at 0.5
+    EXPECT_LT(r.deepest, 0.25);   // mean depth A / L; the health check stops a run at 0.5
     EXPECT_LT(r.longest, 2.0);    // no gap between two nodes half the piston's width
     EXPECT_GT(r.travel, 0.5e-3);  // the membrane did give way,
     // and holds it: the supports push across (their faces are horizontal), so over a long window the

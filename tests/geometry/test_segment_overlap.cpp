@@ -131,7 +131,9 @@ TEST(SegmentOverlap, MatchesBoostOnRandomPolygons) {
     const Vec2 n = perp(dir);
     const Vec2 c = rng.uniform(-1.0, 1.0) * size * n + rng.uniform(-1.0, 1.0) * size * dir;
     const double len = rng.uniform(0.3, 2.0) * size;
-    auto tilt = [&](double deg) { return rotate(dir, std::cos(deg * kPi / 180.0), std::sin(deg * kPi / 180.0)); };
+    auto tilt = [&](double deg) {
+      return rotate(dir, std::cos(deg * kPi / 180.0), std::sin(deg * kPi / 180.0));
+    };
     const SegmentRegion r{c - 0.5 * len * dir, c + 0.5 * len * dir, n, tilt(rng.uniform(-40.0, 40.0)),
                           tilt(rng.uniform(-40.0, 40.0))};
     SegmentOverlap ov;
