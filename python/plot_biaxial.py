@@ -248,11 +248,15 @@ def load_snapshot(entry):
     frame = {"time": entry["time"], "polys": polys,
              "generation": cd.get("generation", np.zeros(n)).astype(int),
              "boundary": cd.get("boundary", np.zeros(n)).astype(bool),
-             "segments": np.zeros((0, 2, 2)), "force": np.zeros(0)}
+             "segments": np.zeros((0, 2, 2)), "force": np.zeros(0), "membrane": np.zeros((0, 2, 2))}
     if entry["contacts"] and os.path.exists(entry["contacts"]):
         cont = tr.read_vtp(entry["contacts"])
-        frame["segments"] = 1e3 * tr.vtp_segments(cont)
-        frame["force"] = np.abs(cont["cell_data"].get("normal_force_n", np.zeros(len(frame["segments"]))))
+        segments = 1e3 * tr.vtp_segments(cont)
+        force = np.abs(cont["cell_data"].get("normal_force_n", np.zeros(len(segments))))
+        # wall_contact 2: a segment of the membrane, drawn as the outline rather than as a force chain.
+        on_membrane = cont["cell_data"].get("wall_contact", np.zeros(len(segments))) == 2
+        frame["segments"], frame["force"] = segments[~on_membrane], force[~on_membrane]
+        frame["membrane"] = segments[on_membrane]
     return frame
 
 
@@ -280,8 +284,10 @@ class AssemblyView:
         self.force_ref = max([f["force"].max(initial=0.0) for f in frames] + [0.0])
         self.polys = PolyCollection([], edgecolors="k", linewidths=0.25)
         self.chains = LineCollection([], colors="k", capstyle="round")
+        self.membrane = LineCollection([], colors="tab:blue", linewidths=1.0)
         ax.add_collection(self.polys)
         ax.add_collection(self.chains)
+        ax.add_collection(self.membrane)
         xlim, ylim = _bounds(frames)
         ax.set_xlim(*xlim)
         ax.set_ylim(*ylim)
@@ -309,6 +315,7 @@ class AssemblyView:
         scale = MAX_CHAIN_WIDTH / self.force_ref if self.force_ref > 0 else 0.0
         self.chains.set_segments(frame["segments"])
         self.chains.set_linewidths(scale * frame["force"])
+        self.membrane.set_segments(frame["membrane"])
         self.ax.set_title(title, fontsize=10)
 
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace talus::dem {
 
@@ -42,9 +43,13 @@ void frame_membrane(const Membrane& m, MembraneFrame& f) {
   const std::size_t n = m.position.size();
   f.region.assign(n, SegmentRegion{});
   // Unit directions of the segments (zero at the gaps and for a segment of zero length).
+  auto unit = [](Vec2 v) {
+    const double l = std::sqrt(length_squared(v));
+    return l > 0.0 ? v / l : Vec2{};
+  };
   std::vector<Vec2> dir(n);
   for (std::size_t k = 0; k < n; ++k) {
-    if (is_segment(m, k)) dir[k] = normalized(m.position[k + 1] - m.position[k]);
+    if (is_segment(m, k)) dir[k] = unit(m.position[k + 1] - m.position[k]);
   }
   for (std::size_t k = 0; k < n; ++k) {
     if (!is_segment(m, k) || length_squared(dir[k]) == 0.0) continue;
@@ -56,20 +61,34 @@ void frame_membrane(const Membrane& m, MembraneFrame& f) {
     // segments fold back onto each other and have no bisector).
     const bool first = platen_of(m, k) >= 0;
     const bool last = platen_of(m, k + 1) >= 0;
-    const Vec2 mean_a = first ? Vec2{} : normalized(dir[k - 1] + dir[k]);
-    const Vec2 mean_b = last ? Vec2{} : normalized(dir[k] + dir[k + 1]);
+    const Vec2 mean_a = first ? Vec2{} : unit(dir[k - 1] + dir[k]);
+    const Vec2 mean_b = last ? Vec2{} : unit(dir[k] + dir[k + 1]);
     r.end_a = length_squared(mean_a) > 0.0 ? mean_a : dir[k];
     r.end_b = length_squared(mean_b) > 0.0 ? mean_b : dir[k];
   }
   const std::size_t range[2][2] = {{0, m.n_right}, {m.n_right, n}};
+  f.reach_up.assign(n, 0.0);
+  f.reach_down.assign(n, 0.0);
   for (int c = 0; c < 2; ++c) {
     const std::span<const Vec2> nodes(m.position.data() + range[c][0], range[c][1] - range[c][0]);
     f.box[c] = nodes.empty() ? Aabb{} : bounding_box(nodes);
+    // The chain's segments are [range[c][0], range[c][1] - 1).
+    const double sign = c == 0 ? 1.0 : -1.0;
+    double up = -std::numeric_limits<double>::infinity();
+    for (std::size_t k = range[c][0]; k + 1 < range[c][1]; ++k) {
+      up = std::max({up, sign * m.position[k].y, sign * m.position[k + 1].y});
+      f.reach_up[k] = up;
+    }
+    double down = std::numeric_limits<double>::infinity();
+    for (std::size_t k = range[c][1] - 1; k-- > range[c][0];) {
+      down = std::min({down, sign * m.position[k].y, sign * m.position[k + 1].y});
+      f.reach_down[k] = down;
+    }
   }
 }
 
 double axial_force(const Membrane& m, std::size_t k, double thickness) {
-  const double l = length(m.position[k + 1] - m.position[k]);
+  const double l = std::sqrt(length_squared(m.position[k + 1] - m.position[k]));
   // Tension only: a membrane wrinkles rather than carry compression. (A chain of pin-jointed segments in
   // compression buckles into a zigzag: the pressure on a node depends on its neighbours only, so nothing
   // holds a node pushed outwards by the compression of its segments.)
@@ -84,7 +103,7 @@ void own_loads(Membrane& m, double thickness) {
     const Vec2 e = m.position[k + 1] - m.position[k];
     // perp(e) = L n with n the inward normal: the pressure's resultant p L t, half on each node.
     const Vec2 fp = half_pt * perp(e);
-    const double l = length(e);
+    const double l = std::sqrt(length_squared(e));
     // The spring along the segment, and the dashpot on the nodes' relative velocity, which damps the
     // segment's stretching and turning but not the membrane's motion with the sample.
     const Vec2 fs = (l > 0.0 ? axial_force(m, k, thickness) / l : 0.0) * e +

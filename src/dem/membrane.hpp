@@ -80,6 +80,12 @@ inline std::size_t segment_of(int wall) {
 struct MembraneFrame {
   std::vector<SegmentRegion> region;
   Aabb box[2];
+  // The segments by height, for the search: with s = y along the right chain and -y along the left one
+  // (increasing along each chain as it is laid), per segment k the largest s of any segment of its chain up
+  // to k (reach_up) and the smallest of any from k on (reach_down). Both are non-decreasing along a chain
+  // whatever its shape, so two binary searches bound the segments that reach a band of s.
+  std::vector<double> reach_up;
+  std::vector<double> reach_down;
 };
 void frame_membrane(const Membrane& m, MembraneFrame& f);
 

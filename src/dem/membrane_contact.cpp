@@ -93,9 +93,16 @@ void membrane_contacts_of(const Particles& p, std::uint32_t i, const Membrane& m
   const std::size_t begin = out.size();
   const std::size_t n = node_count(m);
   const std::size_t chains[2][2] = {{0, m.n_right - 1}, {m.n_right, n - 1}};
+  const Vec2 x = p.position[i];
+  const double reach = 2.0 * p.radius[i];  // find_pieces's distance limit
   for (int ch = 0; ch < 2; ++ch) {
-    if (circle_meets_box(p.position[i], p.radius[i], frame.box[ch]))
-      find_pieces(p, i, frame, chains[ch][0], chains[ch][1], out);
+    if (!circle_meets_box(x, p.radius[i], frame.box[ch])) continue;
+    // The segments whose height range meets [y - reach, y + reach], in s = +-y (MembraneFrame).
+    const double s = ch == 0 ? x.y : -x.y;
+    const auto up = frame.reach_up.begin(), down = frame.reach_down.begin();
+    const auto k0 = std::lower_bound(up + chains[ch][0], up + chains[ch][1], s - reach) - up;
+    const auto k1 = std::upper_bound(down + k0, down + chains[ch][1], s + reach) - down;
+    find_pieces(p, i, frame, static_cast<std::size_t>(k0), static_cast<std::size_t>(k1), out);
   }
   if (out.size() == begin) return;
   const ContactGeometry whole = whole_of(out, begin);
@@ -114,7 +121,9 @@ void membrane_contacts_of(const Particles& p, std::uint32_t i, const Membrane& m
     c.fn = std::max(fn_spring + share * normal_damping(c.geom.normal, v_rel, m_eff, cp), 0.0);
     ContactParams piece = cp;
     piece.ks = share * cp.ks;
-    c.ft = tangential_force(history_of(c, previous), c.geom.normal, v_rel, dt, fn_spring, piece, &c.slipped);
+    // Without friction (the default) the history cannot matter: the cap is zero.
+    const Vec2 ft_old = cp.friction > 0.0 ? history_of(c, previous) : Vec2{};
+    c.ft = tangential_force(ft_old, c.geom.normal, v_rel, dt, fn_spring, piece, &c.slipped);
     c.force = c.fn * c.geom.normal + c.ft;
   }
 }

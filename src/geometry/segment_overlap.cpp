@@ -1,6 +1,7 @@
 #include "geometry/segment_overlap.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace talus {
@@ -74,7 +75,7 @@ bool finish(const Vec2* poly, std::size_t n, std::span<const Vec2> polygon, cons
       const Vec2 e = r.b - r.a;
       out.chord_a = r.a + lo * e;
       out.chord_b = r.a + hi * e;
-      out.chord = (hi - lo) * length(e);
+      out.chord = (hi - lo) * std::sqrt(length_squared(e));
     }
   }
   return true;

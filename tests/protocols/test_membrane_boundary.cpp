@@ -84,8 +84,8 @@ TEST(MembraneBoundary, ConfinesASampleIsotropicallyAtItsPressure) {
   const analysis::SampleOutline o = analysis::sample_outline(w);
   ASSERT_TRUE(o.membrane);
   const analysis::Stress2 s = analysis::sample_stress(w, o).stress;
-  std::printf("internal stress (%.5g, %.5g, %.3g) Pa at %.3g Pa; %d checks, %d escapes\n", s.xx, s.yy, s.xy, p,
-              obs.checks, obs.escaped);
+  std::printf("internal stress (%.5g, %.5g, %.3g) Pa at %.3g Pa; %d checks, %d escapes\n", s.xx, s.yy, s.xy,
+              p, obs.checks, obs.escaped);
   // Isotropic at the pressure: the membrane carries p laterally, the platens' servo holds p axially. The
   // membrane's own hoop stress and the sample's fluctuations leave well under 2 %.
   EXPECT_NEAR(s.xx / p, 1.0, 0.02);
