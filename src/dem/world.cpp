@@ -99,8 +99,8 @@ void World::step() {
   // 2. Contacts: exact narrow phase and contact laws on the listed pairs and the walls, per block of
   //    particles (parallel).
   detect_contacts();
-  // 3. Boundary control: wall loads in contact order, then servo walls pick their speed from the stress
-  //    they just measured.
+  // 3. Boundary control: wall loads (and the membrane's node loads) in contact order, then servo walls
+  //    pick their speed from the stress they just measured.
   sum_wall_loads();
   step_membrane_loads();
   control_walls();

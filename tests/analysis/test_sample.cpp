@@ -1,7 +1,8 @@
 // The measurements of a biaxial sample (analysis/sample.hpp) on hand-made samples whose answers are known
 // by hand: the outline, solid area, void ratio and strains of a walled box and of a ring of kinematic
-// particles, and the stress columns of the history row against the principal values of a tensor built
-// from two contacts of known force and direction.
+// particles, the outline of a membrane and the share of its contacts in the stresses, and the stress columns
+// of the history row against the principal values of a tensor built from two contacts of known force and
+// direction.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -258,4 +259,66 @@ TEST(SampleColumns, StressColumnsAreThePrincipalValuesOfTheTensor) {
   // The walls carry nothing.
   EXPECT_EQ(value(row, Col::kSxxBoundary), 0.0);
   EXPECT_EQ(value(row, Col::kSyyBoundary), 0.0);
+}
+
+TEST(SampleMembrane, OutlineIsTheNodePolygonAndItsContactsCountLikeWalls) {
+  // A box [0, 20] x [0, 16] mm whose side walls give way to a membrane of 1 mm segments: the outline is
+  // the polygon of its nodes closed by the platens, A = W H while it is straight, and W = A / H, the mean
+  // width, once the right chain bulges. A 2 mm square pressed 10 um into the right side is held by the
+  // membrane: its contact enters the Rothenburg stress as a wall contact would, with the branch from the
+  // square's centroid to the contact point, and the boundary stress with the branch from the centre.
+  const double w = 0.020, h = 0.016;
+  dem::Particles p;
+  add(p, square(2e-3, {w - 1e-3 + 1e-5, 0.008}));
+  dem::DemParams d;
+  d.thickness = kThickness;
+  d.contact.wall_friction = 0.0;
+  dem::World world(d, std::move(p), protocols::make_box_walls(0.0, w, 0.0, h));
+  dem::MembraneLayout l;
+  l.x_right = w;
+  l.y_top = h;
+  l.segment_length = 1e-3;
+  l.node_mass = 1e-3;
+  const int keep[] = {protocols::kBottom, protocols::kTop};
+  world.set_boundary(keep, dem::make_membrane(l));
+  ASSERT_EQ(world.walls().size(), 2U);
+
+  SampleOutline o = sample_outline(world);
+  ASSERT_TRUE(o.membrane);
+  EXPECT_FALSE(o.ring);
+  EXPECT_NEAR(o.height, h, 1e-15);
+  EXPECT_NEAR(o.area, w * h, 1e-15);
+  EXPECT_NEAR(o.width, w, 1e-15);
+  EXPECT_NEAR(o.centre.x, 0.5 * w, 1e-15);
+  EXPECT_NEAR(o.centre.y, 0.5 * h, 1e-15);
+  EXPECT_NEAR(solids_area(world, o), 4e-6, 1e-18);
+
+  world.step();
+  ASSERT_EQ(world.contacts().size(), 0U);
+  const auto& wc = world.wall_contacts();
+  ASSERT_GE(wc.size(), 2U);  // the square spans two or more segments
+  o = sample_outline(world);
+  double rxx = 0.0, bxx = 0.0, fx = 0.0;
+  for (const dem::WallContact& c : wc) {
+    ASSERT_TRUE(dem::is_membrane_code(c.wall));
+    rxx -= (c.geom.point.x - world.particles().position[0].x) * c.force.x;
+    bxx -= (c.geom.point.x - o.centre.x) * c.force.x;
+    fx += c.force.x;
+  }
+  EXPECT_LT(fx, 0.0);  // pushed back in
+  const double at = o.area * kThickness;
+  EXPECT_NEAR(sample_stress(world, o).stress.xx, rxx / at, 1e-12 * std::abs(rxx / at));
+  EXPECT_NEAR(boundary_stress(world, o).xx, bxx / at, 1e-12 * std::abs(bxx / at));
+
+  // Bulge the right chain by 2 mm in its middle (a triangle of 2 mm x 16 mm, 16 mm^2 more).
+  dem::WorldRestart r = world.restart_data();
+  dem::Membrane& m = *r.membrane;
+  for (std::size_t j = 0; j < m.n_right; ++j) {
+    const double s = m.position[j].y / h;
+    m.position[j].x = w + 2e-3 * (1.0 - std::abs(2.0 * s - 1.0));
+  }
+  world.restore(r);
+  o = sample_outline(world);
+  EXPECT_NEAR(o.area, w * h + 16e-6, 1e-15);
+  EXPECT_NEAR(o.width, (w * h + 16e-6) / h, 1e-15);
 }
