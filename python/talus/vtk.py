@@ -9,7 +9,7 @@
   `axial_strain`.
 - `contacts_NNNNNN.vtp`: PolyData, one two-point line per contact, from the particle's centre to the
   other particle's centre or to the contact point on a wall, with cell arrays `normal_force_n` (N),
-  `tangential_force_n` (N), `wall_contact` (0 particle-particle | 1 particle-wall).
+  `tangential_force_n` (N), `wall_contact` (0 particle-particle | 1 particle-wall or particle-membrane | 2 a membrane segment).
 - `snapshots.csv`: one row per snapshot: `snapshot` (the NNNNNN), `step`, `time_s`, `stage`,
   `axial_strain` (empty outside the loading stage), the two file names.
 - `series.pvd` (time value: the snapshot's number) and `series_STAGE.pvd` (the loading stage's

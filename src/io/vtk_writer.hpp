@@ -1,9 +1,11 @@
 #pragma once
 // VTK XML PolyData snapshots for ParaView (binary, appended, zlib-compressed: io/vtk_xml.hpp):
 // particles_NNNNNN.vtp (polygons), contacts_NNNNNN.vtp (force chains: a line from centroid to centroid per
-// contact), series.pvd (every snapshot, its time value the snapshot's number NNNNNN, so the series is
-// monotone across all stages), series_STAGE.pvd (the snapshots of the loading stage, e.g. series_shear.pvd,
-// its time value the axial strain) and snapshots.csv (step, simulation time, stage and strain of each).
+// contact, from centroid to contact point for a wall or membrane contact, and the membrane's segments;
+// cell array wall_contact: 0, 1 and 2), series.pvd (every snapshot, its time value the snapshot's number
+// NNNNNN, so the series is monotone across all stages), series_STAGE.pvd (the snapshots of the loading stage,
+// e.g. series_shear.pvd, its time value the axial strain) and snapshots.csv (step, simulation time, stage and
+// strain of each).
 #include <cstdint>
 #include <filesystem>
 #include <string>

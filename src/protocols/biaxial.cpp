@@ -7,6 +7,7 @@
 #include "analysis/rothenburg.hpp"
 #include "geometry/hull.hpp"
 #include "protocols/box.hpp"
+#include "protocols/membrane_boundary.hpp"
 #include "protocols/stepper.hpp"
 
 namespace talus::protocols {
@@ -80,7 +81,7 @@ std::optional<std::string> find_escape(const dem::World& w) {
     if (p.motion[i] != dem::Motion::kFree) continue;
     const Vec2 x = p.position[i];
     const bool inside =
-        o.ring ? contains(o.hull, x) : x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y;
+        o.ring || o.membrane ? contains(o.hull, x) : x.x >= lo.x && x.x <= hi.x && x.y >= lo.y && x.y <= hi.y;
     if (!inside) {
       return "particle " + std::to_string(p.id[i]) + " left the specimen (its centroid at (" +
              std::to_string(x.x) + ", " + std::to_string(x.y) + ") m is outside the boundary)";
@@ -92,6 +93,7 @@ std::optional<std::string> find_escape(const dem::World& w) {
 BoundaryLoad boundary_load(const dem::World& w, const analysis::SampleOutline& o) {
   BoundaryLoad r;
   if (!(o.area > 0.0)) return r;
+  if (o.membrane) return membrane_boundary_load(w, o);
   const double kn = w.params().contact.kn;
   const double th = w.params().thickness;
   if (!o.ring) {
@@ -230,17 +232,23 @@ StressReading control_boundary(Run& r, double axial_rate) {
   const Vec2 sigma = t.servo_stress == ServoStress::kInternal ? reading.internal : reading.boundary;
   Servo sx{r.st.learned_x};
   Servo sy{r.st.learned_y};
-  const double exx = sx.rate(sigma.x, sc, load.kxx, t.servo_gain, t.servo_integral, dt, r.st.max_rate);
+  // The membrane carries the confining pressure itself: no lateral servo.
+  const double exx =
+      o.membrane ? 0.0 : sx.rate(sigma.x, sc, load.kxx, t.servo_gain, t.servo_integral, dt, r.st.max_rate);
   const double eyy = axial_rate > 0.0
                          ? -axial_rate * r.st.h0 / o.height
                          : sy.rate(sigma.y, sc, load.kyy, t.servo_gain, t.servo_integral, dt, r.st.max_rate);
   r.st.learned_x = sx.learned_rate;
   r.st.learned_y = sy.learned_rate;
+  // The boundary's affine deformation rate, which local damping measures velocities against; a membrane
+  // sample's lateral rate is left at zero (its sides move with the particles, not at an imposed rate).
   dem::AffineField& f = r.w.boundary_field();
   f.exx = exx;
   f.eyy = eyy;
-  if (!o.ring) {
-    f.center = o.centre;
+  if (!o.ring) f.center = o.centre;
+  if (o.membrane) {
+    drive_platens(r.w, eyy, o.height);
+  } else if (!o.ring) {
     // Each wall of a pair moves by half the change of the box size (positive speeds move inwards).
     auto& walls = r.w.walls();
     for (dem::Wall& wall : walls) wall.control = dem::WallControl::kVelocity;
@@ -268,6 +276,7 @@ bool confining(Run& r) {
     if (t.boundary == Boundary::kParticles) {
       switch_to_ring(r.w, select_ring(r.w), t.ring_tether * t.confining_pressure * r.c.dem.thickness);
     }
+    if (t.boundary == Boundary::kMembrane) switch_to_membrane(r.w, t);
     r.w.set_friction(r.c.dem.contact.friction);
     r.st.shear_rate = shear_rate(r.c, r.w);
     r.st.inertial_number =
@@ -283,10 +292,13 @@ bool confining(Run& r) {
   r.stepper.set_breakage(r.c.breakage.stages[kConfining]);
   while (r.st.stage_steps < t.stage_max_steps) {
     // Reached when both measures, the one the servo holds and the other, are on target: their agreement
-    // is the sample's equilibrium with its boundary.
+    // is the sample's equilibrium with its boundary. A membrane holds the lateral stress itself, not a
+    // servo: only the axial stresses have a target to reach.
     const StressReading sigma = control_boundary(r, 0.0);
+    const bool lateral = t.boundary != Boundary::kMembrane;
     auto off = [&](Vec2 s) {
-      return std::max(std::abs(s.x / t.confining_pressure - 1.0), std::abs(s.y / t.confining_pressure - 1.0));
+      const double x = lateral ? std::abs(s.x / t.confining_pressure - 1.0) : 0.0;
+      return std::max(x, std::abs(s.y / t.confining_pressure - 1.0));
     };
     const double gap = std::max(off(sigma.internal), off(sigma.boundary));
     const bool ok = gap <= t.servo_tolerance && r.w.stats().unbalanced_force_ratio <= t.max_unbalanced;

@@ -1,7 +1,7 @@
 #pragma once
 // The four-stage biaxial test of METHOD.md section 10: compaction, relaxation, isotropic confining and
-// shear at constant lateral stress, with a ring of kinematic boundary particles (the reference) or four
-// rigid walls.
+// shear at constant lateral stress, with a ring of kinematic boundary particles (the reference), four
+// rigid walls, or a membrane between two platens (protocols/membrane_boundary.hpp).
 #include <optional>
 #include <span>
 #include <string>
@@ -33,9 +33,9 @@ dem::Motion ring_motion(const dem::World& w, std::uint32_t i, double gap_fractio
 // the box centre, and the walls are removed.
 void switch_to_ring(dem::World& w, std::span<const std::uint32_t> ring, double tether);
 
-// The first free particle (in id order) whose centroid lies outside the sample's outline (the box, or
-// the hull of the ring members' centroids), as a message naming it, or empty. A particle that leaves the
-// specimen is no longer confined by the pressure the test reports.
+// The first free particle (in id order) whose centroid lies outside the sample's outline (the box, the
+// hull of the ring members' centroids, or the membrane's polygon), as a message naming it, or empty. A
+// particle that leaves the specimen is no longer confined by the pressure the test reports.
 std::optional<std::string> find_escape(const dem::World& w);
 
 // What the servo reads from the boundary: its stresses (Pa, compression positive: the mean wall stresses

@@ -29,14 +29,20 @@ def load_frame(snapshot):
     frame = {"time_s": snapshot.time_s, "polys": polys,
              "generation": np.asarray(cd.get("generation", np.zeros(n))).astype(int),
              "boundary": np.asarray(cd.get("boundary", np.zeros(n))).astype(bool),
-             "segments": np.zeros((0, 2, 2)), "force": np.zeros(0), "walls": []}
+             "segments": np.zeros((0, 2, 2)), "force": np.zeros(0), "walls": [],
+             "membrane": np.zeros((0, 2, 2))}
     cont = snapshot.contacts()
     if cont is not None:
         seg = cont.segments()
-        wall = np.asarray(cont.cell_data.get("wall_contact", np.zeros(len(seg)))).astype(bool)
+        kind = np.asarray(cont.cell_data.get("wall_contact", np.zeros(len(seg)))).astype(int)
         force = np.abs(np.asarray(cont.cell_data.get("normal_force_n", np.zeros(len(seg))), dtype=float))
-        frame["segments"], frame["force"] = 1e3 * seg, force
-        frame["walls"] = walls_of(1e3 * seg[wall])
+        # wall_contact 2: a segment of the membrane, drawn as the outline rather than as a force chain.
+        chain = kind != 2
+        frame["segments"], frame["force"] = 1e3 * seg[chain], force[chain]
+        frame["membrane"] = 1e3 * seg[~chain]
+        walls = walls_of(1e3 * seg[kind == 1])
+        # With a membrane the sides are not walls: its contacts would read as side walls.
+        frame["walls"] = [w for w in walls if w[0] == "y"] if len(frame["membrane"]) else walls
     return frame
 
 
@@ -90,7 +96,8 @@ class AssemblyView:
         self.polys = PolyCollection([], edgecolors="k", linewidths=0.25)
         self.chains = LineCollection([], colors="k", capstyle="round")
         self.walls = LineCollection([], colors=WALL_COLOUR, linewidths=3.0)
-        for c in (self.polys, self.chains, self.walls):
+        self.membrane = LineCollection([], colors="tab:blue", linewidths=1.0)
+        for c in (self.polys, self.chains, self.walls, self.membrane):
             ax.add_collection(c)
         self.xlim, self.ylim = _bounds(frames)
         ax.set_xlim(*self.xlim)
@@ -107,6 +114,8 @@ class AssemblyView:
                           label="normal force: width ∝ force, scaled to each picture's largest")]
         if any(f["walls"] for f in frames):
             handles.append(Line2D([], [], color=WALL_COLOUR, lw=3, label="walls (where particles touch them)"))
+        if any(len(f["membrane"]) for f in frames):
+            handles.append(Line2D([], [], color="tab:blue", lw=1, label="membrane"))
         # Below the axes, where it hides no particle.
         ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=2, fontsize=8,
                   frameon=False)
@@ -122,6 +131,7 @@ class AssemblyView:
         lines = [[(pos, self.ylim[0]), (pos, self.ylim[1])] if axis == "x" else
                  [(self.xlim[0], pos), (self.xlim[1], pos)] for axis, pos in frame["walls"]]
         self.walls.set_segments(lines)
+        self.membrane.set_segments(frame["membrane"])
         self.ax.set_title("{}\nlargest normal force {:.3g} N".format(title, largest), fontsize=10)
 
 
