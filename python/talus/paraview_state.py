@@ -29,8 +29,8 @@ TUBE_THIN, TUBE_FACTOR = 0.015, 10.0
 def plan(run_dir, all_stages=False):
     """What to open for a run folder: {'series': path of the .pvd, 'time': what its time value is,
     'particles', 'contacts': the first snapshot's two files, 'colour': the cell array the particles are
-    coloured by, 'force': the contacts' array that scales the tubes, 'tube_radius' (m) and 'tube_factor'
-    of the thinnest tube and the thickest over it}. Raises FileNotFoundError naming the missing file."""
+    coloured by, 'generations': its colour range, 'force': the contacts' array that scales the tubes,
+    'tube_radius' (m) and 'tube_factor' of the thinnest tube and the thickest over it}. Raises FileNotFoundError naming the missing file."""
     vtk = os.path.join(run_dir, "vtk")
     loading = sorted(f for f in os.listdir(vtk) if f.startswith("series_") and f.endswith(".pvd")) \
         if os.path.isdir(vtk) else []
@@ -46,7 +46,20 @@ def plan(run_dir, all_stages=False):
     first = {part: os.path.join(vtk, name) for part, name in files[0]}
     return {"series": series, "time": time, "particles": first.get(str(PARTICLES_BLOCK)),
             "contacts": first.get(str(CONTACTS_BLOCK)), "colour": COLOUR_ARRAY, "force": FORCE_ARRAY,
-            "tube_radius": TUBE_THIN * _mean_size(run_dir), "tube_factor": TUBE_FACTOR}
+            "tube_radius": TUBE_THIN * _mean_size(run_dir), "tube_factor": TUBE_FACTOR,
+            "generations": (0.0, float(max(1, _max_generation(run_dir))))}
+
+
+def _max_generation(run_dir):
+    """The largest generation in particles_final.csv (0 if the file is missing): the colour scale's top,
+    so that a run without fragments gets a scale of 0 to 1 rather than ParaView's degenerate one."""
+    import csv
+
+    try:
+        with open(os.path.join(run_dir, "particles_final.csv"), newline="") as f:
+            return max((int(r["generation"]) for r in csv.DictReader(f)), default=0)
+    except (OSError, KeyError, ValueError):
+        return 0
 
 
 def _mean_size(run_dir):
@@ -91,6 +104,7 @@ def build(simple, p):
     shown.SetScalarBarVisibility(view, True)
     lut = simple.GetColorTransferFunction(p["colour"])
     lut.ApplyPreset("Rainbow Uniform", True)
+    lut.RescaleTransferFunction(*p["generations"])
     chains = _extract(simple, reader, CONTACTS_BLOCK)
     # Tubes need point data: the cell array onto the lines' end points.
     points = simple.CellDatatoPointData(Input=chains)

@@ -154,6 +154,9 @@ class Proxy:
     def ApplyPreset(self, name, rescale):
         self.preset = name
 
+    def RescaleTransferFunction(self, lo, hi):
+        self.range = (lo, hi)
+
 
 class Simple:
     """paraview.simple as far as build() uses it, with ParaView 5.10's ExtractBlock (Selectors)."""
@@ -199,16 +202,29 @@ def test_build_colours_the_particles_by_generation_and_tubes_the_force_chains(ru
     assert [b.Selectors for b in blocks] == [["/Root/Block0"], ["/Root/Block1"]]
     assert all(b.Input is reader for b in blocks)
     assert ("ExtractBlock", ("CELLS", "generation")) in s.coloured
+    lut = s.made[kinds.index("LUT")]
+    assert lut.range == (0.0, float(max(1, run.particles["generation"].max())))
     tube = s.made[kinds.index("Tube")]
     assert tube.Scalars == ["POINTS", "normal_force_n"] and tube.VaryRadius == "By Scalar"
     assert tube.Input.kind == "CellDatatoPointData" and tube.Input.Input is blocks[1]
     assert view.InteractionMode == "2D" and view.ViewTime == 0.01
 
 
-@pytest.mark.skipif(shutil.which("pvpython") is None, reason="ParaView is not installed")
+@pytest.mark.skipif(shutil.which("pvpython") is None or
+                    not (os.environ.get("DISPLAY") or shutil.which("xvfb-run")),
+                    reason="ParaView (and a display, or xvfb-run) is not installed")
 def test_pvpython_renders_the_run(run, tmp_path):
+    # ParaView renders through OpenGL on an X display: a virtual one (24-bit, which its GLX needs) when
+    # there is none. Under Xvfb, ParaView 5.11's GLX teardown can fail after the picture is saved (exit
+    # status 1, "GLXBadContext"), so the test judges the picture, not the exit status.
     shot = tmp_path / "run.png"
-    r = subprocess.run(["pvpython", SCRIPT, run.folder, "--screenshot", str(shot)], capture_output=True,
-                       text=True)
-    assert r.returncode == 0, r.stderr
-    assert shot.stat().st_size > 10000
+    display = [] if os.environ.get("DISPLAY") else ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24"]
+    r = subprocess.run(display + ["pvpython", SCRIPT, run.folder, "--screenshot", str(shot)],
+                       capture_output=True, text=True)
+    assert "opened" in r.stdout + r.stderr, r.stderr
+    assert r.returncode == 0 or "GLXBadContext" in r.stderr, r.stderr
+    assert shot.exists() and shot.stat().st_size > 10000, r.stderr
+    from PIL import Image
+    pixels = np.asarray(Image.open(shot).convert("RGB")).reshape(-1, 3)
+    background = np.median(pixels, axis=0)
+    assert (np.abs(pixels - background).sum(axis=1) > 60).mean() > 0.1  # particles and chains drawn
