@@ -377,7 +377,7 @@ struct Stepped {
   std::int64_t analysed = 0;  // in the timed steps
   std::int64_t screened = 0;
   // by each level of the screen (statics: budget, per element; solved forces: budget, per element)
-  std::int64_t screened_level[breakage::kScreenLevels] = {};
+  std::int64_t screened_level[screen::kLevels] = {};
 };
 
 // One untimed step of `s` (the other samples' chunks have evicted its data from the caches, which a run
@@ -387,9 +387,8 @@ double chunk(Stepped& s, int steps) {
   if (s.crusher) s.events += static_cast<std::int64_t>(s.crusher->check(s.world, 0.0).size());
   const std::int64_t analysed0 = s.crusher ? s.crusher->n_analysed() : 0;
   const std::int64_t screened0 = s.crusher ? s.crusher->n_screened() : 0;
-  std::int64_t level0[breakage::kScreenLevels] = {};
-  for (int l = 0; l < breakage::kScreenLevels && s.crusher; ++l)
-    level0[l] = s.crusher->n_screened_at_level(l + 1);
+  std::int64_t level0[screen::kLevels] = {};
+  for (int l = 0; l < screen::kLevels && s.crusher; ++l) level0[l] = s.crusher->n_screened_at_level(l + 1);
   const auto t0 = std::chrono::steady_clock::now();
   const double c0 = process_cpu_s();
   for (int k = 0; k < steps; ++k) {
@@ -402,7 +401,7 @@ double chunk(Stepped& s, int steps) {
   if (s.crusher) {
     s.analysed += s.crusher->n_analysed() - analysed0;
     s.screened += s.crusher->n_screened() - screened0;
-    for (int l = 0; l < breakage::kScreenLevels; ++l)
+    for (int l = 0; l < screen::kLevels; ++l)
       s.screened_level[l] += s.crusher->n_screened_at_level(l + 1) - level0[l];
   }
   return wall;

@@ -9,51 +9,47 @@
 #include "fem/stress.hpp"
 
 namespace talus::breakage {
-namespace {
 
-// Whether the hint proves the arc choice for middles at arc positions m_ab, m_ba and centroid c
-// (PatchHint). Allowance: 1e-12 of the coordinate scale per rounded distance or boundary point, each some
-// hundred times its rounding; the moves' sums get 1e-12 relative for theirs.
-bool choice_holds(const fem::BodyModel& model, const PatchHint& h, double m_ab, double m_ba, Vec2 c) {
-  const double e = 1e-12 * (model.coordinate_scale() + std::abs(c.x) + std::abs(c.y) + std::abs(h.point.x) +
-                            std::abs(h.point.y));
-  const double moved_c = std::abs(c.x - h.point.x) + std::abs(c.y - h.point.y);
-  const double moves =
-      (std::abs(m_ab - h.mid_ab) + std::abs(m_ba - h.mid_ba) + 2.0 * moved_c) * (1.0 + 1e-12);
-  return std::abs(h.gap) > moves + 16.0 * e;
+bool is_point_contact(const fem::BodyModel& model, const ContactLoad& c) {
+  const double p = model.perimeter();
+  return length_squared(c.zone_b - c.zone_a) <= 1e-24 * p * p;
 }
 
-}  // namespace
-
-PatchArc patch_arc(const fem::BodyModel& model, const ContactLoad& c, PatchHint* h) {
+PatchCandidates patch_candidates(const fem::BodyModel& model, double sa, double sb) {
   const double p = model.perimeter();
-  if (length_squared(c.zone_b - c.zone_a) <= 1e-24 * p * p) {
-    const double s = h ? model.arc_position(c.point, h->a) : model.arc_position(c.point);
+  const double forward = fem::fmod_positive(sb - sa + p, p);  // arc from a to b, counter-clockwise
+  return {sa, sb, forward, sa + 0.5 * forward, sb + 0.5 * (p - forward)};
+}
+
+PatchArc chosen_arc(const fem::BodyModel& model, const PatchCandidates& k, bool ab) {
+  const double p = model.perimeter();
+  return {fem::pick(ab, k.sa, k.sb), fem::pick(ab, k.sa + k.forward, k.sb + (p - k.forward))};
+}
+
+PatchArc patch_arc(const fem::BodyModel& model, const ContactLoad& c) {
+  if (is_point_contact(model, c)) {
+    const double s = model.arc_position(c.point);
     return {s, s};
   }
-  const double sa = h ? model.arc_position(c.zone_a, h->a) : model.arc_position(c.zone_a);
-  const double sb = h ? model.arc_position(c.zone_b, h->b) : model.arc_position(c.zone_b);
-  double forward = fem::fmod_positive(sb - sa + p, p);  // arc from a to b, counter-clockwise
-  const double m_ab = sa + 0.5 * forward, m_ba = sb + 0.5 * (p - forward);
-  bool ab;
-  if (h && choice_holds(model, *h, m_ab, m_ba, c.point)) {
-    ab = h->gap > 0.0;
-  } else {
-    const double d_ab = length_squared(model.boundary_point(m_ab) - c.point);
-    const double d_ba = length_squared(model.boundary_point(m_ba) - c.point);
-    ab = d_ab <= d_ba;
-    if (h) *h = {h->a, h->b, c.point, m_ab, m_ba, std::sqrt(d_ba) - std::sqrt(d_ab)};
-  }
-  // Either arc is as likely: the chosen ends picked without a branch.
-  return {fem::pick(ab, sa, sb), fem::pick(ab, sa + forward, sb + (p - forward))};
+  const PatchCandidates k =
+      patch_candidates(model, model.arc_position(c.zone_a), model.arc_position(c.zone_b));
+  const double d_ab = length_squared(model.boundary_point(k.m_ab) - c.point);
+  const double d_ba = length_squared(model.boundary_point(k.m_ba) - c.point);
+  return chosen_arc(model, k, d_ab <= d_ba);
+}
+
+void patch_arcs(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                std::vector<PatchArc>& arcs) {
+  arcs.resize(contacts.size());
+  for (std::size_t i = 0; i < contacts.size(); ++i) arcs[i] = patch_arc(model, contacts[i]);
 }
 
 namespace {
 
-// Adds the patch of a contact (patch_arc).
-int contact_patch(const fem::BodyModel& model, const ContactLoad& c, fem::LoadCase& lc, PatchHint* h) {
-  const PatchArc arc = patch_arc(model, c, h);
-  return model.add_arc_patch(lc, arc.s0, arc.s1);
+// Adds the patch of contact i over its arc.
+int contact_patch(const fem::BodyModel& model, std::span<const PatchArc> arcs, std::size_t i,
+                  fem::LoadCase& lc) {
+  return model.add_arc_patch(lc, arcs[i].s0, arcs[i].s1);
 }
 
 Vec2 contact_tangent(const fem::BodyModel& model, const ContactLoad& c) {
@@ -62,16 +58,11 @@ Vec2 contact_tangent(const fem::BodyModel& model, const ContactLoad& c) {
   return model.boundary_tangent(model.arc_position(c.point));
 }
 
-// Contact i's hint, or none.
-PatchHint* hint_of(std::span<PatchHint> hints, std::size_t i) {
-  return hints.empty() ? nullptr : &hints[i];
-}
-
 void build_equilibrium(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                       std::span<PatchHint> hints, fem::LoadCase& lc) {
+                       std::span<const PatchArc> arcs, fem::LoadCase& lc) {
   lc.clear();
   for (std::size_t i = 0; i < contacts.size(); ++i)
-    lc.loads.push_back({contact_patch(model, contacts[i], lc, hint_of(hints, i)), contacts[i].force});
+    lc.loads.push_back({contact_patch(model, arcs, i, lc), contacts[i].force});
   lc.inertia = true;
 }
 
@@ -109,33 +100,31 @@ void stable_order_by_force(std::span<const ContactLoad> contacts, std::vector<in
 namespace {
 
 void build_paper(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                 std::span<PatchHint> hints, std::vector<int>& order, fem::LoadCase& lc) {
+                 std::span<const PatchArc> arcs, std::vector<int>& order, fem::LoadCase& lc) {
   lc.clear();
   const int n = static_cast<int>(contacts.size());
   // The weakest contacts are pinned: pinning the strongest would delete the body's main load path.
   stable_order_by_force(contacts, order);
   if (n == 2) {
-    const ContactLoad& pin = contacts[order[0]];
     const ContactLoad& roller = contacts[order[1]];
-    const int pp = contact_patch(model, pin, lc, hint_of(hints, order[0]));
+    const int pp = contact_patch(model, arcs, order[0], lc);
     lc.constraints.push_back({pp, {1.0, 0.0}});
     lc.constraints.push_back({pp, {0.0, 1.0}});
     // The roller is free along the contact normal, where its normal force is applied, and held along the
     // tangent; its tangential force is replaced by the reaction.
     const Vec2 t = contact_tangent(model, roller);
-    const int pr = contact_patch(model, roller, lc, hint_of(hints, order[1]));
+    const int pr = contact_patch(model, arcs, order[1], lc);
     lc.loads.push_back({pr, roller.force - dot(roller.force, t) * t});
     lc.constraints.push_back({pr, t});
     return;
   }
   for (int k = 0; k < n; ++k) {
-    const ContactLoad& c = contacts[order[k]];
-    const int pa = contact_patch(model, c, lc, hint_of(hints, order[k]));
+    const int pa = contact_patch(model, arcs, order[k], lc);
     if (k < 2) {
       lc.constraints.push_back({pa, {1.0, 0.0}});
       lc.constraints.push_back({pa, {0.0, 1.0}});
     } else {
-      lc.loads.push_back({pa, c.force});
+      lc.loads.push_back({pa, contacts[order[k]].force});
     }
   }
 }
@@ -159,17 +148,27 @@ bool has_load(std::span<const ContactLoad> contacts) {
   return loaded;
 }
 
+bool loads_to_analyse(std::span<const ContactLoad> contacts, const BreakageParams& params) {
+  // Nothing to analyse when every force is zero (NaN forces go on), or with paper supports and fewer than
+  // two contacts to pin.
+  return has_load(contacts) && (params.support != Support::kPaper || contacts.size() >= 2);
+}
+
 bool build_load_case(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                     const BreakageParams& params, Scratch& scratch, std::span<PatchHint> hints) {
-  // Nothing to analyse when every force is zero (a sum of force magnitudes that is 0; NaN forces go on).
-  if (!has_load(contacts)) return false;
-  if (params.support == Support::kPaper) {
-    if (contacts.size() < 2) return false;
-    build_paper(model, contacts, hints, scratch.order, scratch.load_case);
-  } else {
-    build_equilibrium(model, contacts, hints, scratch.load_case);
-  }
+                     std::span<const PatchArc> arcs, const BreakageParams& params, Scratch& scratch) {
+  if (!loads_to_analyse(contacts, params)) return false;
+  if (params.support == Support::kPaper)
+    build_paper(model, contacts, arcs, scratch.order, scratch.load_case);
+  else
+    build_equilibrium(model, contacts, arcs, scratch.load_case);
   return true;
+}
+
+bool build_load_case(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                     const BreakageParams& params, Scratch& scratch) {
+  if (!loads_to_analyse(contacts, params)) return false;
+  patch_arcs(model, contacts, scratch.arcs);
+  return build_load_case(model, contacts, scratch.arcs, params, scratch);
 }
 
 BreakageDecision solve_and_decide(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
@@ -177,7 +176,8 @@ BreakageDecision solve_and_decide(const fem::BodyModel& model, std::span<const C
   fem::SolveStatus status = model.solve(scratch.load_case, scratch.ws);
   const bool fallback = params.support == Support::kPaper && status != fem::SolveStatus::kOk;
   if (fallback) {  // e.g. both pinned contacts at the same place
-    build_equilibrium(model, contacts, {}, scratch.load_case);
+    patch_arcs(model, contacts, scratch.arcs);
+    build_equilibrium(model, contacts, scratch.arcs, scratch.load_case);
     status = model.solve(scratch.load_case, scratch.ws);
   }
   if (status != fem::SolveStatus::kOk) {

@@ -15,7 +15,6 @@
 
 #include "breakage/hoek_brown.hpp"
 #include "breakage/line_fit.hpp"
-#include "breakage/screen_statics.hpp"
 #include "core/vec2.hpp"
 #include "fem/body_model.hpp"
 
@@ -66,15 +65,8 @@ struct Scratch {
   std::vector<double> weights;              // 1 / SF
   std::vector<int> plastic;                 // their element indices
   std::vector<std::uint64_t> plastic_mask;  // bit e: element e is plastic (decide's collection pass)
-  std::vector<int> order;
-  // The breakage screen's (breakage/screen.hpp): the boundary nodes where f - f_ref is not zero and, for
-  // each of them, |f - f_ref| (N); per element the bound B_e of its stress change (Pa).
-  std::vector<double> change;
-  std::vector<int> changed;
-  std::vector<double> bound;
-  std::vector<float> sorted_slack;  // the reference's slacks, partly sorted (its budget slack)
-  StaticsScratch statics;           // the screen's statics level (screen_statics.hpp)
-  std::vector<PatchArc> arcs;       // the contact level's (screen_contacts.hpp): per contact, its arc
+  std::vector<int> order;                   // the contacts by force (stable_order_by_force)
+  std::vector<PatchArc> arcs;               // per contact, its patch's arc (patch_arcs)
 };
 
 struct FirstPlastic {
@@ -88,26 +80,26 @@ struct FirstPlastic {
 
 enum class LineSource { kNone, kFit, kSingleElement };
 
-// What placing a contact's patch last found, so that the next placement for a contact nearby can skip
-// most of its work: the crossing points' arc searches (fem::ArcHint) and the choice of arc. The patch is
-// the arc between the crossing points whose middle is nearer the overlap centroid c (the first when
-// both are as near); with m_ab, m_ba the arc positions of the two middles, the boundary point at arc
-// position s moves by at most |ds| (arc length is the boundary's length), so each middle's distance
-// from c moves by at most |dm| + |dc| from the hint's. While |gap| exceeds the sum of those moves for
-// both middles, plus rounding allowances, the nearer middle is the hint's (gap > 0: the arc from a to
-// b). A speed hint only: any hint of the same model gives the same patch.
-struct PatchHint {
-  fem::ArcHint a, b;                  // zone_a's (or a point contact's) and zone_b's arc searches
-  Vec2 point{};                       // c, m
-  double mid_ab = 0.0, mid_ba = 0.0;  // m_ab, m_ba, m
-  double gap = 0.0;                   // |middle of b->a - c| - |middle of a->b - c|, m (0: no hint)
-};
-
 // The arc of the boundary a contact's load is spread over (fem::BodyModel::add_arc_patch(lc, s0, s1)):
 // between the two crossing points, the arc whose middle is nearer the overlap centroid (the first when
-// both are as near); a point contact's is the boundary point nearest its force's point (s0 == s1). With
-// a hint, the same arc bit for bit from less work (PatchHint), and the hint refreshed.
-PatchArc patch_arc(const fem::BodyModel& model, const ContactLoad& c, PatchHint* hint = nullptr);
+// both are as near); a point contact's is the boundary point nearest its force's point (s0 == s1).
+PatchArc patch_arc(const fem::BodyModel& model, const ContactLoad& c);
+// patch_arc() of every contact, in contact order.
+void patch_arcs(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                std::vector<PatchArc>& arcs);
+
+// patch_arc()'s pieces, for a faster placement that must give the same arcs bit for bit. A point contact
+// is one whose crossing points are closer than 1e-12 of the perimeter.
+bool is_point_contact(const fem::BodyModel& model, const ContactLoad& c);
+// The two arcs between crossing points at arc positions sa and sb (m): counter-clockwise from a to b
+// (length `forward`) and from b to a, with their middles at arc positions m_ab and m_ba.
+struct PatchCandidates {
+  double sa = 0.0, sb = 0.0, forward = 0.0;  // m
+  double m_ab = 0.0, m_ba = 0.0;             // m
+};
+PatchCandidates patch_candidates(const fem::BodyModel& model, double sa, double sb);
+// The arc from a to b (ab) or the one from b to a, picked without a branch (either is as likely).
+PatchArc chosen_arc(const fem::BodyModel& model, const PatchCandidates& k, bool ab);
 
 // Whether some contact force is not zero (NaN counts as not zero): build_load_case's test for a body
 // with loads.
@@ -117,21 +109,10 @@ bool has_load(std::span<const ContactLoad> contacts);
 // pins the first two.
 void stable_order_by_force(std::span<const ContactLoad> contacts, std::vector<int>& order);
 
-// How many levels the screen's proof has (BreakageDecision::screen_level 1 .. kScreenLevels).
-inline constexpr int kScreenLevels = 5;
-
 struct BreakageDecision {
   bool analysed = false;  // false: no loads, or fewer than two contacts with `paper` support
   bool breaks = false;
   bool support_fallback = false;  // paper supports were singular: analysed with equilibrium instead
-  // The breakage screen proved that the body cannot break (breakage/screen.hpp); only `analysed`,
-  // `breaks` (false) and `n_elements` are then filled in.
-  bool screened = false;
-  // Which level of the screen's proof settled it (0: not screened; breakage/screen.hpp): 1 the contact
-  // level against the budget slack, 2 the statics bound against the budget slack, 3 the statics bounds per
-  // element (all three for two pins, without a support solve), 4 the budget slack on the solved forces, 5
-  // the per-element bounds of the solved forces. Work, not result: it tells where the checks' time goes.
-  int screen_level = 0;
   int n_elements = 0;
   int n_plastic = 0;  // elements with SF < 1
   int n_crossed = 0;  // elements the breakage line passes through
@@ -149,13 +130,15 @@ BreakageDecision analyse(const fem::BodyModel& model, std::span<const ContactLoa
 
 // The two halves of analyse(). build_load_case() puts the contacts' loads and supports into
 // scratch.load_case (paper: the two weakest contacts pinned, or pin + roller; equilibrium: all loads and
-// the body's inertia) and returns false when there is nothing to analyse (no contact, no force, or fewer
-// than two contacts with paper support). solve_and_decide() solves that load case - paper falls back to
-// equilibrium when its supports are singular - and decides.
-// With `hints` (one per contact, of this model, kept from the body's previous check), the patches are
-// placed faster and the load case is the same bit for bit (PatchHint); the hints are refreshed.
+// the body's inertia), each contact's load over its patch arc (patch_arcs, or `arcs` when given: one per
+// contact, as patch_arc() places them), and returns false when there is nothing to analyse
+// (loads_to_analyse). solve_and_decide() solves that load case - paper falls back to equilibrium when its
+// supports are singular - and decides.
+bool loads_to_analyse(std::span<const ContactLoad> contacts, const BreakageParams& params);
 bool build_load_case(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                     const BreakageParams& params, Scratch& scratch, std::span<PatchHint> hints = {});
+                     const BreakageParams& params, Scratch& scratch);
+bool build_load_case(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                     std::span<const PatchArc> arcs, const BreakageParams& params, Scratch& scratch);
 BreakageDecision solve_and_decide(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
                                   const BreakageParams& params, Scratch& scratch);
 

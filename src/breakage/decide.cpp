@@ -12,49 +12,34 @@
 namespace talus::breakage {
 namespace {
 
-// Principal stresses and safety factors of n elements for a = 0.5: the same arithmetic as safety()
-// (tested to agree exactly), branch-free so that it vectorises; cloned for AVX2. Shear is marked by
-// storing -SF - 1 (resolved by the caller). This runs for every element of every particle at every check.
-TALUS_SIMD_CLONES void safety_sqrt(int n, const double* __restrict sxx, const double* __restrict syy,
-                                   const double* __restrict sxy, const double* __restrict fac,
-                                   const double* __restrict inv_fac, double sigma_c, double m_b, double s,
-                                   double* __restrict s1, double* __restrict s3, double* __restrict sf) {
-  const double st0 = -s * sigma_c / m_b;  // tensile strength of the intact rock, Pa
-  const double k0 = m_b / sigma_c;
-  const double inf = std::numeric_limits<double>::infinity();
+// Principal stresses and safety of n elements (compression positive): the kernel safety() per element.
+// Its selects leave the loop without a branch, so that it vectorises (for a = 0.5; std::pow does not).
+template <class Root>
+inline void element_safety(int n, const double* __restrict sxx, const double* __restrict syy,
+                           const double* __restrict sxy, const double* __restrict fac,
+                           const double* __restrict inv_fac, const HoekBrown rock, Root root,
+                           ElementState& out) {
+  double* __restrict s1 = out.sigma1.data();
+  double* __restrict s3 = out.sigma3.data();
+  FailureMode* __restrict mode = out.mode.data();
+  double* __restrict sf = out.sf.data();
+  // The arrays do not overlap (the restrict qualifiers say so, but do not survive inlining).
+#pragma GCC ivdep
   for (int e = 0; e < n; ++e) {
-    const double mean = -0.5 * (sxx[e] + syy[e]);
-    const double half = -0.5 * (sxx[e] - syy[e]);
-    const double r = std::sqrt(half * half + sxy[e] * sxy[e]);
-    const double a1 = mean + r, a3 = mean - r;
-    s1[e] = a1;
-    s3[e] = a3;
-    const double sc = sigma_c * fac[e];
-    const double st = st0 * fac[e];
-    // Both quotients are computed unconditionally and then selected, so the loop has no branches.
-    const double q_t = st / a3;
-    const double sf_t = a3 < 0.0 ? q_t : inf;
-    const double bracket = k0 * a3 * inv_fac[e] + s;
-    const double root = std::sqrt(bracket > 0.0 ? bracket : 0.0);
-    const double s1f = bracket <= 0.0 ? a3 : a3 + sc * root;
-    const double q_s = (s1f > 0.0 ? s1f : 0.0) / a1;
-    const double sf_s = (a1 > 0.0 && a3 > st) ? q_s : inf;
-    sf[e] = sf_s < sf_t ? -sf_s - 1.0 : sf_t;
+    const fem::PrincipalPair p = fem::principal_pair(sxx[e], syy[e], sxy[e]);
+    s1[e] = p.sigma1;
+    s3[e] = p.sigma3;
+    const ElementSafety r = safety(element_strength(rock, fac[e], inv_fac[e]), p.sigma1, p.sigma3, root);
+    mode[e] = r.mode;
+    sf[e] = r.sf;
   }
 }
 
-// The encoded safety factors of safety_sqrt() decoded in place (shear: -SF - 1), each mode recorded
-// (+infinity: none) and the floor applied to the others. Branch-free; cloned for AVX2.
-TALUS_SIMD_CLONES void decode_modes(int n, double* __restrict sf, FailureMode* __restrict mode) {
-  const double inf = std::numeric_limits<double>::infinity();
-  for (int e = 0; e < n; ++e) {
-    const double raw = sf[e];
-    const bool shear = raw < 0.0;
-    const double v = shear ? -raw - 1.0 : raw;
-    const bool none = v == inf;
-    mode[e] = none ? FailureMode::kNone : shear ? FailureMode::kShear : FailureMode::kTensile;
-    sf[e] = none ? v : std::max(v, kSafetyFloor);
-  }
+// a = 0.5, cloned for AVX2 and AVX-512: this runs for every element of every particle at every check.
+TALUS_SIMD_CLONES void element_safety_sqrt(int n, const double* sxx, const double* syy, const double* sxy,
+                                           const double* fac, const double* inv_fac, const HoekBrown rock,
+                                           ElementState& out) {
+  element_safety(n, sxx, syy, sxy, fac, inv_fac, rock, SquareRoot{}, out);
 }
 
 // The first element with the smallest SF (the one a scan with a strict `<` keeps), -1 if every SF is
@@ -105,24 +90,6 @@ void collect_plastic(const fem::BodyModel& model, const double* __restrict sf, S
   }
 }
 
-// Safety of every element when a != 0.5 (no closed form for the branch-free kernel): one element at a
-// time through safety().
-void safety_general(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch) {
-  const auto& ws = scratch.ws;
-  const auto strength = model.strength_factors();
-  ElementState& es = scratch.elements;
-  HoekBrown hb = params.rock;
-  for (int e = 0; e < model.n_elements(); ++e) {
-    hb.sigma_c = params.rock.sigma_c * strength[e];
-    const fem::Principal p = fem::principal_compression_positive(ws.sxx[e], ws.syy[e], ws.sxy[e]);
-    es.sigma1[e] = p.sigma1;
-    es.sigma3[e] = p.sigma3;
-    const ElementSafety s = safety(hb, p.sigma1, p.sigma3);
-    es.mode[e] = s.mode;
-    es.sf[e] = s.sf;
-  }
-}
-
 // Safety of every element, compression positive, and the plastic ones collected. Returns the index of
 // the smallest SF (-1 if none).
 int evaluate_elements(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch) {
@@ -133,16 +100,13 @@ int evaluate_elements(const fem::BodyModel& model, const BreakageParams& params,
   es.mode.resize(ne);
   es.sf.resize(ne);
   const auto& ws = scratch.ws;
-  const HoekBrown& rock = params.rock;
-  if (rock.a == 0.5) {
-    safety_sqrt(ne, ws.sxx.data(), ws.syy.data(), ws.sxy.data(), model.strength_factors().data(),
-                model.inverse_strength_factors().data(), rock.sigma_c, rock.m_b, rock.s, es.sigma1.data(),
-                es.sigma3.data(), es.sf.data());
-    // Decode the modes and apply the floor (vectorised).
-    decode_modes(ne, es.sf.data(), es.mode.data());
-  } else {
-    safety_general(model, params, scratch);
-  }
+  const double* fac = model.strength_factors().data();
+  const double* inv_fac = model.inverse_strength_factors().data();
+  if (params.rock.a == 0.5)
+    element_safety_sqrt(ne, ws.sxx.data(), ws.syy.data(), ws.sxy.data(), fac, inv_fac, params.rock, es);
+  else
+    element_safety(ne, ws.sxx.data(), ws.syy.data(), ws.sxy.data(), fac, inv_fac, params.rock,
+                   Power{params.rock.a}, es);
   // Then the smallest SF, then the plastic elements, each in its own pass.
   const int first = first_smallest(ne, es.sf.data());
   collect_plastic(model, es.sf.data(), scratch);

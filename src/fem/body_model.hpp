@@ -81,7 +81,7 @@ struct BodyModelOptions {
   // Cache the breakage screen's bounds (needs stress_influence): for every element and boundary node, an
   // upper bound on the stress a unit force at that node can cause in that element (~4 n_e n_b bytes,
   // ~40 kB for 200 elements). They let a DEM check prove that a particle cannot break without analysing
-  // it (breakage/screen.hpp).
+  // it (screen/screen.hpp).
   bool screen_bounds = true;
 };
 
@@ -210,7 +210,7 @@ class BodyModel {
   // ArcHint); otherwise every run is, and the hint is refreshed.
   double arc_position(Vec2 p, ArcHint& hint) const;  // inline below: its hinted path is most calls
   // An upper bound on |x| + |y| of every corner, plus the perimeter, m: the length scale of the boundary
-  // data's rounding (ArcHint, and the arc choice of breakage::PatchHint).
+  // data's rounding (ArcHint, and the arc choice of screen::PatchHint).
   double coordinate_scale() const { return coordinate_scale_; }
   Vec2 boundary_point(double s) const;
   Vec2 boundary_tangent(double s) const;  // unit, counter-clockwise

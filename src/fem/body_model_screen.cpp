@@ -1,5 +1,5 @@
 // BodyModel: the breakage screen's data (bounds of the stress a unit boundary force can cause) and its
-// cheap estimate of the boundary forces of a load case (breakage/screen.hpp uses both).
+// cheap estimate of the boundary forces of a load case (screen/screen.hpp uses both).
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>

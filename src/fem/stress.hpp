@@ -24,4 +24,18 @@ inline Principal principal_compression_positive(double sxx_t, double syy_t, doub
   return p;
 }
 
+// sigma1 and sigma3 alone (compression positive, Pa) from the tension-positive components, the radius
+// taken as sqrt(h^2 + t^2) rather than hypot: a library call per element would keep the element loops
+// from vectorising, and the squares neither overflow nor underflow for the stresses of a rock. It can
+// differ from principal_compression_positive() in the last bit.
+struct PrincipalPair {
+  double sigma1, sigma3;
+};
+inline PrincipalPair principal_pair(double sxx_t, double syy_t, double sxy_t) {
+  const double mean = -0.5 * (sxx_t + syy_t);
+  const double half = -0.5 * (sxx_t - syy_t);
+  const double r = std::sqrt(half * half + sxy_t * sxy_t);
+  return {mean + r, mean - r};
+}
+
 }  // namespace talus::fem

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "fem/prefetch.hpp"
 #include "geometry/split.hpp"
 #include "geometry/splittable.hpp"
 
@@ -174,45 +173,56 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
   // 1. Contact loads of every candidate, in its body frame; FE models for the newcomers.
   gather(world);
   build_missing_models(world);
-  const dem::Particles& p = world.particles();
-  // 2. Evaluation pass (parallel; every decision depends only on its own particle and its own history).
+  // 2. Every candidate analysed (screened), in parallel.
+  evaluate();
+  // 3. The cuts of the particles that break, in index order; vetoes counted.
+  std::vector<dem::Split> splits;
+  std::vector<BreakEvent> events = cut(world, axial_strain, splits);
+  // 4. The topology change, after the loop that found it.
+  apply(world, splits, events);
+  return events;
+}
+
+void Crusher::evaluate() {
   // Every entry is written below (no model: none), so the vector is only sized, not cleared first.
   decisions_.resize(candidates_.size());
   scratch_.resize(static_cast<std::size_t>(omp_get_max_threads()));
   const auto n = static_cast<std::ptrdiff_t>(candidates_.size());
   // Chunks of kChunk bodies in order, one thread each: a thread reads the screen reference (its vectors'
-  // sizes) only of bodies in its own chunk, as another thread may be rewriting the rest.
+  // sizes) only of bodies in its own chunk, as another thread may be rewriting the rest. Every decision
+  // depends only on its own particle and its own history, so the result does not depend on the threads.
   constexpr std::ptrdiff_t kChunk = 16;
 #pragma omp parallel for schedule(dynamic, kChunk)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
-    Body* body = bodies_[k];
-    // The next body's screen data asked for now arrives while this one is checked (a hint only).
+    // Memory hints (no effect on any result): the next body's screen data asked for now arrives while
+    // this one is checked, and the fields of the body after it, which that request reads (addresses
+    // only: the model is not written in this loop, and the reference is not read).
     if (screening_ && (k + 1) % kChunk != 0 && k + 1 < n && bodies_[k + 1])
-      breakage::prefetch_screen(bodies_[k + 1]->model, bodies_[k + 1]->reference);
-    // And the fields of the body after it, which that prefetch will read (addresses only: the model is
-    // not written in this loop, and the reference is not read).
-    if (screening_ && k + 2 < n && bodies_[k + 2]) {
-      bodies_[k + 2]->model.prefetch_fields();
-      fem::prefetch_range(&bodies_[k + 2]->reference, sizeof(breakage::ScreenReference));
-    }
-    if (!body) {
-      decisions_[k] = {};
-      continue;
-    }
-    breakage::Scratch& scratch = scratch_[static_cast<std::size_t>(omp_get_thread_num())];
-    const auto loads = loads_of(candidates_[k]);
+      screen::prefetch(bodies_[k + 1]->model, bodies_[k + 1]->reference);
+    if (screening_ && k + 2 < n && bodies_[k + 2])
+      screen::prefetch_fields(bodies_[k + 2]->model, bodies_[k + 2]->reference);
     decisions_[k] =
-        screening_ ? breakage::analyse_screened(body->model, loads, config_.params, scratch, body->reference)
-                   : breakage::analyse(body->model, loads, config_.params, scratch);
+        evaluate(static_cast<std::size_t>(k), scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
   }
-  // 3. Cuts of the particles that break, in index order; vetoes counted.
-  std::vector<dem::Split> splits;
+}
+
+screen::Outcome Crusher::evaluate(std::size_t k, screen::Scratch& scratch) {
+  Body* body = bodies_[k];
+  if (!body) return {};
+  const auto loads = loads_of(candidates_[k]);
+  if (screening_) return screen::analyse(body->model, loads, config_.params, scratch, body->reference);
+  return {breakage::analyse(body->model, loads, config_.params, scratch.analysis), 0};
+}
+
+std::vector<BreakEvent> Crusher::cut(dem::World& world, double axial_strain,
+                                     std::vector<dem::Split>& splits) {
+  const dem::Particles& p = world.particles();
   std::vector<BreakEvent> events;
   for (std::size_t k = 0; k < candidates_.size(); ++k) {
-    const breakage::BreakageDecision& d = decisions_[k];
+    const breakage::BreakageDecision& d = decisions_[k].decision;
     last_.analysed += d.analysed ? 1 : 0;
-    last_.screened += d.screened ? 1 : 0;
-    if (d.screen_level > 0) ++last_.screened_level[d.screen_level - 1];
+    last_.screened += decisions_[k].screened() ? 1 : 0;
+    if (decisions_[k].screened()) ++last_.screened_level[decisions_[k].level - 1];
     if (!d.breaks || !d.line) continue;
     ++last_.breaking;
     const std::uint32_t i = candidates_[k].index;
@@ -234,8 +244,11 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
   }
   n_analysed_ += last_.analysed;
   n_screened_ += last_.screened;
-  for (int l = 0; l < breakage::kScreenLevels; ++l) n_screened_level_[l] += last_.screened_level[l];
-  // 4. Topology change after the loop that found it.
+  for (int l = 0; l < screen::kLevels; ++l) n_screened_level_[l] += last_.screened_level[l];
+  return events;
+}
+
+void Crusher::apply(dem::World& world, std::span<const dem::Split> splits, std::vector<BreakEvent>& events) {
   const std::vector<dem::SplitIds> ids = world.apply_splits(splits);
   for (std::size_t k = 0; k < ids.size(); ++k) {
     events[k].child_a_id = ids[k].a;
@@ -244,7 +257,6 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
     vetoed_ids_.erase(ids[k].parent);
     never_splits_.erase(ids[k].parent);
   }
-  return events;
 }
 
 }  // namespace talus::protocols

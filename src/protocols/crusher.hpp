@@ -11,11 +11,11 @@
 #include <vector>
 
 #include "breakage/analyse.hpp"
-#include "breakage/screen.hpp"
 #include "dem/world.hpp"
 #include "fem/body_model.hpp"
 #include "protocols/case.hpp"
 #include "protocols/state.hpp"
+#include "screen/screen.hpp"
 
 namespace talus::protocols {
 
@@ -41,10 +41,8 @@ struct BreakEvent {
 struct CheckStats {
   int analysed = 0;  // particles analysed in the last check (including the screened ones)
   int screened = 0;  // of which the breakage screen proved that they cannot break
-  // of which each level of the screen's proof settled (breakage::BreakageDecision::screen_level 1 to 4:
-  // statics against the budget slack, statics per element, solved forces against the budget slack, solved
-  // forces per element)
-  int screened_level[breakage::kScreenLevels] = {};
+  // of which each level of the screen's proof settled (screen::Outcome::level 1 .. screen::kLevels)
+  int screened_level[screen::kLevels] = {};
   int breaking = 0;       // that met the criterion
   int vetoed = 0;         // whose split was vetoed (comminution limit, sliver, vertex cap, no cut)
   int mesh_failures = 0;  // that could not be meshed (counted, left whole)
@@ -59,7 +57,7 @@ class Crusher {
   std::vector<BreakEvent> check(dem::World& world, double axial_strain);
 
   const CheckStats& last() const { return last_; }
-  // The breakage screen (breakage/screen.hpp) is on by default; it never changes a decision, so turning
+  // The breakage screen (screen/screen.hpp) is on by default; it never changes a decision, so turning
   // it off only serves comparisons.
   void set_screening(bool on) { screening_ = on; }
   // A vetoed particle that no straight cut could split into two parts of at least min_fragment_size
@@ -70,7 +68,7 @@ class Crusher {
   // Totals over every check: particles analysed, and of those screened.
   std::int64_t n_analysed() const { return n_analysed_; }
   std::int64_t n_screened() const { return n_screened_; }
-  std::int64_t n_screened_at_level(int level) const { return n_screened_level_[level - 1]; }  // 1 .. 4
+  std::int64_t n_screened_at_level(int level) const { return n_screened_level_[level - 1]; }  // 1 .. kLevels
   // Particles whose split was vetoed at least once (each counted once, however often it is re-analysed).
   std::int64_t n_vetoed() const { return n_vetoed_; }
   std::int64_t n_mesh_failures() const { return n_mesh_failures_; }
@@ -86,7 +84,7 @@ class Crusher {
   struct Body {
     Body(std::span<const Vec2> polygon, const fem::BodyModelOptions& options) : model(polygon, options) {}
     fem::BodyModel model;
-    breakage::ScreenReference reference;
+    screen::Reference reference;
   };
   struct Candidate {
     std::uint32_t index;
@@ -96,6 +94,10 @@ class Crusher {
   void gather(const dem::World& world);
   bool never_splits(const dem::Particles& p, std::uint32_t i);
   void build_missing_models(const dem::World& world);
+  void evaluate();
+  screen::Outcome evaluate(std::size_t k, screen::Scratch& scratch);
+  std::vector<BreakEvent> cut(dem::World& world, double axial_strain, std::vector<dem::Split>& splits);
+  void apply(dem::World& world, std::span<const dem::Split> splits, std::vector<BreakEvent>& events);
   std::span<const breakage::ContactLoad> loads_of(const Candidate& c) const {
     return {loads_.data() + c.begin, c.count};
   }
@@ -107,7 +109,7 @@ class Crusher {
   // Vetoed ids: whether no cut can split the particle (a function of its shape alone, so a resumed run
   // finds the same verdicts again).
   std::unordered_map<std::int64_t, bool> never_splits_;
-  std::vector<breakage::Scratch> scratch_;  // one per thread
+  std::vector<screen::Scratch> scratch_;  // one per thread
   // The last check's contact loads by particle (kept between checks so their storage is reused).
   std::vector<std::uint32_t> start_;
   std::vector<std::uint32_t> fill_;
@@ -123,7 +125,7 @@ class Crusher {
     Body* body = nullptr;
   };
   std::vector<Known> known_;
-  std::vector<breakage::BreakageDecision> decisions_;
+  std::vector<screen::Outcome> decisions_;
   CheckStats last_;
   bool screening_ = true;
   bool skip_unsplittable_ = true;
@@ -132,7 +134,7 @@ class Crusher {
   std::int64_t n_mesh_failures_ = 0;
   std::int64_t n_analysed_ = 0;
   std::int64_t n_screened_ = 0;
-  std::int64_t n_screened_level_[breakage::kScreenLevels] = {};
+  std::int64_t n_screened_level_[screen::kLevels] = {};
 };
 
 }  // namespace talus::protocols

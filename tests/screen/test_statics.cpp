@@ -12,11 +12,12 @@
 #include <vector>
 
 #include "breakage/analyse.hpp"
-#include "breakage/screen_statics.hpp"
 #include "core/rng.hpp"
+#include "screen/statics.hpp"
 
 using namespace talus;
 using namespace talus::breakage;
+using namespace talus::screen;
 
 namespace {
 
@@ -38,7 +39,7 @@ TEST(ScreenStatics, BoundCoversTheSolvedForcesAndStaysClose) {
     for (int k = 0; k < n; ++k)
       cs.push_back({model.perimeter() * (k + rng.uniform(0.2, 0.8)) / n, 0.01 * model.perimeter(),
                     rng.uniform(200.0, 3000.0) * Vec2{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)}});
-    Scratch ref_scratch, now;
+    breakage::Scratch ref_scratch, now;
     StaticsScratch statics;
     ASSERT_TRUE(build_load_case(model, loads_of(model, cs), params, ref_scratch));
     ASSERT_EQ(model.solve_forces(ref_scratch.load_case, ref_scratch.ws), fem::SolveStatus::kOk);
@@ -96,7 +97,7 @@ TEST(ScreenStatics, OnlyForTwoPins) {
   // Two contacts: a pin and a roller (three constraints), not two pins.
   std::vector<Contact> cs = {{0.1 * model.perimeter(), 1e-4, {1000.0, 0.0}},
                              {0.6 * model.perimeter(), 1e-4, {-1000.0, 0.0}}};
-  Scratch s;
+  breakage::Scratch s;
   ASSERT_TRUE(build_load_case(model, loads_of(model, cs), params, s));
   EXPECT_FALSE(two_pins(s.load_case));
   PinnedReference pins;

@@ -1,10 +1,10 @@
 #pragma once
-// The breakage screen's contact level: the statics level's bound (screen_statics.hpp) for a body held by
+// The breakage screen's contact level: the statics level's bound (statics.hpp) for a body held by
 // two pins, computed per contact slot instead of per boundary node. No load case is built and no
 // nodal force vector is formed: the two pins' patches are placed, and each load's patch weights are
 // visited once (fem::BodyModel::for_each_arc_weight, the weights add_arc_patch gives the analysis).
 //
-// Why it is sound (notation of screen.hpp and screen_statics.hpp; top_k = max_e b_ek; slot i holds the
+// Why it is sound (notation of screen.hpp and statics.hpp; top_k = max_e b_ek; slot i holds the
 // current contact i and the reference's contact i; G_i its force: the contact force of a load, the
 // reaction of a pin; w_ik its patch weights; r: the reference).
 // 1. Slots. The reference's solved forces are f_r = sum_i spread(P^r_i, G^r_i) (the solve adds the
@@ -18,10 +18,10 @@
 //    weights lie on those nodes too, and d_i is computed exactly over them.
 // 3. Statics. The pins' patches are placed as build_paper places them, so the tie T^ (unit force along
 //    e, from the first pin's patch mean m_1 to the second's m_2) is the statics level's; the loads'
-//    patch means come from their weights. With the particular reactions A_1, A_2 of screen_statics.cpp
+//    patch means come from their weights. With the particular reactions A_1, A_2 of statics.cpp
 //    and a tie amount t, G~_1 = A_1 + t e and G~_2 = A_2 - t e make an admissible set f~(t), and the
-//    solved forces are f~(t) + tau T^ (screen_statics.hpp, points 1-2).
-// 4. Compatibility, expanded about the reference (screen_statics.hpp, point 3):
+//    solved forces are f~(t) + tau T^ (statics.hpp, points 1-2).
+// 4. Compatibility, expanded about the reference (statics.hpp, point 3):
 //      <T^, f~> = <T_r, f_r> + u_T . (f~ - f_r) + (T^ - T_r) . u_f + <dT, df>,
 //    where u_T . f~ = sum_l F_l . U_l + sum_p G~_p . U_p with U_i = sum_k w_ik u_T,k (from the weights),
 //    T^ . u_f = e . (Uf_1 - Uf_2) with Uf_p = sum_k w_pk u_f,k, and <T_r, f_r> = T_r . u_f, so the
@@ -43,9 +43,9 @@
 #include <vector>
 
 #include "breakage/analyse.hpp"
-#include "breakage/screen_statics.hpp"
+#include "screen/statics.hpp"
 
-namespace talus::breakage {
+namespace talus::screen {
 
 // What the contact level reads at one node of a slot's range, copied there from the model and the
 // reference's pins when the reference is made: the same values, so every sum over them is the one over
@@ -66,11 +66,11 @@ struct PinNode {
 
 // What the contact level keeps of one contact slot of a reference analysed on two pins.
 struct SlotReference {
-  PatchArc arc;     // the reference patch's arc, m
-  double lo = 0.0;  // arc interval holding the patch's nodes and one edge more on either side, m
-  double hi = 0.0;  //   (unwrapped about arc.s0)
-  Vec2 force{};     // the contact force (load) or the reaction (pin), N
-  int first = 0;    // those nodes: first .. first + count - 1 (modulo n_b)
+  breakage::PatchArc arc;  // the reference patch's arc, m
+  double lo = 0.0;         // arc interval holding the patch's nodes and one edge more on either side, m
+  double hi = 0.0;         //   (unwrapped about arc.s0)
+  Vec2 force{};            // the contact force (load) or the reaction (pin), N
+  int first = 0;           // those nodes: first .. first + count - 1 (modulo n_b)
   int count = 0;
   int nodes = 0;       // node c of them: ContactReference::nodes[nodes + c]
   int pin_nodes = -1;  // a pin's: ContactReference::pin_nodes[pin_nodes + c] (-1: a load)
@@ -92,20 +92,20 @@ struct ContactReference {
   std::vector<PinNode> pin_nodes;  // per pin, its range's nodes
 };
 
-// Records the slots of a reference that remember_pins() accepted: `contacts` as analysed, the load case
-// build_load_case made of them (scratch.load_case, scratch.order, and scratch.ws.reactions from the
-// solve), `hints` refreshed by that build. Not valid unless the support was `paper` on three or more
+// Records the slots of a reference that remember_pins() accepted: `contacts` as analysed with their patch
+// arcs `arcs`, the load case build_load_case made of them (scratch.load_case, scratch.order, and
+// scratch.ws.reactions from the solve). Not valid unless the support was `paper` on three or more
 // contacts.
-void remember_contacts(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                       std::span<PatchHint> hints, const Scratch& scratch, const std::vector<double>& gb,
-                       const PinnedReference& pins, ContactReference& ref);
+void remember_contacts(const fem::BodyModel& model, std::span<const breakage::ContactLoad> contacts,
+                       std::span<const breakage::PatchArc> arcs, const breakage::Scratch& scratch,
+                       const std::vector<double>& gb, const PinnedReference& pins, ContactReference& ref);
 
-// Points 1-5 for the current contacts: when the level applies, true with q the bound on sum_k |f^_k -
-// f_r,k| top_k (Pa) and scale a bound on the stress scale of both states (Pa). Uses scratch.arcs (the
-// current arcs); refreshes the hints. The pins' patches are tested as solve() would take them
-// (fem::BodyModel::two_pin_route_applies), without a load case.
-bool contact_bound(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                   std::span<PatchHint> hints, const PinnedReference& pins, const ContactReference& ref,
-                   Scratch& scratch, double& q, double& scale);
+// Points 1-5 for the current contacts and their patch arcs: when the level applies, true with q the bound
+// on sum_k |f^_k - f_r,k| top_k (Pa) and scale a bound on the stress scale of both states (Pa). The pins'
+// patches are tested as solve() would take them (fem::BodyModel::two_pin_route_applies), without a load
+// case.
+bool contact_bound(const fem::BodyModel& model, std::span<const breakage::ContactLoad> contacts,
+                   std::span<const breakage::PatchArc> arcs, const PinnedReference& pins,
+                   const ContactReference& ref, double& q, double& scale);
 
-}  // namespace talus::breakage
+}  // namespace talus::screen

@@ -10,22 +10,26 @@
 #include <cstdio>
 #include <numbers>
 
-#include "breakage/screen.hpp"
 #include "core/rng.hpp"
 #include "fem/stress.hpp"
 #include "geometry/polygon.hpp"
+#include "screen/screen.hpp"
 
 using namespace talus;
 using namespace talus::breakage;
+using talus::screen::Outcome;
 
 namespace {
 
 using talus_test::random_body;
 
+// The element criterion of the rock at strength factor fac, as the analysis forms it.
+ElementStrength strength(const HoekBrown& rock, double fac) {
+  return element_strength(rock, fac, 1.0 / fac);
+}
+
 bool plastic(const HoekBrown& rock, double fac, double sigma1, double sigma3) {
-  HoekBrown hb = rock;
-  hb.sigma_c *= fac;
-  return safety(hb, sigma1, sigma3).sf < 1.0;
+  return safety(strength(rock, fac), sigma1, sigma3, SquareRoot{}).sf < 1.0;
 }
 
 // Principal stresses (compression positive) of a tensor given by them and its direction, plus a change.
@@ -94,7 +98,7 @@ TEST(Screen, SlackIsTheLargestSafeChange) {
     double s1 = scale * rng.uniform(-0.3, 1.0), s3 = scale * rng.uniform(-0.3, 1.0);
     if (s1 < s3) std::swap(s1, s3);
     const double fac = trial % 3 == 0 ? 0.2 : 1.0;
-    const double slack = element_slack(rock, fac, s1, s3);
+    const double slack = screen::element_slack(strength(rock, fac), s1, s3);
     EXPECT_EQ(slack < 0.0, plastic(rock, fac, s1, s3)) << s1 << " " << s3;
     if (!(slack > 0.0)) continue;
     // The worst corner just inside the slack, and random changes of that norm, are not plastic.
@@ -122,7 +126,7 @@ struct ScreenTally {
   long checks = 0, screened = 0, breaks = 0;
   // screened by each level: the contact level, statics against the budget slack, statics per element,
   // solved forces against the budget slack, solved forces per element
-  long level[kScreenLevels] = {};
+  long level[screen::kLevels] = {};
 };
 void screen_history(const fem::BodyModel& model, int body, Rng& rng, ScreenTally& t) {
   BreakageParams params;
@@ -133,25 +137,26 @@ void screen_history(const fem::BodyModel& model, int body, Rng& rng, ScreenTally
   // Forces around the level at which such a body starts to break (a few kN per contact).
   const double force = rng.uniform(100.0, 6000.0);
   std::vector<Contact> cs = random_contacts(model, rng, force);
-  ScreenReference ref;
-  Scratch a, b;
+  screen::Reference ref;
+  screen::Scratch a;
+  breakage::Scratch b;
   for (int step = 0; step < 300; ++step) {
     drift(model, rng, cs, force);
     const std::vector<ContactLoad> loads = loads_of(model, cs);
-    const BreakageDecision screened_d = analyse_screened(model, loads, params, a, ref);
+    const Outcome screened_d = screen::analyse(model, loads, params, a, ref);
     const BreakageDecision full = analyse(model, loads, params, b);
     ++t.checks;
     t.breaks += full.breaks;
-    if (screened_d.screened) {
+    if (screened_d.screened()) {
       ++t.screened;
-      ASSERT_TRUE(screened_d.screen_level >= 1 && screened_d.screen_level <= kScreenLevels);
-      ++t.level[screened_d.screen_level - 1];
+      ASSERT_TRUE(screened_d.level >= 1 && screened_d.level <= screen::kLevels);
+      ++t.level[screened_d.level - 1];
       ASSERT_FALSE(full.breaks) << body << " " << step;
       ASSERT_TRUE(full.analysed);
-      ASSERT_TRUE(screened_d.analysed && !screened_d.breaks);
+      ASSERT_TRUE(screened_d.decision.analysed && !screened_d.decision.breaks);
     } else {
-      ASSERT_EQ(screened_d.screen_level, 0);
-      ASSERT_TRUE(same(screened_d, full)) << body << " " << step;
+      ASSERT_EQ(screened_d.level, 0);
+      ASSERT_TRUE(same(screened_d.decision, full)) << body << " " << step;
     }
   }
 }
@@ -183,7 +188,7 @@ TEST(Screen, ScreenedBodiesNeverBreakAndTheRestAreAnalysedExactly) {
   EXPECT_GT(tally.breaks, 100) << "too few breaks: the test would prove little";
   EXPECT_GT(tally.screened, tally.checks / 4) << "the screen hardly ever works";
   // Every level of the proof is exercised.
-  for (int l = 0; l < kScreenLevels; ++l) EXPECT_GT(tally.level[l], 0) << "level " << l + 1;
+  for (int l = 0; l < screen::kLevels; ++l) EXPECT_GT(tally.level[l], 0) << "level " << l + 1;
   std::printf(
       "screened %ld of %ld checks: contacts %ld; statics %ld by the budget slack, %ld per element; solved"
       " forces %ld by the budget slack, %ld per element\n",
@@ -218,15 +223,15 @@ TEST(Screen, OnlyForTheSquareRootCriterion) {
   Rng rng(29);
   const fem::BodyModel model(random_body(rng), {});
   BreakageParams params;
-  EXPECT_TRUE(screen_applies(model, params));
+  EXPECT_TRUE(screen::applies(model, params));
   params.rock.a = 0.55;  // the slack's closed form is for a = 0.5
-  EXPECT_FALSE(screen_applies(model, params));
+  EXPECT_FALSE(screen::applies(model, params));
   std::vector<Contact> cs = random_contacts(model, rng, 100.0);
-  ScreenReference ref;
-  Scratch s;
+  screen::Reference ref;
+  screen::Scratch s;
   for (int step = 0; step < 5; ++step) {
     drift(model, rng, cs, 100.0);
-    EXPECT_FALSE(analyse_screened(model, loads_of(model, cs), params, s, ref).screened);
+    EXPECT_FALSE(screen::analyse(model, loads_of(model, cs), params, s, ref).screened());
   }
   EXPECT_FALSE(ref.valid);
 }
@@ -238,15 +243,16 @@ TEST(Screen, ReferenceIsPerBodyAndSurvivesAnyLoadChange) {
   const fem::BodyModel model(random_body(rng), {});
   const BreakageParams params;
   std::vector<Contact> cs = random_contacts(model, rng, 100.0);
-  ScreenReference ref;
-  Scratch s, t;
-  (void)analyse_screened(model, loads_of(model, cs), params, s, ref);
+  screen::Reference ref;
+  screen::Scratch s;
+  breakage::Scratch t;
+  (void)screen::analyse(model, loads_of(model, cs), params, s, ref);
   ASSERT_TRUE(ref.valid);
-  EXPECT_TRUE(analyse_screened(model, loads_of(model, cs), params, s, ref).screened);
+  EXPECT_TRUE(screen::analyse(model, loads_of(model, cs), params, s, ref).screened());
   for (Contact& c : cs) c.force *= 200.0;
-  const BreakageDecision d = analyse_screened(model, loads_of(model, cs), params, s, ref);
-  EXPECT_FALSE(d.screened);
-  EXPECT_TRUE(same(d, analyse(model, loads_of(model, cs), params, t)));
+  const Outcome d = screen::analyse(model, loads_of(model, cs), params, s, ref);
+  EXPECT_FALSE(d.screened());
+  EXPECT_TRUE(same(d.decision, analyse(model, loads_of(model, cs), params, t)));
 }
 
 TEST(Screen, AReferenceThatBrokeIsHopelessUntilTheLoadsFall) {
@@ -257,53 +263,55 @@ TEST(Screen, AReferenceThatBrokeIsHopelessUntilTheLoadsFall) {
   const fem::BodyModel model(random_body(rng), {});
   const BreakageParams params;
   std::vector<Contact> cs = random_contacts(model, rng, 100.0);
-  ScreenReference ref;
-  Scratch s, t;
+  screen::Reference ref;
+  screen::Scratch s;
+  breakage::Scratch t;
   // The smallest scaling of the loads (in steps of 3) under which the full analysis breaks the body.
   std::vector<Contact> heavy = cs;
   for (int k = 0; k < 20 && !analyse(model, loads_of(model, heavy), params, t).breaks; ++k)
     for (Contact& c : heavy) c.force *= 3.0;
-  const BreakageDecision broke = analyse_screened(model, loads_of(model, heavy), params, s, ref);
-  ASSERT_TRUE(broke.breaks) << "the test needs loads that break the body";
+  const Outcome broke = screen::analyse(model, loads_of(model, heavy), params, s, ref);
+  ASSERT_TRUE(broke.decision.breaks) << "the test needs loads that break the body";
   EXPECT_TRUE(ref.hopeless);
-  const BreakageDecision again = analyse_screened(model, loads_of(model, heavy), params, s, ref);
-  EXPECT_FALSE(again.screened);
-  EXPECT_TRUE(same(again, analyse(model, loads_of(model, heavy), params, t)));
-  const BreakageDecision light = analyse_screened(model, loads_of(model, cs), params, s, ref);
-  EXPECT_FALSE(light.screened);
-  EXPECT_TRUE(same(light, analyse(model, loads_of(model, cs), params, t)));
+  const Outcome again = screen::analyse(model, loads_of(model, heavy), params, s, ref);
+  EXPECT_FALSE(again.screened());
+  EXPECT_TRUE(same(again.decision, analyse(model, loads_of(model, heavy), params, t)));
+  const Outcome light = screen::analyse(model, loads_of(model, cs), params, s, ref);
+  EXPECT_FALSE(light.screened());
+  EXPECT_TRUE(same(light.decision, analyse(model, loads_of(model, cs), params, t)));
   EXPECT_FALSE(ref.hopeless);
-  EXPECT_TRUE(analyse_screened(model, loads_of(model, cs), params, s, ref).screened);
+  EXPECT_TRUE(screen::analyse(model, loads_of(model, cs), params, s, ref).screened());
 }
 
 TEST(Screen, AReferenceWhosePinsChangedIsRenewed) {
   // Four light contacts, the two weakest pinned. When another contact becomes one of the two weakest, the
   // contact and statics levels no longer apply from the reference: the screen goes on from solved forces
-  // until the reference has served kRenewOtherPins checks (one before the change, the rest after), then
-  // the body is analysed in full (the decision analyse() gives) and the next check settles at level 1
+  // until the reference has served screen::kRenewOtherPins checks (one before the change, the rest after),
+  // then the body is analysed in full (the decision analyse() gives) and the next check settles at level 1
   // (the contact level) from the new reference.
   Rng rng(5);
   const fem::BodyModel model(random_body(rng), {});
   const BreakageParams params;
   std::vector<Contact> cs = four_light_contacts(model);
-  ScreenReference ref;
-  Scratch s, t;
-  ASSERT_FALSE(analyse_screened(model, loads_of(model, cs), params, s, ref).screened);
+  screen::Reference ref;
+  screen::Scratch s;
+  breakage::Scratch t;
+  ASSERT_FALSE(screen::analyse(model, loads_of(model, cs), params, s, ref).screened());
   ASSERT_TRUE(ref.valid && ref.pins.valid);
-  EXPECT_EQ(analyse_screened(model, loads_of(model, cs), params, s, ref).screen_level, 1);
+  EXPECT_EQ(screen::analyse(model, loads_of(model, cs), params, s, ref).level, 1);
   // Contact 1 becomes the strongest (the body still far from breaking): the pins are contacts 0 and 2.
   cs[1].force *= 5.0;
-  for (int k = 0; k < kRenewOtherPins - 1; ++k) {
-    const BreakageDecision d = analyse_screened(model, loads_of(model, cs), params, s, ref);
-    EXPECT_TRUE(d.screened) << k;
-    EXPECT_GE(d.screen_level, 4) << k;
+  for (int k = 0; k < screen::kRenewOtherPins - 1; ++k) {
+    const Outcome d = screen::analyse(model, loads_of(model, cs), params, s, ref);
+    EXPECT_TRUE(d.screened()) << k;
+    EXPECT_GE(d.level, 4) << k;
   }
-  ASSERT_EQ(ref.age, kRenewOtherPins);
-  const BreakageDecision renewed = analyse_screened(model, loads_of(model, cs), params, s, ref);
-  EXPECT_FALSE(renewed.screened);
-  EXPECT_TRUE(same(renewed, analyse(model, loads_of(model, cs), params, t)));
+  ASSERT_EQ(ref.age, screen::kRenewOtherPins);
+  const Outcome renewed = screen::analyse(model, loads_of(model, cs), params, s, ref);
+  EXPECT_FALSE(renewed.screened());
+  EXPECT_TRUE(same(renewed.decision, analyse(model, loads_of(model, cs), params, t)));
   EXPECT_EQ(ref.age, 0);
-  EXPECT_EQ(analyse_screened(model, loads_of(model, cs), params, s, ref).screen_level, 1);
+  EXPECT_EQ(screen::analyse(model, loads_of(model, cs), params, s, ref).level, 1);
 }
 
 TEST(Screen, BudgetSlackLeavesTooFewElementsBelowIt) {
@@ -318,9 +326,9 @@ TEST(Screen, BudgetSlackLeavesTooFewElementsBelowIt) {
     BreakageParams params;
     params.criterion = variant == 2 ? Criterion::kInd : Criterion::kRat;
     params.count_by_area = variant == 1;
-    ScreenReference ref;
-    Scratch s;
-    (void)analyse_screened(model, loads, params, s, ref);
+    screen::Reference ref;
+    screen::Scratch s;
+    (void)screen::analyse(model, loads, params, s, ref);
     ASSERT_TRUE(ref.valid);
     std::vector<float> sorted = ref.slack;
     std::sort(sorted.begin(), sorted.end());
@@ -351,43 +359,43 @@ TEST(Screen, AContactLevelThatMissedWaitsForTheStaticsLevelOrARenewal) {
   const BreakageParams params;
   const double p = model.perimeter();
   std::vector<Contact> cs = four_light_contacts(model);
-  ScreenReference ref;
-  Scratch s;
-  ASSERT_FALSE(analyse_screened(model, loads_of(model, cs), params, s, ref).screened);
+  screen::Reference ref;
+  screen::Scratch s;
+  ASSERT_FALSE(screen::analyse(model, loads_of(model, cs), params, s, ref).screened());
   ASSERT_TRUE(ref.valid && ref.contacts.valid && !ref.contacts_missed);
   // The strongest contact pushed harder, in steps of 2x, until a check is settled by a level past the
   // statics budget (3 to 5) after the contact level was tried: a miss.
-  ScreenReference missed;
+  screen::Reference missed;
   bool found = false;
   for (int k = 1; k <= 16 && !found; ++k) {
     std::vector<Contact> heavier = cs;
     heavier[3].force *= std::pow(2.0, k);
     missed = ref;
-    const BreakageDecision d = analyse_screened(model, loads_of(model, heavier), params, s, missed);
-    found = d.screened && d.screen_level >= 3 && missed.contacts_missed;
-    if (!d.screened) break;  // past what the screen covers: no miss to be had
+    const Outcome d = screen::analyse(model, loads_of(model, heavier), params, s, missed);
+    found = d.screened() && d.level >= 3 && missed.contacts_missed;
+    if (!d.screened()) break;  // past what the screen covers: no miss to be had
   }
   ASSERT_TRUE(found) << "the test needs a load that the contact level misses and a later level settles";
   // The reference's own loads: level 1 from an unmarked copy; from the marked one the statics level,
   // which clears the mark, then level 1 again.
-  ScreenReference unmarked = ref;
-  EXPECT_EQ(analyse_screened(model, loads_of(model, cs), params, s, unmarked).screen_level, 1);
-  ScreenReference marked = missed;
-  EXPECT_EQ(analyse_screened(model, loads_of(model, cs), params, s, marked).screen_level, 2);
+  screen::Reference unmarked = ref;
+  EXPECT_EQ(screen::analyse(model, loads_of(model, cs), params, s, unmarked).level, 1);
+  screen::Reference marked = missed;
+  EXPECT_EQ(screen::analyse(model, loads_of(model, cs), params, s, marked).level, 2);
   EXPECT_FALSE(marked.contacts_missed);
-  EXPECT_EQ(analyse_screened(model, loads_of(model, cs), params, s, marked).screen_level, 1);
+  EXPECT_EQ(screen::analyse(model, loads_of(model, cs), params, s, marked).level, 1);
   // A full analysis renews the reference: here a fifth contact, the weakest, so that the pins change and
   // neither the contact nor the statics level applies; the solved forces screen it until the reference
   // is due for renewal.
   std::vector<Contact> more = cs;
   more.push_back({p * 0.6, 0.02 * p, 5.0 * perp(model.boundary_tangent(p * 0.6))});
   ASSERT_TRUE(missed.contacts_missed);
-  for (int k = 0; k <= kRenewOtherPins; ++k) {
-    const BreakageDecision d = analyse_screened(model, loads_of(model, more), params, s, missed);
-    ASSERT_NE(d.screen_level, 2) << "the statics level would clear the mark itself";
-    if (!d.screened) break;
+  for (int k = 0; k <= screen::kRenewOtherPins; ++k) {
+    const Outcome d = screen::analyse(model, loads_of(model, more), params, s, missed);
+    ASSERT_NE(d.level, 2) << "the statics level would clear the mark itself";
+    if (!d.screened()) break;
     EXPECT_TRUE(missed.contacts_missed) << k;
   }
   EXPECT_FALSE(missed.contacts_missed);
-  EXPECT_EQ(analyse_screened(model, loads_of(model, more), params, s, missed).screen_level, 1);
+  EXPECT_EQ(screen::analyse(model, loads_of(model, more), params, s, missed).level, 1);
 }

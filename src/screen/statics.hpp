@@ -32,7 +32,7 @@
 
 #include "fem/body_model.hpp"
 
-namespace talus::breakage {
+namespace talus::screen {
 
 // What the statics level keeps of a reference analysed with two pins.
 struct PinnedReference {
@@ -46,7 +46,7 @@ struct PinnedReference {
   std::vector<int> nodes;          // the boundary nodes where f_r or T_r is not zero, ascending
 };
 
-// The statics level's work space (one per thread, in breakage::Scratch).
+// The statics level's work space (one per thread, in screen::Scratch).
 struct StaticsScratch {
   std::vector<double> f, tie;      // f~ and T^, 2 n_b
   std::vector<std::uint8_t> mark;  // n_b, all 0 between calls
@@ -90,4 +90,4 @@ void remember_pins(const fem::BodyModel& model, const fem::LoadCase& lc, const s
 bool tie_bound(const fem::BodyModel& model, const fem::LoadCase& lc, const std::vector<double>& f_ref,
                const PinnedReference& ref, StaticsScratch& ws, double& b_max, double& scale);
 
-}  // namespace talus::breakage
+}  // namespace talus::screen

@@ -39,11 +39,11 @@
 //    (equal to round-off), and the criterion is evaluated in floating point; every B_e is increased by a
 //    margin of 1e-4 of the stress scales of both states plus 1e-6 sigma_c (tested: the stress error stays
 //    below 1e-5 of the scale).
-// Five levels keep it cheap. For a body held by two pins, the contact level (screen_contacts.hpp) bounds
+// Five levels keep it cheap. For a body held by two pins, the contact level (contacts.hpp) bounds
 // B_max = sum_k |f^_k - f_k| max_e b_ek, which bounds every B_e, per contact slot without building the
 // load case; when it is below the reference's budget slack only elements of smaller slack can turn
 // plastic, and they are too few (level 1). Otherwise the load case is built and the statics level
-// (screen_statics.hpp) bounds the change of every node's force without solving for the reactions: its
+// (statics.hpp) bounds the change of every node's force without solving for the reactions: its
 // B_max against the budget slack (level 2), then B_e of every element summed at once over the nodes the
 // loads and pins touch (level 3). Without two pins, or when none settles it, the reactions are solved and
 // the same two tests run on the solved forces (levels 4 and 5).
@@ -59,18 +59,25 @@
 #include <vector>
 
 #include "breakage/analyse.hpp"
-#include "breakage/screen_contacts.hpp"
-#include "breakage/screen_statics.hpp"
+#include "breakage/hoek_brown.hpp"
+#include "screen/contacts.hpp"
+#include "screen/patch_hint.hpp"
+#include "screen/statics.hpp"
 
-namespace talus::breakage {
+namespace talus::screen {
 
-// Renewal ages (see above), in checks screened from the reference. Set by biaxial-wb-500
-// (docs/performance.md, "Renewing references").
+// How many levels the proof has (Outcome::level 1 .. kLevels).
+inline constexpr int kLevels = 5;
+
+// Renewal ages (docs/screen.md, "Renewal"), in checks screened from the reference: a reference whose pins
+// are no longer the current ones is renewed after kRenewOtherPins, one that neither budget test settles
+// after kRenewPastBudget.
 inline constexpr int kRenewOtherPins = 4;
 inline constexpr int kRenewPastBudget = 16;
 
-// What the screen keeps of a body's last full analysis.
-struct ScreenReference {
+// What the screen keeps of a body between checks: its last full analysis (the reference) and the patch
+// hints of its contacts.
+struct Reference {
   bool valid = false;
   std::vector<double> gb;    // boundary nodal forces: loads + support reactions, N (2 n_b)
   std::vector<float> slack;  // per element, Pa, less the criterion's rounding margin, rounded down
@@ -84,41 +91,67 @@ struct ScreenReference {
   // below it (less the margin), only elements of smaller slack can have turned plastic, and they are
   // too few for a break. With n = 1 (criterion "ind") it is the smallest slack. NaN slacks count as -inf.
   float budget_slack = 0.0F;
-  // The reference's pins, when it was analysed with two (the statics level, screen_statics.hpp).
+  // The reference's pins, when it was analysed with two (the statics level, statics.hpp).
   PinnedReference pins;
-  // And its contact slots, for the contact level (screen_contacts.hpp).
+  // And its contact slots, for the contact level (contacts.hpp).
   ContactReference contacts;
   // At a check screened from this reference, the contact level's bound exceeded the budget slack and so
   // did the statics level's: the loads are far from the reference, so the contact level is not tried
   // while they stay there (speed only). A miss that the statics level, a little tighter, settles is not
   // one. The mark is cleared when the reference is renewed or when the statics level settles a check
-  // again: the loads are back where the contact level's bound (within 1.2x of the statics level's in
-  // 96 % of biaxial-wb-500's checks) settles most checks (docs/performance.md, "The slots' own node data").
+  // again (docs/screen.md, "Renewal").
   bool contacts_missed = false;
   int age = 0;  // checks screened from it since it was made (renewal)
   // Not part of the reference: per contact slot, what its patch placement found at the body's last
-  // check (PatchHint; speed only, refreshed at every check).
+  // check (speed only, refreshed at every check).
   std::vector<PatchHint> patch_hints;
+};
+
+// The screen's work space, one per thread; it holds the analysis's own.
+struct Scratch {
+  breakage::Scratch analysis;
+  std::vector<breakage::PatchArc> arcs;  // the current contacts' patch arcs
+  // The boundary nodes where f - f_ref is not zero and, for each of them, |f - f_ref| (N); per element
+  // the bound B_e of its stress change (Pa).
+  std::vector<double> change;
+  std::vector<int> changed;
+  std::vector<double> bound;
+  std::vector<float> sorted_slack;  // the reference's slacks, partly sorted (its budget slack)
+  StaticsScratch statics;           // the statics level's (statics.hpp)
+};
+
+// A screened check: the decision breakage::analyse() gives, or, when the screen proved that the body
+// cannot break, {analysed, no break, n_elements} and the level of the proof that settled it: 1 the contact
+// level against the budget slack, 2 the statics bound against the budget slack, 3 the statics bounds per
+// element (all three for two pins, without a support solve), 4 the budget slack on the solved forces, 5
+// the per-element bounds of the solved forces. The level is work, not result: it tells where the checks'
+// time goes.
+struct Outcome {
+  breakage::BreakageDecision decision;
+  int level = 0;  // 0: analysed in full
+  bool screened() const { return level > 0; }
 };
 
 // The largest spectral-norm change of an element's stress that cannot make it plastic (point 4 above;
 // Hoek-Brown with a = 0.5), Pa. Negative when the element is plastic.
-double element_slack(const HoekBrown& rock, double strength_factor, double sigma1, double sigma3);
+double element_slack(const breakage::ElementStrength& k, double sigma1, double sigma3);
 
 // Whether the screen can work for this body and these parameters: the body has the screen's bounds and
 // the criterion has a = 0.5.
-bool screen_applies(const fem::BodyModel& model, const BreakageParams& params);
+bool applies(const fem::BodyModel& model, const breakage::BreakageParams& params);
 
-// A hint, no effect on any result: asks the memory system for what a screened check of this body reads
-// first (fem::BodyModel::prefetch_boundary, the nodes' stress bounds, the reference's forces and its
-// statics data). Called for the
-// next body while one is being checked, its cache misses overlap with that check's work.
-void prefetch_screen(const fem::BodyModel& model, const ScreenReference& ref);
+// Hints, with no effect on any result, for a check of a model in main memory. prefetch() asks the memory
+// system for what a screened check of this body reads first (the boundary data its patches need, the
+// nodes' stress bounds, the reference's forces and its statics data): called for the next body while one
+// is being checked, its cache misses overlap with that check's work. prefetch_fields() asks for the
+// body's own fields that prefetch() reads first (the arrays' bounds), one body earlier still.
+void prefetch(const fem::BodyModel& model, const Reference& ref);
+void prefetch_fields(const fem::BodyModel& model, const Reference& ref);
 
-// Breakage analysis with the screen in front: analyse()'s decision, except that when `ref` proves that
-// the body cannot break the decision is {analysed, no break, screened} and nothing else is computed.
-// After a full analysis `ref` holds it. Like analyse(), it depends only on its arguments.
-BreakageDecision analyse_screened(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                                  const BreakageParams& params, Scratch& scratch, ScreenReference& ref);
+// Breakage analysis with the screen in front: breakage::analyse()'s decision, except that a body `ref`
+// proves unbreakable gets {analysed, no break} and the level of the proof, with nothing else computed.
+// After a full analysis `ref` holds it. Like analyse(), the decision depends only on its arguments.
+Outcome analyse(const fem::BodyModel& model, std::span<const breakage::ContactLoad> contacts,
+                const breakage::BreakageParams& params, Scratch& scratch, Reference& ref);
 
-}  // namespace talus::breakage
+}  // namespace talus::screen

@@ -1,9 +1,9 @@
-// The breakage screen's statics level (the proof is in screen_statics.hpp).
-#include "breakage/screen_statics.hpp"
+// The breakage screen's statics level (the proof is in statics.hpp).
+#include "screen/statics.hpp"
 
 #include <cmath>
 
-namespace talus::breakage {
+namespace talus::screen {
 namespace {
 
 using fem::spread;
@@ -138,4 +138,4 @@ bool tie_bound(const fem::BodyModel& model, const fem::LoadCase& lc, const std::
   return std::isfinite(b_max) && std::isfinite(scale);
 }
 
-}  // namespace talus::breakage
+}  // namespace talus::screen

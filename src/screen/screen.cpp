@@ -1,5 +1,5 @@
-// The breakage screen (the proof is in screen.hpp).
-#include "breakage/screen.hpp"
+// The breakage screen (the proof is in docs/screen.md).
+#include "screen/screen.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -10,8 +10,14 @@
 #include "fem/prefetch.hpp"
 #include "fem/simd.hpp"
 
-namespace talus::breakage {
+namespace talus::screen {
 namespace {
+
+using breakage::BreakageDecision;
+using breakage::BreakageParams;
+using breakage::ContactLoad;
+using breakage::Criterion;
+using breakage::HoekBrown;
 
 // Rounding margins of point 6 (screen.hpp): relative to the stress scale of the loads, and to sigma_c.
 constexpr double kRelativeMargin = 1e-4;
@@ -28,29 +34,16 @@ inline float round_down(double v) {
   return std::bit_cast<float>(down);
 }
 
-// element_slack() (point 4 of screen.hpp) with sigma_c and sigma_t already scaled by the element's
-// strength factor.
-inline double slack_of(double sc, double st, double m_b, double s, double sigma1, double sigma3) {
-  const double d = sigma1 - sigma3;
-  // 4 B^2 + bq B + cq <= 0: the larger root in the form that does not cancel (bq > 0).
-  const double bq = 4.0 * d + m_b * sc;
-  const double cq = d * d - s * sc * sc - m_b * sc * sigma3;
-  const double disc = bq * bq - 16.0 * cq;
-  const double shear_root =
-      disc >= 0.0 ? -2.0 * cq / (bq + std::sqrt(disc)) : -std::numeric_limits<double>::infinity();
-  return std::min(sigma3 - st, std::max(shear_root, -sigma1));
-}
-
 // The reference's slack of n elements, less the criterion's rounding margin (strength_margin sigma_c
 // per unit strength factor), rounded down to float; returns how many are negative (plastic).
 TALUS_SIMD_CLONES int reference_slacks(int n, const double* __restrict sigma1,
                                        const double* __restrict sigma3, const double* __restrict fac,
-                                       const HoekBrown& rock, double strength_margin, float* __restrict out) {
-  const double sigma_c = rock.sigma_c, m_b = rock.m_b, s = rock.s;
+                                       const double* __restrict inv_fac, const HoekBrown rock,
+                                       double strength_margin, float* __restrict out) {
   int plastic = 0;
   for (int e = 0; e < n; ++e) {
-    const double sc = sigma_c * fac[e];
-    const double v = slack_of(sc, -s * sc / m_b, m_b, s, sigma1[e], sigma3[e]);
+    const double v =
+        element_slack(breakage::element_strength(rock, fac[e], inv_fac[e]), sigma1[e], sigma3[e]);
     out[e] = round_down(v - strength_margin * fac[e]);
     plastic += out[e] < 0.0F ? 1 : 0;
   }
@@ -117,9 +110,8 @@ float nth_smallest_slack(const std::vector<float>& slack, int n, std::vector<flo
 // and, for each, |f_k - f_ref,k|, into the scratch. Returns an upper bound on the stress scale of both
 // states, sum_k (|f_k| + |f_ref,k|) max_e b_ek, and sets b_max = sum_k |f_k - f_ref,k| max_e b_ek, which
 // bounds every element's stress change.
-double force_changes(const fem::BodyModel& model, const ScreenReference& ref, Scratch& scratch,
-                     double& b_max) {
-  const std::vector<double>& g = scratch.ws.gb;
+double force_changes(const fem::BodyModel& model, const Reference& ref, Scratch& scratch, double& b_max) {
+  const std::vector<double>& g = scratch.analysis.ws.gb;
   const auto top = model.node_stress_bounds();
   const int nb = model.n_boundary();
   scratch.change.clear();
@@ -166,7 +158,7 @@ double possible_area(int n, const float* __restrict slack, const double* __restr
 // area) have a slack, less the margin, below B_e = sum_k change_k b_ek, the sum over the given nodes and
 // their bounds on |f^_k - f_r,k| (summed in double from the 16-bit columns: the rounding, a relative
 // ~1e-15, is far inside the margin).
-bool too_few_possible(const fem::BodyModel& model, const BreakageParams& params, const ScreenReference& ref,
+bool too_few_possible(const fem::BodyModel& model, const BreakageParams& params, const Reference& ref,
                       std::span<const int> nodes, std::span<const double> change, double margin,
                       std::vector<double>& bound) {
   const int ne = model.n_elements();
@@ -182,17 +174,17 @@ bool too_few_possible(const fem::BodyModel& model, const BreakageParams& params,
   return possible < budget.limit;
 }
 
-// Points 1-6 of screen.hpp: true when the current loads (scratch.load_case) provably leave fewer plastic
+// Points 1-6 of docs/screen.md: true when the current loads (the load case) provably leave fewer plastic
 // elements than a break needs. 0 also when the reference is due for renewal (screen.hpp). Levels, cheapest
 // first (after the contact level, level 1, which needs no load case): with two pins, the statics level's
-// bounds (screen_statics.hpp), first their B_max against the budget slack (level 2: every element whose
+// bounds (statics.hpp), first their B_max against the budget slack (level 2: every element whose
 // slack covers B_max stays elastic, and the others are too few), then B_e of every element (level 3);
 // without them, or when they do not settle it, the same two tests on the solved forces (levels 4 and 5).
 // `solved` says whether scratch.ws then holds solve()'s own boundary forces (supports, no inertia), from
 // which a full analysis can go on. Returns the level that proved it, 0 when none did.
 int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
-                 const ScreenReference& ref, bool& solved) {
-  const fem::LoadCase& lc = scratch.load_case;
+                 const Reference& ref, bool& solved) {
+  const fem::LoadCase& lc = scratch.analysis.load_case;
   if (ref.pins.valid && two_pins(lc) && model.pinned_route_applies(lc)) {
     double b0 = 0.0, scale0 = 0.0;
     StaticsScratch& st = scratch.statics;
@@ -205,8 +197,8 @@ int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scra
       return 0;
     }
   }
-  if (!model.estimate_boundary_forces(lc, scratch.ws)) return 0;
-  solved = !scratch.load_case.inertia;
+  if (!model.estimate_boundary_forces(lc, scratch.analysis.ws)) return 0;
+  solved = !lc.inertia;
   double b_max = 0.0;
   const double scale = force_changes(model, ref, scratch, b_max);
   if (!std::isfinite(scale)) return 0;
@@ -216,20 +208,21 @@ int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scra
 }
 
 void remember(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-              const BreakageParams& params, Scratch& scratch, const BreakageDecision& d,
-              ScreenReference& ref) {
+              const BreakageParams& params, Scratch& scratch, const BreakageDecision& d, Reference& ref) {
+  const breakage::Scratch& a = scratch.analysis;
   ref.contacts.valid = false;
   ref.contacts_missed = false;
   ref.valid = d.analysed;
   ref.age = 0;
   if (!d.analysed) return;
-  ref.gb = scratch.ws.gb;
+  ref.gb = a.ws.gb;
   const int ne = model.n_elements();
   ref.slack.resize(ne);
   // The criterion's share of the rounding margin (point 6) is taken off here, once.
-  const int n_plastic = reference_slacks(ne, scratch.elements.sigma1.data(), scratch.elements.sigma3.data(),
-                                         model.strength_factors().data(), params.rock,
-                                         kStrengthMargin * params.rock.sigma_c, ref.slack.data());
+  const int n_plastic =
+      reference_slacks(ne, a.elements.sigma1.data(), a.elements.sigma3.data(),
+                       model.strength_factors().data(), model.inverse_strength_factors().data(), params.rock,
+                       kStrengthMargin * params.rock.sigma_c, ref.slack.data());
   double plastic = n_plastic;
   if (params.count_by_area) {
     const auto areas = model.areas();
@@ -244,32 +237,41 @@ void remember(const fem::BodyModel& model, std::span<const ContactLoad> contacts
     ref.pins.valid = false;
     return;
   }
-  remember_pins(model, scratch.load_case, ref.gb, ref.pins);
-  if (params.support == Support::kPaper && !d.support_fallback)
-    remember_contacts(model, contacts, ref.patch_hints, scratch, ref.gb, ref.pins, ref.contacts);
+  remember_pins(model, a.load_case, ref.gb, ref.pins);
+  if (params.support == breakage::Support::kPaper && !d.support_fallback)
+    remember_contacts(model, contacts, scratch.arcs, a, ref.gb, ref.pins, ref.contacts);
 }
 
-// Level 1 (screen_contacts.hpp): the contact level's bound against the budget slack.
+// Level 1 (contacts.hpp): the contact level's bound against the budget slack.
 // `tried`: the bound was computed (and compared with the budget slack).
 bool contacts_settle(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                     const BreakageParams& params, Scratch& scratch, ScreenReference& ref, bool& tried) {
-  if (!ref.contacts.valid || ref.contacts_missed || params.support != Support::kPaper || !has_load(contacts))
-    return false;
+                     const BreakageParams& params, const Scratch& scratch, const Reference& ref,
+                     bool& tried) {
+  if (!ref.contacts.valid || ref.contacts_missed || params.support != breakage::Support::kPaper) return false;
   double q = 0.0, scale = 0.0;
-  if (!contact_bound(model, contacts, ref.patch_hints, ref.pins, ref.contacts, scratch, q, scale))
-    return false;
+  if (!contact_bound(model, contacts, scratch.arcs, ref.pins, ref.contacts, q, scale)) return false;
   tried = true;
   return static_cast<double>(ref.budget_slack) - kRelativeMargin * scale >= q;
 }
 
 // Whether the check will try the contact level first (contacts_settle's test of the reference).
-bool contact_level_first(const ScreenReference& ref) {
+bool contact_level_first(const Reference& ref) {
   return ref.valid && !ref.hopeless && ref.contacts.valid && !ref.contacts_missed;
+}
+
+// The full analysis after the screen: the screen's boundary forces are solve()'s own
+// (fem::BodyModel::estimate_boundary_forces), so when it solved for them the analysis goes on from them,
+// and the decision is the one breakage::analyse() gives, bit for bit.
+BreakageDecision analyse_in_full(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                                 const BreakageParams& params, breakage::Scratch& a, bool solved) {
+  if (!solved) return breakage::solve_and_decide(model, contacts, params, a);
+  model.stresses_from_influence(a.ws);
+  return breakage::decide(model, params, a);
 }
 
 }  // namespace
 
-void prefetch_screen(const fem::BodyModel& model, const ScreenReference& ref) {
+void prefetch(const fem::BodyModel& model, const Reference& ref) {
   auto ask = [](const auto& v) { fem::prefetch_range(v.data(), v.size() * sizeof(v[0])); };
   ask(ref.patch_hints);
   // The contact level (which settles most checks when it is tried) reads its slots' own copies of the
@@ -293,54 +295,57 @@ void prefetch_screen(const fem::BodyModel& model, const ScreenReference& ref) {
   ask(ref.pins.nodes);
 }
 
-double element_slack(const HoekBrown& rock, double strength_factor, double sigma1, double sigma3) {
-  const double sc = rock.sigma_c * strength_factor;
-  return slack_of(sc, -rock.s * sc / rock.m_b, rock.m_b, rock.s, sigma1, sigma3);
+void prefetch_fields(const fem::BodyModel& model, const Reference& ref) {
+  model.prefetch_fields();
+  fem::prefetch_range(&ref, sizeof(Reference));
 }
 
-bool screen_applies(const fem::BodyModel& model, const BreakageParams& params) {
+double element_slack(const breakage::ElementStrength& k, double sigma1, double sigma3) {
+  const double sc = k.sigma_c;
+  const double d = sigma1 - sigma3;
+  // 4 B^2 + bq B + cq <= 0 (docs/screen.md, point 4): the larger root in the form that does not cancel
+  // (bq > 0).
+  const double bq = 4.0 * d + k.m_b * sc;
+  const double cq = d * d - k.s * sc * sc - k.m_b * sc * sigma3;
+  const double disc = bq * bq - 16.0 * cq;
+  const double shear_root =
+      disc >= 0.0 ? -2.0 * cq / (bq + std::sqrt(disc)) : -std::numeric_limits<double>::infinity();
+  return std::min(sigma3 - k.sigma_t, std::max(shear_root, -sigma1));
+}
+
+bool applies(const fem::BodyModel& model, const BreakageParams& params) {
   return model.has_screen_bounds() && params.rock.a == 0.5;
 }
 
-BreakageDecision analyse_screened(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                                  const BreakageParams& params, Scratch& scratch, ScreenReference& ref) {
-  BreakageDecision d;
-  d.n_elements = model.n_elements();
-  if (contact_level_first(ref)) {
+Outcome analyse(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                const BreakageParams& params, Scratch& scratch, Reference& ref) {
+  Outcome out;
+  out.decision.n_elements = model.n_elements();
+  if (contact_level_first(ref))
     model.prefetch_arcs();
-  } else {
+  else
     model.prefetch_boundary();
+  if (!breakage::loads_to_analyse(contacts, params)) return out;
+  patch_arcs(model, contacts, ref.patch_hints, scratch.arcs);
+  const bool applicable = applies(model, params);
+  const bool screen = applicable && ref.valid && !ref.hopeless;
+  bool solved = false, tried = false;
+  out.level = screen && contacts_settle(model, contacts, params, scratch, ref, tried) ? 1 : 0;
+  if (out.level == 0) {
+    breakage::build_load_case(model, contacts, scratch.arcs, params, scratch.analysis);
+    if (screen) out.level = cannot_break(model, params, scratch, ref, solved);
+    // The miss rule (Reference::contacts_missed).
+    if (tried && out.level != 2) ref.contacts_missed = true;
+    if (out.level == 2) ref.contacts_missed = false;
   }
-  ref.patch_hints.resize(contacts.size());
-  const bool applies = screen_applies(model, params);
-  const bool screen = applies && ref.valid && !ref.hopeless;
-  bool solved = false;
-  bool tried = false;
-  int level = screen && contacts_settle(model, contacts, params, scratch, ref, tried) ? 1 : 0;
-  if (level == 0) {
-    if (!build_load_case(model, contacts, params, scratch, ref.patch_hints)) return d;
-    if (screen) level = cannot_break(model, params, scratch, ref, solved);
-    // The miss rule (ScreenReference::contacts_missed).
-    if (tried && level != 2) ref.contacts_missed = true;
-    if (level == 2) ref.contacts_missed = false;
-  }
-  if (level > 0) {
+  if (out.screened()) {
     ++ref.age;
-    d.analysed = true;
-    d.screened = true;
-    d.screen_level = level;
-    return d;
+    out.decision.analysed = true;
+    return out;
   }
-  // The screen's boundary forces are solve()'s own (fem::BodyModel::estimate_boundary_forces), so the
-  // analysis goes on from them: the decision is the one analyse() gives, bit for bit.
-  if (solved) {
-    model.stresses_from_influence(scratch.ws);
-    d = decide(model, params, scratch);
-  } else {
-    d = solve_and_decide(model, contacts, params, scratch);
-  }
-  if (applies) remember(model, contacts, params, scratch, d, ref);
-  return d;
+  out.decision = analyse_in_full(model, contacts, params, scratch.analysis, solved);
+  if (applicable) remember(model, contacts, params, scratch, out.decision, ref);
+  return out;
 }
 
-}  // namespace talus::breakage
+}  // namespace talus::screen

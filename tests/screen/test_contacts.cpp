@@ -13,12 +13,14 @@
 #include <vector>
 
 #include "breakage/analyse.hpp"
-#include "breakage/screen_contacts.hpp"
-#include "breakage/screen_statics.hpp"
 #include "core/rng.hpp"
+#include "screen/contacts.hpp"
+#include "screen/patch_hint.hpp"
+#include "screen/statics.hpp"
 
 using namespace talus;
 using namespace talus::breakage;
+using namespace talus::screen;
 
 namespace {
 
@@ -27,23 +29,32 @@ using talus_test::loads_of;
 using talus_test::solved_change;
 
 // A reference as the screen makes it: the load case with hints, its pinned solve, the pins and slots.
-struct Reference {
-  Scratch scratch;
+struct Made {
+  breakage::Scratch scratch;
   std::vector<PatchHint> hints;
   std::vector<double> f;
   PinnedReference pins;
   ContactReference slots;
 };
 
-bool make_reference(const fem::BodyModel& model, const std::vector<ContactLoad>& loads, Reference& r) {
+bool make_reference(const fem::BodyModel& model, const std::vector<ContactLoad>& loads, Made& r) {
   const BreakageParams params;  // paper supports
-  r.hints.assign(loads.size(), PatchHint{});
-  if (!build_load_case(model, loads, params, r.scratch, r.hints)) return false;
+  std::vector<PatchArc> arcs;
+  patch_arcs(model, loads, r.hints, arcs);
+  if (!build_load_case(model, loads, arcs, params, r.scratch)) return false;
   if (model.solve_forces(r.scratch.load_case, r.scratch.ws) != fem::SolveStatus::kOk) return false;
   r.f = r.scratch.ws.gb;
   remember_pins(model, r.scratch.load_case, r.f, r.pins);
-  remember_contacts(model, loads, r.hints, r.scratch, r.f, r.pins, r.slots);
+  remember_contacts(model, loads, arcs, r.scratch, r.f, r.pins, r.slots);
   return r.pins.valid && r.slots.valid;
+}
+
+// The contact level's bound for `loads`, their arcs placed with the hints.
+bool bound(const fem::BodyModel& model, const std::vector<ContactLoad>& loads, std::vector<PatchHint>& hints,
+           const Made& ref, double& q, double& scale) {
+  std::vector<PatchArc> arcs;
+  patch_arcs(model, loads, hints, arcs);
+  return contact_bound(model, loads, arcs, ref.pins, ref.slots, q, scale);
 }
 
 }  // namespace
@@ -61,10 +72,10 @@ TEST(ScreenContacts, BoundCoversTheSolvedForcesAndIsNearTheStaticsBound) {
       cs.push_back({model.perimeter() * (k + rng.uniform(0.2, 0.8)) / n, half,
                     rng.uniform(200.0, 3000.0) * Vec2{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)}});
     }
-    Reference ref;
+    Made ref;
     ASSERT_TRUE(make_reference(model, loads_of(model, cs), ref)) << body;
     std::vector<PatchHint> hints = ref.hints;
-    Scratch now, full;
+    breakage::Scratch full;
     StaticsScratch statics;
     // Drifts from 1e-4 to 3e-2 of each force, and of the perimeter (a tenth) for the zones, compounding.
     for (int step = 0; step < 60; ++step) {
@@ -76,7 +87,7 @@ TEST(ScreenContacts, BoundCoversTheSolvedForcesAndIsNearTheStaticsBound) {
       }
       const std::vector<ContactLoad> loads = loads_of(model, cs);
       double q = 0.0, scale = 0.0;
-      if (!contact_bound(model, loads, hints, ref.pins, ref.slots, now, q, scale)) continue;
+      if (!bound(model, loads, hints, ref, q, scale)) continue;
       ASSERT_TRUE(build_load_case(model, loads, params, full));
       ASSERT_TRUE(two_pins(full.load_case) && model.pinned_route_applies(full.load_case));
       ASSERT_EQ(model.solve_forces(full.load_case, full.ws), fem::SolveStatus::kOk);
@@ -111,25 +122,24 @@ TEST(ScreenContacts, OnlyForTheReferencesSlotsAndPins) {
                              {0.4 * p, 0.01 * p, {-300.0, 200.0}},
                              {0.7 * p, 0.01 * p, {-2000.0, -900.0}},
                              {0.9 * p, 0.01 * p, {1900.0, 600.0}}};
-  Reference ref;
+  Made ref;
   ASSERT_TRUE(make_reference(model, loads_of(model, cs), ref));
-  Scratch s;
   double q = 0.0, scale = 0.0;
   std::vector<PatchHint> hints = ref.hints;
   // The same contacts: it applies, and bounds no change by (nearly) nothing.
-  ASSERT_TRUE(contact_bound(model, loads_of(model, cs), hints, ref.pins, ref.slots, s, q, scale));
+  ASSERT_TRUE(bound(model, loads_of(model, cs), hints, ref, q, scale));
   EXPECT_LE(q, 1e-6 * scale);
   // A zone that moved off its slot's range: the level does not apply.
   std::vector<Contact> moved = cs;
   moved[2].s += 0.1 * p;
-  EXPECT_FALSE(contact_bound(model, loads_of(model, moved), hints, ref.pins, ref.slots, s, q, scale));
+  EXPECT_FALSE(bound(model, loads_of(model, moved), hints, ref, q, scale));
   // The pins (the two weakest) are no longer the reference's.
   std::vector<Contact> swapped = cs;
   swapped[0].force *= 20.0;
-  EXPECT_FALSE(contact_bound(model, loads_of(model, swapped), hints, ref.pins, ref.slots, s, q, scale));
+  EXPECT_FALSE(bound(model, loads_of(model, swapped), hints, ref, q, scale));
   // Another number of contacts.
   std::vector<Contact> more = cs;
   more.push_back({0.55 * p, 0.01 * p, {10.0, 10.0}});
   std::vector<PatchHint> more_hints(more.size());
-  EXPECT_FALSE(contact_bound(model, loads_of(model, more), more_hints, ref.pins, ref.slots, s, q, scale));
+  EXPECT_FALSE(bound(model, loads_of(model, more), more_hints, ref, q, scale));
 }

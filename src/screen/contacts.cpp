@@ -1,13 +1,16 @@
-// The breakage screen's contact level (the proof is in screen_contacts.hpp).
-#include "breakage/screen_contacts.hpp"
+// The breakage screen's contact level (the proof is in contacts.hpp).
+#include "screen/contacts.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace talus::breakage {
+namespace talus::screen {
 namespace {
 
-// Relative room for the rounding of a sum of a few dozen products (screen_contacts.hpp, "Rounding").
+using breakage::ContactLoad;
+using breakage::PatchArc;
+
+// Relative room for the rounding of a sum of a few dozen products (contacts.hpp, "Rounding").
 constexpr double kRound = 1e-12;
 
 // |v| as sqrt(x^2 + y^2), a few times cheaper than std::hypot (length()): within two ulps of it while
@@ -95,20 +98,17 @@ SlotChange slot_change(const ContactReference& ref, const SlotReference& s, cons
   return out;
 }
 
-// Point 2: every contact's arc (refreshing its hint), each inside its slot's range (unwrapped about the
-// reference arc's start, with room for rounding).
-bool arcs_inside(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                 std::span<PatchHint> hints, const ContactReference& ref, std::vector<PatchArc>& arcs) {
+// Point 2: every contact's arc inside its slot's range (unwrapped about the reference arc's start, with
+// room for rounding).
+bool arcs_inside(const fem::BodyModel& model, std::span<const PatchArc> arcs, const ContactReference& ref) {
   const double p = model.perimeter();
   const double inside = 1e-12 * p;
-  arcs.resize(contacts.size());
-  for (std::size_t i = 0; i < contacts.size(); ++i) {
-    const PatchArc a = patch_arc(model, contacts[i], &hints[i]);
+  for (std::size_t i = 0; i < arcs.size(); ++i) {
+    const PatchArc a = arcs[i];
     const SlotReference& s = ref.slots[i];
     const double d = s.arc.s0 - a.s0;
     const double shift = d > 0.5 * p ? p : d < -0.5 * p ? -p : 0.0;
     if (!(a.s0 + shift >= s.lo + inside && a.s1 + shift <= s.hi - inside)) return false;
-    arcs[i] = a;
   }
   return true;
 }
@@ -143,7 +143,7 @@ struct LoadSums {
   double q = 0.0, df = 0.0, scale = 0.0;
 };
 bool load_sums(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-               const std::vector<PatchArc>& arcs, const ContactReference& ref, LoadSums& out) {
+               std::span<const PatchArc> arcs, const ContactReference& ref, LoadSums& out) {
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     if (static_cast<int>(i) == ref.pin1 || static_cast<int>(i) == ref.pin2) continue;
     const SlotReference& s = ref.slots[i];
@@ -171,12 +171,12 @@ bool load_sums(const fem::BodyModel& model, std::span<const ContactLoad> contact
 }  // namespace
 
 void remember_contacts(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                       std::span<PatchHint> hints, const Scratch& scratch, const std::vector<double>& gb,
-                       const PinnedReference& pins, ContactReference& ref) {
+                       std::span<const PatchArc> arcs, const breakage::Scratch& scratch,
+                       const std::vector<double>& gb, const PinnedReference& pins, ContactReference& ref) {
   ref.valid = false;
   const fem::LoadCase& lc = scratch.load_case;
   const std::size_t n = contacts.size();
-  if (!pins.valid || n < 3 || lc.patches.size() != n || lc.loads.size() != n - 2 ||
+  if (!pins.valid || n < 3 || arcs.size() != n || lc.patches.size() != n || lc.loads.size() != n - 2 ||
       scratch.order.size() != n || scratch.ws.reactions.size() != 4)
     return;
   const auto top = model.node_stress_bounds();
@@ -193,7 +193,7 @@ void remember_contacts(const fem::BodyModel& model, std::span<const ContactLoad>
     // build_paper placed contact order[j]'s patch j: the pins first, then the loads.
     const int i = scratch.order[j];
     SlotReference& s = ref.slots[i];
-    s.arc = patch_arc(model, contacts[i], hints.empty() ? nullptr : &hints[i]);
+    s.arc = arcs[i];
     int first = 0, count = 0;
     if (!slot_range(model, s.arc, s.lo, s.hi, first, count) || count > kSlotNodes) return;
     s.first = first;
@@ -230,12 +230,12 @@ void remember_contacts(const fem::BodyModel& model, std::span<const ContactLoad>
 }
 
 bool contact_bound(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                   std::span<PatchHint> hints, const PinnedReference& pins, const ContactReference& ref,
-                   Scratch& scratch, double& q, double& scale) {
+                   std::span<const PatchArc> arcs, const PinnedReference& pins, const ContactReference& ref,
+                   double& q, double& scale) {
   const std::size_t n = contacts.size();
-  if (!ref.valid || !pins.valid || n != ref.slots.size() || hints.size() != n) return false;
+  if (!ref.valid || !pins.valid || n != ref.slots.size() || arcs.size() != n) return false;
   if (!weakest_two_are(contacts, ref.pin1, ref.pin2)) return false;
-  if (!arcs_inside(model, contacts, hints, ref, scratch.arcs)) return false;
+  if (!arcs_inside(model, arcs, ref)) return false;
   // Point 3: the pins' patches as build_paper places them, held as solve() would hold them.
   const SlotReference* pin_slot[2] = {&ref.slots[ref.pin1], &ref.slots[ref.pin2]};
   PinSums ps;
@@ -243,7 +243,7 @@ bool contact_bound(const fem::BodyModel& model, std::span<const ContactLoad> con
   for (int k = 0; k < 2; ++k) {
     // The means summed in add_arc_patch's order: the same bits.
     const auto mean = [&](const SlotNode& node, double w) { m[k] += w * node.xy; };
-    const PatchArc& a = scratch.arcs[k == 0 ? ref.pin1 : ref.pin2];
+    const PatchArc& a = arcs[k == 0 ? ref.pin1 : ref.pin2];
     if (!range_weights(model, a, ref, *pin_slot[k], ps.cur[k], mean)) return false;
   }
   if (!model.two_pin_route_applies(m[0], m[1])) return false;
@@ -252,7 +252,7 @@ bool contact_bound(const fem::BodyModel& model, std::span<const ContactLoad> con
   const Vec2 e = (m[1] - m[0]) / len;
   pin_sums(e, ref, pin_slot, ps);
   LoadSums ls;
-  if (!load_sums(model, contacts, scratch.arcs, ref, ls)) return false;
+  if (!load_sums(model, contacts, arcs, ref, ls)) return false;
   // Particular reactions, as the statics level forms them.
   const PinReactions particular = particular_reactions(m[0], e, len, ls.total, ls.moment);
   const Vec2 a1v = particular.first, a2v = particular.second;
@@ -284,4 +284,4 @@ bool contact_bound(const fem::BodyModel& model, std::span<const ContactLoad> con
   return std::isfinite(q) && std::isfinite(scale);
 }
 
-}  // namespace talus::breakage
+}  // namespace talus::screen
