@@ -44,10 +44,10 @@ Polygon make_particle(Rng& rng) {
 std::vector<breakage::ContactLoad> make_contacts(const fem::BodyModel& m, Rng& rng) {
   const int n = rng.uniform_int(3, 5);
   std::vector<breakage::ContactLoad> cs;
-  const double per = m.perimeter();
+  const double per = m.boundary().perimeter();
   for (int k = 0; k < n; ++k) {
     const double s = per * (k + rng.uniform(0.1, 0.9)) / n;
-    const Vec2 a = m.boundary_point(s - 0.02 * per), b = m.boundary_point(s + 0.02 * per);
+    const Vec2 a = m.boundary().point(s - 0.02 * per), b = m.boundary().point(s + 0.02 * per);
     const Vec2 inward = perp(normalized(b - a));
     const Vec2 f = rng.uniform(1e3, 6e3) * normalized(inward + rng.uniform(-0.3, 0.3) * normalized(b - a));
     cs.push_back({0.5 * (a + b) + 1e-5 * inward, f, a, b});
@@ -118,8 +118,9 @@ nlohmann::ordered_json run_fea_check_bench(int threads) {
   const Measured equil = measure(models, loads, steps, threads, breakage::Support::kEquilibrium);
   // The same analyses on the first 16 particles only (all their data stays in cache): the compute-bound
   // rate, to tell memory traffic from arithmetic.
+  const std::size_t model_bytes = models[0]->memory_bytes();
   std::vector<std::unique_ptr<fem::BodyModel>> few;
-  for (int p = 0; p < 16; ++p) few.push_back(std::make_unique<fem::BodyModel>(*models[p]));
+  for (int p = 0; p < 16; ++p) few.push_back(std::move(models[p]));  // `models` is not used again
   const std::vector<std::vector<std::vector<breakage::ContactLoad>>> few_loads(loads.begin(),
                                                                                loads.begin() + 16);
   (void)measure(few, few_loads, 50, threads, breakage::Support::kPaper);
@@ -158,7 +159,7 @@ nlohmann::ordered_json run_fea_check_bench(int threads) {
   // How many cached checks one thread does in the time of one first analysis.
   j["speedup_vs_first"] = first * rate / threads;
   j["break_fraction"] = static_cast<double>(paper.breaks) / paper.checks;
-  j["model_bytes"] = models[0]->memory_bytes();
+  j["model_bytes"] = model_bytes;
   return j;
 }
 

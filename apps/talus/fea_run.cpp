@@ -17,7 +17,7 @@ using breakage::ContactLoad;
 
 // The arc [s - w/2, s + w/2] around the boundary point nearest `at`.
 std::pair<double, double> arc_around(const fem::BodyModel& m, Vec2 at, double width) {
-  const double s = m.arc_position(at);
+  const double s = m.boundary().arc_position(at);
   return {s - 0.5 * width, s + 0.5 * width};
 }
 
@@ -25,21 +25,21 @@ void build_given(const io::FeaSpec& spec, const fem::BodyModel& m, fem::LoadCase
   lc.clear();
   for (const io::FeaLoad& l : spec.loads) {
     const auto [s0, s1] = arc_around(m, l.at, l.width);
-    lc.loads.push_back({m.add_arc_patch(lc, s0, s1), l.force});
+    lc.loads.push_back({m.boundary().add_arc_patch(lc, s0, s1), l.force});
   }
   for (const io::FeaFix& f : spec.fixes) {
     std::vector<int> patches;
     const auto [s0, s1] = arc_around(m, f.at, f.width);
     if (f.rigid && f.width > 0.0) {
       // Every boundary node inside the arc is held on its own (a clamped face).
-      const double p = m.perimeter();
+      const double p = m.boundary().perimeter();
       for (int k = 0; k < m.n_boundary(); ++k) {
-        const double sk = m.arc_position(m.mesh().nodes[m.mesh().boundary[k]]);
+        const double sk = m.boundary().arc_position(m.mesh().nodes[m.mesh().boundary[k]]);
         const double rel = std::fmod(sk - s0 + 2.0 * p, p);
-        if (rel <= s1 - s0 + 1e-12 * p) patches.push_back(m.add_node_patch(lc, k));
+        if (rel <= s1 - s0 + 1e-12 * p) patches.push_back(m.boundary().add_node_patch(lc, k));
       }
     } else {
-      patches.push_back(m.add_arc_patch(lc, s0, s1));
+      patches.push_back(m.boundary().add_arc_patch(lc, s0, s1));
     }
     for (int pa : patches) {
       if (f.fix_x) lc.constraints.push_back({pa, {1.0, 0.0}});
@@ -52,8 +52,8 @@ std::vector<ContactLoad> contacts_of(const io::FeaSpec& spec, const fem::BodyMod
   std::vector<ContactLoad> cs;
   for (const io::FeaLoad& l : spec.loads) {
     const auto [s0, s1] = arc_around(m, l.at, l.width);
-    const Vec2 on = m.boundary_point(m.arc_position(l.at));
-    cs.push_back({on, l.force, m.boundary_point(s0), m.boundary_point(s1)});
+    const Vec2 on = m.boundary().point(m.boundary().arc_position(l.at));
+    cs.push_back({on, l.force, m.boundary().point(s0), m.boundary().point(s1)});
   }
   return cs;
 }

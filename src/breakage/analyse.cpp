@@ -11,30 +11,30 @@
 namespace talus::breakage {
 
 bool is_point_contact(const fem::BodyModel& model, const ContactLoad& c) {
-  const double p = model.perimeter();
+  const double p = model.boundary().perimeter();
   return length_squared(c.zone_b - c.zone_a) <= 1e-24 * p * p;
 }
 
 PatchCandidates patch_candidates(const fem::BodyModel& model, double sa, double sb) {
-  const double p = model.perimeter();
+  const double p = model.boundary().perimeter();
   const double forward = fem::fmod_positive(sb - sa + p, p);  // arc from a to b, counter-clockwise
   return {sa, sb, forward, sa + 0.5 * forward, sb + 0.5 * (p - forward)};
 }
 
 PatchArc chosen_arc(const fem::BodyModel& model, const PatchCandidates& k, bool ab) {
-  const double p = model.perimeter();
+  const double p = model.boundary().perimeter();
   return {fem::pick(ab, k.sa, k.sb), fem::pick(ab, k.sa + k.forward, k.sb + (p - k.forward))};
 }
 
 PatchArc patch_arc(const fem::BodyModel& model, const ContactLoad& c) {
   if (is_point_contact(model, c)) {
-    const double s = model.arc_position(c.point);
+    const double s = model.boundary().arc_position(c.point);
     return {s, s};
   }
-  const PatchCandidates k =
-      patch_candidates(model, model.arc_position(c.zone_a), model.arc_position(c.zone_b));
-  const double d_ab = length_squared(model.boundary_point(k.m_ab) - c.point);
-  const double d_ba = length_squared(model.boundary_point(k.m_ba) - c.point);
+  const PatchCandidates k = patch_candidates(model, model.boundary().arc_position(c.zone_a),
+                                             model.boundary().arc_position(c.zone_b));
+  const double d_ab = length_squared(model.boundary().point(k.m_ab) - c.point);
+  const double d_ba = length_squared(model.boundary().point(k.m_ba) - c.point);
   return chosen_arc(model, k, d_ab <= d_ba);
 }
 
@@ -49,13 +49,13 @@ namespace {
 // Adds the patch of contact i over its arc.
 int contact_patch(const fem::BodyModel& model, std::span<const PatchArc> arcs, std::size_t i,
                   fem::LoadCase& lc) {
-  return model.add_arc_patch(lc, arcs[i].s0, arcs[i].s1);
+  return model.boundary().add_arc_patch(lc, arcs[i].s0, arcs[i].s1);
 }
 
 Vec2 contact_tangent(const fem::BodyModel& model, const ContactLoad& c) {
   const Vec2 d = c.zone_b - c.zone_a;
   if (length_squared(d) > 0.0) return normalized(d);
-  return model.boundary_tangent(model.arc_position(c.point));
+  return model.boundary().tangent(model.boundary().arc_position(c.point));
 }
 
 void build_equilibrium(const fem::BodyModel& model, std::span<const ContactLoad> contacts,

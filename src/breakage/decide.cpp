@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "breakage/analyse.hpp"
-#include "fem/simd.hpp"
+#include "core/simd.hpp"
 #include "fem/stress.hpp"
 
 namespace talus::breakage {

@@ -1,10 +1,13 @@
 #include "fem/body_model.hpp"
 
+#include "core/prefetch.hpp"
+
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace talus::fem {
 
@@ -73,7 +76,9 @@ void add_domain_stiffness(const SmoothingDomain& d, const Mat3& dmat, double t, 
 
 }  // namespace
 
-BodyModel::BodyModel(std::span<const Vec2> polygon, const BodyModelOptions& options) : options_(options) {
+BodyModel::BodyModel(std::span<const Vec2> polygon, const BodyModelOptions& options,
+                     const std::function<void(const RelievedStresses&)>& on_influence)
+    : options_(options) {
   if (!(options.elastic.youngs > 0.0) || !(options.elastic.poisson > -1.0 && options.elastic.poisson < 0.5) ||
       !(options.elastic.thickness > 0.0))
     throw std::invalid_argument("elastic constants out of range");
@@ -93,102 +98,17 @@ BodyModel::BodyModel(std::span<const Vec2> polygon, const BodyModelOptions& opti
   size_ = std::sqrt(total_area_);
   inv_strength_.resize(ne);
   for (int e = 0; e < ne; ++e) inv_strength_[e] = 1.0 / strength_[e];
-  const int nb = n_boundary();
-  bnode_of_node_.assign(n_nodes(), -1);
-  arc_.assign(nb + 1, 0.0);
-  boundary_xy_.resize(nb);
-  for (int k = 0; k < nb; ++k) {
-    bnode_of_node_[mesh_.boundary[k]] = k;
-    boundary_xy_[k] = mesh_.nodes[mesh_.boundary[k]];
-    const Vec2 b = mesh_.nodes[mesh_.boundary[(k + 1) % nb]];
-    arc_[k + 1] = arc_[k] + length(b - boundary_xy_[k]);
-  }
-  nodes_per_length_ = nb / perimeter();
-  // Corners: the outline between two consecutive corners is one straight run of boundary edges, so the
-  // arc length of a point is that of the corner plus its distance along the run.
-  const Polygon ccw = make_ccw(Polygon(polygon.begin(), polygon.end()));
-  for (const Vec2 v : ccw)
-    for (int k = 0; k < nb; ++k)
-      if (boundary_xy_[k] == v) {
-        corners_.push_back({v, {}, 0.0, arc_[k], 0.0});
-        break;
-      }
-  if (corners_.size() != ccw.size()) throw std::runtime_error("mesh lost a corner of the body");
-  const std::size_t nc = corners_.size();
-  for (std::size_t k = 0; k < nc; ++k) {
-    Corner& c = corners_[k];
-    c.edge = corners_[(k + 1) % nc].at - c.at;
-    c.length2 = length_squared(c.edge);
-    c.run = (k + 1 < nc ? corners_[k + 1].arc : corners_[0].arc + perimeter()) - c.arc;
-    coordinate_scale_ = std::max(coordinate_scale_, std::abs(c.at.x) + std::abs(c.at.y));
-  }
-  coordinate_scale_ += perimeter();
-  build_matrices();
-  build_smoothing();
-  if (options.stress_influence) build_influence();
+  boundary_ = Boundary(mesh_, polygon);
+  const std::vector<CstGeometry> geo = build_matrices();
+  recovery_ = Recovery(mesh_, geo, areas_, constitutive(options_.elastic), options_.stress_recovery);
+  if (options.stress_influence) build_influence(on_influence);
 }
 
-void BodyModel::build_smoothing() {
-  smooth_ptr_.clear();
-  smooth_idx_.clear();
-  smooth_w_.clear();
-  if (options_.stress_recovery == StressRecovery::kCompatible) return;
-  const int ne = n_elements();
-  // Per element: its three edges' neighbour (or -1), in the edges' sorted order.
-  std::vector<std::array<int, 3>> nbr(ne, {-1, -1, -1});
-  std::vector<int> fill(ne, 0);
-  for (const MeshEdge& edge : mesh_edges(mesh_)) {
-    nbr[edge.e0][fill[edge.e0]++] = edge.e1;
-    if (edge.e1 >= 0) nbr[edge.e1][fill[edge.e1]++] = edge.e0;
-  }
-  smooth_ptr_.push_back(0);
-  for (int e = 0; e < ne; ++e) {
-    // Edge domain k: eps_k = (A_e eps_e + A_n eps_n) / (A_e + A_n), domain area A_k = (A_e + A_n) / 3.
-    double we[3], wn[3], ak[3], asum = 0.0;
-    for (int k = 0; k < 3; ++k) {
-      const int n = nbr[e][k];
-      const double tot = areas_[e] + (n >= 0 ? areas_[n] : 0.0);
-      we[k] = areas_[e] / tot;
-      wn[k] = n >= 0 ? areas_[n] / tot : 0.0;
-      ak[k] = tot / 3.0;
-      asum += ak[k];
-    }
-    double self = 0.0;
-    for (int k = 0; k < 3; ++k) {
-      const double c = options_.stress_recovery == StressRecovery::kEdgeMean ? 1.0 / 3.0 : ak[k] / asum;
-      self += c * we[k];
-      if (nbr[e][k] >= 0) {
-        smooth_idx_.push_back(nbr[e][k]);
-        smooth_w_.push_back(c * wn[k]);
-      }
-    }
-    smooth_idx_.push_back(e);
-    smooth_w_.push_back(self);
-    smooth_ptr_.push_back(static_cast<int>(smooth_idx_.size()));
-  }
-}
+BodyModel::BodyModel(BodyModel&&) noexcept = default;
+BodyModel& BodyModel::operator=(BodyModel&&) noexcept = default;
+BodyModel::~BodyModel() = default;
 
-void BodyModel::smooth_stresses(double* sxx, double* syy, double* sxy, std::vector<double>& tmp) const {
-  if (smooth_ptr_.empty()) return;
-  const int ne = n_elements();
-  tmp.resize(3 * static_cast<std::size_t>(ne));
-  std::copy(sxx, sxx + ne, tmp.begin());
-  std::copy(syy, syy + ne, tmp.begin() + ne);
-  std::copy(sxy, sxy + ne, tmp.begin() + 2 * ne);
-  for (int e = 0; e < ne; ++e) {
-    double a = 0.0, b = 0.0, c = 0.0;
-    for (int q = smooth_ptr_[e]; q < smooth_ptr_[e + 1]; ++q) {
-      const int t = smooth_idx_[q];
-      const double w = smooth_w_[q];
-      a += w * tmp[t];
-      b += w * tmp[ne + t];
-      c += w * tmp[2 * ne + t];
-    }
-    sxx[e] = a, syy[e] = b, sxy[e] = c;
-  }
-}
-
-void BodyModel::build_matrices() {
+std::vector<CstGeometry> BodyModel::build_matrices() {
   // 1. The three rigid-body DOFs held in K0, and the reduced numbering of the others.
   const int nr = hold_rigid_body_dofs();
   // 2. Element geometry, D B, and the check's compact per-element data.
@@ -210,16 +130,15 @@ void BodyModel::build_matrices() {
   }
   // 4. K kept for checks; K0 factorised once.
   const int nn = n_nodes();
-  auto kfull = std::make_shared<Eigen::SparseMatrix<double>>(2 * nn, 2 * nn);
-  kfull->setFromTriplets(full.begin(), full.end());
-  stiffness_ = kfull;
+  stiffness_ = std::make_unique<Eigen::SparseMatrix<double>>(2 * nn, 2 * nn);
+  stiffness_->setFromTriplets(full.begin(), full.end());
   Eigen::SparseMatrix<double> kred(nr, nr);
   kred.setFromTriplets(red.begin(), red.end());
-  auto factor = std::make_shared<Factor>();
-  factor->ldlt.compute(kred);
-  if (factor->ldlt.info() != Eigen::Success) throw std::runtime_error("stiffness factorisation failed");
-  factor_ = factor;
+  factor_ = std::make_unique<Factor>();
+  factor_->ldlt.compute(kred);
+  if (factor_->ldlt.info() != Eigen::Success) throw std::runtime_error("stiffness factorisation failed");
   build_patterns();
+  return geo;
 }
 
 int BodyModel::hold_rigid_body_dofs() {
@@ -249,19 +168,10 @@ std::vector<CstGeometry> BodyModel::build_element_data(const Mat3& dmat) {
   const int ne = n_elements();
   std::vector<CstGeometry> geo(ne);
   db_.resize(ne);
-  gx_.resize(3 * mesh_.elements.size());
-  gy_.resize(3 * mesh_.elements.size());
-  dof_.resize(3 * mesh_.elements.size());
-  d11_ = dmat[0][0], d12_ = dmat[0][1], d33_ = dmat[2][2];
   for (int e = 0; e < ne; ++e) {
     const auto& tri = mesh_.elements[e];
     geo[e] = cst_geometry(mesh_.nodes[tri[0]], mesh_.nodes[tri[1]], mesh_.nodes[tri[2]]);
     db_[e] = stress_displacement(dmat, strain_displacement(geo[e]));
-    for (int i = 0; i < 3; ++i) {
-      gx_[3 * e + i] = geo[e].dndx[i];
-      gy_[3 * e + i] = geo[e].dndy[i];
-      dof_[3 * e + i] = 2 * tri[i];
-    }
   }
   return geo;
 }
@@ -308,7 +218,7 @@ void BodyModel::solve_reduced(const Eigen::VectorXd& g, Eigen::VectorXd& u) cons
     if (reduced_[d] >= 0) u[d] = ur[reduced_[d]];
 }
 
-void BodyModel::build_influence() {
+void BodyModel::build_influence(const std::function<void(const RelievedStresses&)>& on_influence) {
   const int nb = n_boundary(), ne = n_elements(), ndof = 2 * n_nodes();
   const int ncol = 2 * nb + 3;
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(ndof - 3, ncol);
@@ -320,75 +230,75 @@ void BodyModel::build_influence() {
     for (int d = 0; d < ndof; ++d)
       if (reduced_[d] >= 0) rhs(reduced_[d], 2 * nb + p) = patterns_[p][d];
   const Eigen::MatrixXd x = factor_->ldlt.solve(rhs);
-  s_.assign(static_cast<std::size_t>(3 * ne) * 2 * nb, 0.0);
-  s_body_.assign(static_cast<std::size_t>(3 * ne) * 3, 0.0);
-  dbb_.assign(static_cast<std::size_t>(2 * nb) * 2 * nb, 0.0);
-  dbody_.assign(static_cast<std::size_t>(2 * nb) * 3, 0.0);
+  Influence::Columns c;
+  c.stress.assign(static_cast<std::size_t>(3 * ne) * 2 * nb, 0.0);
+  c.stress_body.assign(static_cast<std::size_t>(3 * ne) * 3, 0.0);
+  c.flex.assign(static_cast<std::size_t>(2 * nb) * 2 * nb, 0.0);
+  c.flex_body.assign(static_cast<std::size_t>(2 * nb) * 3, 0.0);
   auto u_at = [&](int col, int dof) { return reduced_[dof] >= 0 ? x(reduced_[dof], col) : 0.0; };
+  auto stress_column = [&](int col) {
+    return col < 2 * nb ? &c.stress[static_cast<std::size_t>(col) * 3 * ne]
+                        : &c.stress_body[static_cast<std::size_t>(col - 2 * nb) * 3 * ne];
+  };
   for (int col = 0; col < ncol; ++col) {
-    double* s = col < 2 * nb ? &s_[static_cast<std::size_t>(col) * 3 * ne]
-                             : &s_body_[static_cast<std::size_t>(col - 2 * nb) * 3 * ne];
+    double* s = stress_column(col);
     for (int e = 0; e < ne; ++e) {
       const auto& tri = mesh_.elements[e];
       for (int r = 0; r < 3; ++r) {
         double v = 0.0;
-        for (int c = 0; c < 6; ++c) v += db_[e][r][c] * u_at(col, 2 * tri[c / 2] + c % 2);
+        for (int k = 0; k < 6; ++k) v += db_[e][r][k] * u_at(col, 2 * tri[k / 2] + k % 2);
         s[r * ne + e] = v;
       }
     }
     for (int i = 0; i < 2 * nb; ++i) {
       const double ui = u_at(col, 2 * mesh_.boundary[i / 2] + i % 2);
       if (col < 2 * nb)
-        dbb_[static_cast<std::size_t>(col) * 2 * nb + i] = ui;
+        c.flex[static_cast<std::size_t>(col) * 2 * nb + i] = ui;
       else
-        dbody_[static_cast<std::size_t>(col - 2 * nb) * 2 * nb + i] = ui;
+        c.flex_body[static_cast<std::size_t>(col - 2 * nb) * 2 * nb + i] = ui;
     }
   }
-  if (!smooth_ptr_.empty()) {
-    std::vector<double> tmp;
-    for (int col = 0; col < ncol; ++col) {
-      double* sc = col < 2 * nb ? &s_[static_cast<std::size_t>(col) * 3 * ne]
-                                : &s_body_[static_cast<std::size_t>(col - 2 * nb) * 3 * ne];
-      smooth_stresses(sc, sc + ne, sc + 2 * ne, tmp);
-    }
+  std::vector<double> tmp;
+  for (int col = 0; col < ncol; ++col) {
+    double* sc = stress_column(col);
+    recovery_.smooth(sc, sc + ne, sc + 2 * ne, tmp);
   }
-  if (options_.screen_bounds) build_screen_bounds();
+  if (on_influence)
+    on_influence(RelievedStresses(ne, c.stress, c.stress_body, boundary_.nodes(), pattern_totals_));
   if (options_.influence_displacement) {
-    std::vector<double>().swap(s_);
-    std::vector<double>().swap(s_body_);
     const std::size_t nd = static_cast<std::size_t>(ndof);
-    u_.assign(nd * 2 * nb, 0.0);
-    u_body_.assign(nd * 3, 0.0);
+    c.displacement.assign(nd * 2 * nb, 0.0);
+    c.displacement_body.assign(nd * 3, 0.0);
     for (int col = 0; col < ncol; ++col)
       for (int d = 0; d < ndof; ++d) {
         if (col < 2 * nb)
-          u_[static_cast<std::size_t>(col) * nd + d] = u_at(col, d);
+          c.displacement[static_cast<std::size_t>(col) * nd + d] = u_at(col, d);
         else
-          u_body_[static_cast<std::size_t>(col - 2 * nb) * nd + d] = u_at(col, d);
+          c.displacement_body[static_cast<std::size_t>(col - 2 * nb) * nd + d] = u_at(col, d);
       }
-    if (options_.influence_float) {
-      u_float_.assign(u_.begin(), u_.end());
-      std::vector<double>().swap(u_);
-    }
-    return;
   }
-  if (options_.influence_float) {
-    s_float_.assign(s_.begin(), s_.end());
-    std::vector<double>().swap(s_);
-  }
+  influence_ =
+      Influence(std::move(c), ne, n_nodes(), nb, options_.influence_displacement, options_.influence_float);
+}
+
+void BodyModel::prefetch_fields() const {
+  // Each field may straddle two lines: prefetch_range asks for both.
+  auto ask = [](const auto& field) { prefetch_range(&field, sizeof(field)); };
+  ask(mesh_.elements);
+  ask(mesh_.boundary);
+  ask(size_);
+  ask(boundary_);
+  ask(influence_);
 }
 
 std::size_t BodyModel::memory_bytes() const {
   std::size_t b = sizeof(*this);
   b += mesh_.nodes.size() * sizeof(Vec2) + mesh_.elements.size() * (sizeof(mesh_.elements[0]) + sizeof(int));
   b += centroids_.size() * (sizeof(Vec2) + 2 * sizeof(double) + sizeof(Mat36));
-  b += (s_.size() + s_body_.size() + dbb_.size() + dbody_.size()) * sizeof(double);
-  b += (s_float_.size() + u_float_.size()) * sizeof(float) + (u_.size() + u_body_.size()) * sizeof(double);
+  b += influence_.memory_bytes() + recovery_.memory_bytes();
   b += 3 * patterns_[0].size() * sizeof(double);
-  b += bound_.size() * sizeof(std::uint16_t) + (bound_scale_.size() + bound_node_.size()) * sizeof(double);
   b += static_cast<std::size_t>(factor_->ldlt.matrixL().nestedExpression().nonZeros()) * 12;
   b += static_cast<std::size_t>(stiffness_->nonZeros()) * 12;
-  b += (smooth_ptr_.size() + smooth_idx_.size()) * sizeof(int) + smooth_w_.size() * sizeof(double);
   return b;
 }
 

@@ -1,4 +1,4 @@
-// BodyModel: boundary parametrisation, patches, support reactions and stress recovery.
+// BodyModel: support reactions, the body-force balance and the element stresses of a load case.
 #include <Eigen/Dense>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
@@ -6,132 +6,13 @@
 #include <limits>
 
 #include "fem/body_model.hpp"
-#include "fem/branchless.hpp"
-#include "fem/prefetch.hpp"
-#include "fem/simd.hpp"
 
 namespace talus::fem {
-
-// edge_at's rare cases: s (already reduced modulo the perimeter) outside [0, p), fewer than five edges,
-// or the last k with arc_[k] <= s outside the window around the proportional guess.
-int BodyModel::edge_search(double s) const {
-  const double p = perimeter();
-  const int nb = n_boundary();
-  if (!(s >= 0.0 && s < p)) {
-    const auto it = std::upper_bound(arc_.begin(), arc_.end(), s);
-    return std::clamp(static_cast<int>(it - arc_.begin()) - 1, 0, nb - 1);
-  }
-  const double* arc = arc_.data();
-  int k = std::min(static_cast<int>(s * nodes_per_length_), nb - 1);
-  while (k > 0 && arc[k] > s) --k;
-  while (k + 1 < nb && arc[k + 1] <= s) ++k;
-  return k;
-}
-
-double BodyModel::arc_position(Vec2 p) const {
-  const std::size_t nc = corners_.size();
-  const Corner* corners = corners_.data();
-  constexpr double kNone = std::numeric_limits<double>::infinity();
-  // The nearest point's arc position, without a branch on which corner's run holds it: every run's
-  // candidate is formed and the nearest kept (the first of equals, as "if (d < best)" keeps it).
-  KeepSmallest nearest(kNone, 0.0);
-  for (std::size_t k = 0; k < nc; ++k) {
-    double s;
-    const double d2 = run_distance2(corners[k], p, s);
-    nearest.offer(d2, s);
-  }
-  if (!(nearest.key() < kNone)) return 0.0;  // no corners, or no distance below +inf
-  return fmod_positive(nearest.value(), perimeter());
-}
-
-double BodyModel::arc_position_search(Vec2 p, ArcHint& hint) const {
-  const int nc = static_cast<int>(corners_.size());
-  const double allowance = 1e-12 * (coordinate_scale_ + std::abs(p.x) + std::abs(p.y));
-  double s;
-  // The full search, as arc_position(p) (the first of equal distances; NaN never nearest), keeping the
-  // second smallest distance of the other runs for the hint.
-  constexpr double kNone = std::numeric_limits<double>::infinity();
-  double best = kNone, second = kNone, best_s = 0.0;
-  int run = -1;
-  for (int k = 0; k < nc; ++k) {
-    const double d2 = run_distance2(corners_[k], p, s);
-    if (d2 < best) {
-      second = best;
-      best = d2, best_s = s, run = k;
-    } else if (d2 < second) {
-      second = d2;
-    }
-  }
-  hint.at = p;
-  hint.run = run;
-  hint.clearance = std::sqrt(second) - allowance;
-  if (!(best < kNone)) {
-    hint.run = -1;
-    return 0.0;
-  }
-  return fmod_positive(best_s, perimeter());
-}
-
-void BodyModel::prefetch_arcs() const {
-  prefetch_range(corners_.data(), corners_.size() * sizeof(Corner));
-  prefetch_range(arc_.data(), arc_.size() * sizeof(double));
-}
-
-void BodyModel::prefetch_boundary() const {
-  prefetch_arcs();
-  prefetch_range(boundary_xy_.data(), boundary_xy_.size() * sizeof(Vec2));
-}
-
-void BodyModel::prefetch_fields() const {
-  // Each vector's bounds may straddle two lines: prefetch_range asks for both.
-  auto ask = [](const auto& field) { prefetch_range(&field, sizeof(field)); };
-  ask(mesh_.elements);
-  ask(mesh_.boundary);
-  ask(arc_);
-  ask(boundary_xy_);
-  ask(corners_);
-  ask(bound_node_);
-}
 
 Vec2 BodyModel::body_force(const Workspace& ws) const {
   Vec2 f{};
   for (int p = 0; p < 3; ++p) f += ws.body[p] * Vec2{pattern_totals_[p][0], pattern_totals_[p][1]};
   return f;
-}
-
-Vec2 BodyModel::boundary_point(double s) const {
-  const int k = edge_at(s);
-  const double p = perimeter();
-  double local = fmod_positive(s, p);
-  if (local < 0.0) local += p;
-  const double xi = clamp01((local - arc_[k]) / (arc_[k + 1] - arc_[k]));
-  const Vec2 a = boundary_xy_[k];
-  const Vec2 b = boundary_xy_[(k + 1) % n_boundary()];
-  return a + xi * (b - a);
-}
-
-Vec2 BodyModel::boundary_tangent(double s) const {
-  const int k = edge_at(s);
-  const Vec2 a = boundary_xy_[k];
-  const Vec2 b = boundary_xy_[(k + 1) % n_boundary()];
-  return normalized(b - a);
-}
-
-int BodyModel::add_node_patch(LoadCase& lc, int bnode) const {
-  const int begin = static_cast<int>(lc.entries.size());
-  lc.entries.push_back({bnode, 1.0});
-  lc.patches.push_back({begin, begin + 1, boundary_xy_[bnode]});
-  return static_cast<int>(lc.patches.size()) - 1;
-}
-
-int BodyModel::add_arc_patch(LoadCase& lc, double s0, double s1) const {
-  const int begin = static_cast<int>(lc.entries.size());
-  for_each_arc_weight(s0, s1, [&lc](int bnode, double w) { lc.entries.push_back({bnode, w}); });
-  Vec2 mean{};
-  for (int i = begin; i < static_cast<int>(lc.entries.size()); ++i)
-    mean += lc.entries[i].weight * boundary_xy_[lc.entries[i].bnode];
-  lc.patches.push_back({begin, static_cast<int>(lc.entries.size()), mean});
-  return static_cast<int>(lc.patches.size()) - 1;
 }
 
 Eigen::VectorXd BodyModel::full_load(const Workspace& ws) const {
@@ -194,8 +75,8 @@ void BodyModel::constraint_block_influence(const LoadCase& lc, Workspace& ws, do
     for (int q = pk.begin; q < pk.end; ++q) {
       const int b = lc.entries[q].bnode;
       const double wx = lc.entries[q].weight * ck.direction.x, wy = lc.entries[q].weight * ck.direction.y;
-      const double* cx = &dbb_[static_cast<std::size_t>(2 * b) * m];
-      const double* cy = &dbb_[static_cast<std::size_t>(2 * b + 1) * m];
+      const double* cx = influence_.flexibility(2 * b).data();
+      const double* cy = influence_.flexibility(2 * b + 1).data();
       for (int i : ws.row_list) w[i] += wx * cx[i] + wy * cy[i];
     }
   }
@@ -206,8 +87,7 @@ void BodyModel::constraint_block_influence(const LoadCase& lc, Workspace& ws, do
     for (int j : ws.loaded) r += w[j] * ws.gb[j];
     for (int p = 0; p < 3; ++p)  // body patterns: v_k^T D_body c
       if (ws.body[p] != 0.0)
-        r += constraint_dot(lc, k, [&](int i) { return dbody_[static_cast<std::size_t>(p) * m + i]; }) *
-             ws.body[p];
+        r += constraint_dot(lc, k, [&](int i) { return influence_.body_flexibility(p)[i]; }) * ws.body[p];
     ws.rhs[k] = -kappa * r;
   }
 }
@@ -234,9 +114,9 @@ void BodyModel::constraint_block_direct(const LoadCase& lc, Workspace& ws, doubl
 }
 
 SolveStatus BodyModel::balance(const LoadCase& lc, Workspace& ws, bool use_influence) const {
-  // The DEM's `paper` supports (two pins, or a pin and a roller): the fixed-size route, which the breakage
-  // screen shares (estimate_boundary_forces).
-  if (use_influence && solve_supports_small(lc, ws)) return SolveStatus::kOk;
+  // The DEM's `paper` supports (two pins, or a pin and a roller): the fixed-size route (the breakage screen
+  // takes it too, through solve_pinned_forces).
+  if (use_influence && solve_pinned_forces(lc, ws)) return SolveStatus::kOk;
   ws.gb.assign(2 * n_boundary(), 0.0);
   ws.body = {0.0, 0.0, 0.0};
   ws.rigid = {0.0, 0.0, 0.0};
@@ -303,121 +183,8 @@ SolveStatus BodyModel::solve_forces(const LoadCase& lc, Workspace& ws, SolvePath
   return balance(lc, ws, influence && has_influence());
 }
 
-namespace {
-
-// sigma += f * column, for the three stress components at once. Cloned for AVX2 (4 doubles and FMA per
-// instruction) with a plain SSE2 fallback, chosen at load time: the hot loop of every DEM check.
-TALUS_SIMD_CLONES void axpy3(int ne, const double* __restrict col, double f, double* __restrict sx,
-                             double* __restrict sy, double* __restrict sxy) {
-  for (int e = 0; e < ne; ++e) sx[e] += f * col[e];
-  for (int e = 0; e < ne; ++e) sy[e] += f * col[ne + e];
-  for (int e = 0; e < ne; ++e) sxy[e] += f * col[2 * ne + e];
-}
-
-TALUS_SIMD_CLONES void axpy3f(int ne, const float* __restrict col, double f, double* __restrict sx,
-                              double* __restrict sy, double* __restrict sxy) {
-  for (int e = 0; e < ne; ++e) sx[e] += f * static_cast<double>(col[e]);
-  for (int e = 0; e < ne; ++e) sy[e] += f * static_cast<double>(col[ne + e]);
-  for (int e = 0; e < ne; ++e) sxy[e] += f * static_cast<double>(col[2 * ne + e]);
-}
-
-}  // namespace
-
-namespace {
-TALUS_SIMD_CLONES void axpyd(int n, const double* __restrict col, double f, double* __restrict acc) {
-  for (int i = 0; i < n; ++i) acc[i] += f * col[i];
-}
-// acc += fx col[0, n) + fy col[n, 2n): the two DOF columns of one boundary node.
-TALUS_SIMD_CLONES void axpy2f(int n, const float* __restrict col, double fx, double fy,
-                              double* __restrict acc) {
-  for (int i = 0; i < n; ++i)
-    acc[i] += fx * static_cast<double>(col[i]) + fy * static_cast<double>(col[n + i]);
-}
-TALUS_SIMD_CLONES void axpy2d(int n, const double* __restrict col, double fx, double fy,
-                              double* __restrict acc) {
-  for (int i = 0; i < n; ++i) acc[i] += fx * col[i] + fy * col[n + i];
-}
-// Element stresses from nodal displacements: strain from the shape-function gradients, then the isotropic
-// D. The same arithmetic as (D B)_e u_e up to rounding.
-TALUS_SIMD_CLONES void recover(int ne, const double* __restrict gx, const double* __restrict gy,
-                               const int* __restrict dof, const double* __restrict u, double d11, double d12,
-                               double d33, double* __restrict sxx, double* __restrict syy,
-                               double* __restrict sxy) {
-  for (int e = 0; e < ne; ++e) {
-    double exx = 0.0, eyy = 0.0, gam = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      const double ux = u[dof[3 * e + i]], uy = u[dof[3 * e + i] + 1];
-      exx += gx[3 * e + i] * ux;
-      eyy += gy[3 * e + i] * uy;
-      gam += gy[3 * e + i] * ux + gx[3 * e + i] * uy;
-    }
-    sxx[e] = d11 * exx + d12 * eyy;
-    syy[e] = d12 * exx + d11 * eyy;
-    sxy[e] = d33 * gam;
-  }
-}
-}  // namespace
-
 void BodyModel::stresses_from_influence(Workspace& ws) const {
-  const int ne = n_elements();
-  if (!u_.empty() || !u_float_.empty()) {
-    // u = sum_j g_j U_j over the loaded boundary DOFs (+ body patterns), then sigma_e = (D B)_e u_e.
-    const int nd = 2 * n_nodes();
-    ws.uacc.assign(nd, 0.0);
-    double* u = ws.uacc.data();
-    // Boundary node k's two DOF columns are adjacent: one pass over both (the columns stream from memory).
-    // While one node's columns are summed, the next loaded node's are asked for (fem/prefetch.hpp): each
-    // pair is a separate ~2 kB stretch of a model that is usually in main memory.
-    const std::size_t m = ws.gb.size();
-    auto loaded = [&](std::size_t k) { return ws.gb[k] != 0.0 || ws.gb[k + 1] != 0.0; };
-    auto next_loaded = [&](std::size_t k) {
-      while (k + 1 < m && !loaded(k)) k += 2;
-      return k;
-    };
-    const std::size_t bytes =
-        2 * static_cast<std::size_t>(nd) * (u_float_.empty() ? sizeof(double) : sizeof(float));
-    auto columns = [&](std::size_t k) -> const void* {
-      return u_float_.empty() ? static_cast<const void*>(&u_[k * nd])
-                              : static_cast<const void*>(&u_float_[k * nd]);
-    };
-    std::size_t k = next_loaded(0);
-    if (k + 1 < m) prefetch_range(columns(k), bytes);
-    while (k + 1 < m) {
-      const std::size_t next = next_loaded(k + 2);
-      if (next + 1 < m) prefetch_range(columns(next), bytes);
-      const double fx = ws.gb[k], fy = ws.gb[k + 1];
-      if (!u_float_.empty())
-        axpy2f(nd, &u_float_[k * nd], fx, fy, u);
-      else
-        axpy2d(nd, &u_[k * nd], fx, fy, u);
-      k = next;
-    }
-    for (std::size_t p = 0; p < 3; ++p)
-      if (ws.body[p] != 0.0) axpyd(nd, &u_body_[p * nd], ws.body[p], u);
-    ws.sxx.resize(ne);
-    ws.syy.resize(ne);
-    ws.sxy.resize(ne);
-    recover(ne, gx_.data(), gy_.data(), dof_.data(), u, d11_, d12_, d33_, ws.sxx.data(), ws.syy.data(),
-            ws.sxy.data());
-    smooth_stresses(ws.sxx.data(), ws.syy.data(), ws.sxy.data(), ws.smooth_tmp);
-    return;
-  }
-  const std::size_t len = 3 * static_cast<std::size_t>(ne);
-  ws.sxx.assign(ne, 0.0);
-  ws.syy.assign(ne, 0.0);
-  ws.sxy.assign(ne, 0.0);
-  // sigma = S g: one AXPY per loaded boundary DOF (a contact touches 2-4 nodes, so ~10 % of the columns).
-  const bool single = !s_float_.empty();
-  for (std::size_t j = 0; j < ws.gb.size(); ++j) {
-    if (ws.gb[j] == 0.0) continue;
-    if (single)
-      axpy3f(ne, &s_float_[j * len], ws.gb[j], ws.sxx.data(), ws.syy.data(), ws.sxy.data());
-    else
-      axpy3(ne, &s_[j * len], ws.gb[j], ws.sxx.data(), ws.syy.data(), ws.sxy.data());
-  }
-  for (std::size_t p = 0; p < 3; ++p)
-    if (ws.body[p] != 0.0)
-      axpy3(ne, &s_body_[p * len], ws.body[p], ws.sxx.data(), ws.syy.data(), ws.sxy.data());
+  influence_.stresses(ws, recovery_);
 }
 
 void BodyModel::stresses_from_displacement(Workspace& ws) const {
@@ -434,7 +201,7 @@ void BodyModel::stresses_from_displacement(Workspace& ws) const {
     ws.syy[e] = s[1];
     ws.sxy[e] = s[2];
   }
-  smooth_stresses(ws.sxx.data(), ws.syy.data(), ws.sxy.data(), ws.smooth_tmp);
+  recovery_.smooth(ws.sxx.data(), ws.syy.data(), ws.sxy.data(), ws.smooth_tmp);
 }
 
 SolveStatus BodyModel::solve(const LoadCase& lc, Workspace& ws, SolvePath path) const {

@@ -198,9 +198,9 @@ void Crusher::evaluate() {
     // this one is checked, and the fields of the body after it, which that request reads (addresses
     // only: the model is not written in this loop, and the reference is not read).
     if (screening_ && (k + 1) % kChunk != 0 && k + 1 < n && bodies_[k + 1])
-      screen::prefetch(bodies_[k + 1]->model, bodies_[k + 1]->reference);
+      screen::prefetch(bodies_[k + 1]->model, bodies_[k + 1]->bounds, bodies_[k + 1]->reference);
     if (screening_ && k + 2 < n && bodies_[k + 2])
-      screen::prefetch_fields(bodies_[k + 2]->model, bodies_[k + 2]->reference);
+      screen::prefetch_fields(bodies_[k + 2]->model, bodies_[k + 2]->bounds, bodies_[k + 2]->reference);
     decisions_[k] =
         evaluate(static_cast<std::size_t>(k), scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
   }
@@ -210,7 +210,8 @@ screen::Outcome Crusher::evaluate(std::size_t k, screen::Scratch& scratch) {
   Body* body = bodies_[k];
   if (!body) return {};
   const auto loads = loads_of(candidates_[k]);
-  if (screening_) return screen::analyse(body->model, loads, config_.params, scratch, body->reference);
+  if (screening_)
+    return screen::analyse(body->model, body->bounds, loads, config_.params, scratch, body->reference);
   return {breakage::analyse(body->model, loads, config_.params, scratch.analysis), 0};
 }
 

@@ -80,9 +80,12 @@ class Crusher {
   void load(const CrusherState& s);
 
  private:
-  // A particle's cached FE model and what the screen keeps of its last full analysis.
+  // A particle's cached FE model with the screen's bounds of it (built by the model's constructor, so
+  // declared first), and what the screen keeps of its last full analysis.
   struct Body {
-    Body(std::span<const Vec2> polygon, const fem::BodyModelOptions& options) : model(polygon, options) {}
+    Body(std::span<const Vec2> polygon, const fem::BodyModelOptions& options)
+        : model(polygon, options, screen::Bounds::into(bounds)) {}
+    screen::Bounds bounds;
     fem::BodyModel model;
     screen::Reference reference;
   };

@@ -28,10 +28,10 @@ double edge_length(std::span<const double> arc, int nb, int k) {
 // Point 2: the arc interval [lo, hi] of the edges under `a` and one more on either side (unwrapped about
 // a.s0), and its nodes first .. first + count - 1 (modulo n_b). False when it reaches half the boundary.
 bool slot_range(const fem::BodyModel& model, PatchArc a, double& lo, double& hi, int& first, int& count) {
-  const auto arc = model.arc_lengths();
+  const auto arc = model.boundary().arc_lengths();
   const int nb = model.n_boundary();
-  const double p = model.perimeter();
-  const int k0 = model.edge_at(a.s0), k1 = model.edge_at(a.s1);
+  const double p = model.boundary().perimeter();
+  const int k0 = model.boundary().edge_at(a.s0), k1 = model.boundary().edge_at(a.s1);
   lo = a.s0 - (fem::fmod_positive(a.s0, p) - arc[k0]) - edge_length(arc, nb, k0 - 1);
   hi = a.s1 + (arc[k1 + 1] - fem::fmod_positive(a.s1, p)) + edge_length(arc, nb, k1 + 1);
   first = (k0 - 1 + nb) % nb;
@@ -101,7 +101,7 @@ SlotChange slot_change(const ContactReference& ref, const SlotReference& s, cons
 // Point 2: every contact's arc inside its slot's range (unwrapped about the reference arc's start, with
 // room for rounding).
 bool arcs_inside(const fem::BodyModel& model, std::span<const PatchArc> arcs, const ContactReference& ref) {
-  const double p = model.perimeter();
+  const double p = model.boundary().perimeter();
   const double inside = 1e-12 * p;
   for (std::size_t i = 0; i < arcs.size(); ++i) {
     const PatchArc a = arcs[i];
@@ -123,7 +123,7 @@ bool range_weights(const fem::BodyModel& model, PatchArc a, const ContactReferen
   const int nb = model.n_boundary();
   const SlotNode* node = &ref.nodes[static_cast<std::size_t>(s.nodes)];
   bool inside = true;
-  model.for_each_arc_weight(a.s0, a.s1, [&](int k, double w) {
+  model.boundary().for_each_arc_weight(a.s0, a.s1, [&](int k, double w) {
     int c = k - s.first;
     if (c < 0) c += nb;
     inside = inside && c < s.count;
@@ -170,17 +170,18 @@ bool load_sums(const fem::BodyModel& model, std::span<const ContactLoad> contact
 
 }  // namespace
 
-void remember_contacts(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                       std::span<const PatchArc> arcs, const breakage::Scratch& scratch,
-                       const std::vector<double>& gb, const PinnedReference& pins, ContactReference& ref) {
+void remember_contacts(const fem::BodyModel& model, const Bounds& bounds,
+                       std::span<const ContactLoad> contacts, std::span<const PatchArc> arcs,
+                       const breakage::Scratch& scratch, const std::vector<double>& gb,
+                       const PinnedReference& pins, ContactReference& ref) {
   ref.valid = false;
   const fem::LoadCase& lc = scratch.load_case;
   const std::size_t n = contacts.size();
   if (!pins.valid || n < 3 || arcs.size() != n || lc.patches.size() != n || lc.loads.size() != n - 2 ||
       scratch.order.size() != n || scratch.ws.reactions.size() != 4)
     return;
-  const auto top = model.node_stress_bounds();
-  const auto xy = model.boundary_nodes();
+  const auto top = bounds.node_bounds();
+  const auto xy = model.boundary().nodes();
   const std::vector<double>& ut = pins.tie_disp;
   const int nb = model.n_boundary();
   ref.slots.resize(n);
@@ -246,7 +247,8 @@ bool contact_bound(const fem::BodyModel& model, std::span<const ContactLoad> con
     const PatchArc& a = arcs[k == 0 ? ref.pin1 : ref.pin2];
     if (!range_weights(model, a, ref, *pin_slot[k], ps.cur[k], mean)) return false;
   }
-  if (!model.two_pin_route_applies(m[0], m[1])) return false;
+  const Vec2 held[4] = {{1.0, 0.0}, {0.0, 1.0}, {1.0, 0.0}, {0.0, 1.0}}, at[4] = {m[0], m[0], m[1], m[1]};
+  if (!model.pinned_route_applies(held, at)) return false;
   const double len = length(m[1] - m[0]);
   if (!(len > 1e-9 * model.sqrt_area())) return false;
   const Vec2 e = (m[1] - m[0]) / len;

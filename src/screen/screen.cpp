@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <limits>
 
-#include "fem/prefetch.hpp"
-#include "fem/simd.hpp"
+#include "core/prefetch.hpp"
+#include "core/simd.hpp"
 
 namespace talus::screen {
 namespace {
@@ -18,6 +18,18 @@ using breakage::BreakageParams;
 using breakage::ContactLoad;
 using breakage::Criterion;
 using breakage::HoekBrown;
+
+// The boundary data that placing contact patches reads: the corners and arc lengths, which finding arc
+// positions and arc weights needs, and with the nodes' positions what the patches' means need (memory
+// hints, no effect on any result).
+void prefetch_arcs(const fem::Boundary& b) {
+  prefetch_range(b.corners().data(), b.corners().size_bytes());
+  prefetch_range(b.arc_lengths().data(), b.arc_lengths().size_bytes());
+}
+void prefetch_boundary(const fem::Boundary& b) {
+  prefetch_arcs(b);
+  prefetch_range(b.nodes().data(), b.nodes().size_bytes());
+}
 
 // Rounding margins of point 6 (screen.hpp): relative to the stress scale of the loads, and to sigma_c.
 constexpr double kRelativeMargin = 1e-4;
@@ -110,9 +122,10 @@ float nth_smallest_slack(const std::vector<float>& slack, int n, std::vector<flo
 // and, for each, |f_k - f_ref,k|, into the scratch. Returns an upper bound on the stress scale of both
 // states, sum_k (|f_k| + |f_ref,k|) max_e b_ek, and sets b_max = sum_k |f_k - f_ref,k| max_e b_ek, which
 // bounds every element's stress change.
-double force_changes(const fem::BodyModel& model, const Reference& ref, Scratch& scratch, double& b_max) {
+double force_changes(const fem::BodyModel& model, const Bounds& bounds, const Reference& ref,
+                     Scratch& scratch, double& b_max) {
   const std::vector<double>& g = scratch.analysis.ws.gb;
-  const auto top = model.node_stress_bounds();
+  const auto top = bounds.node_bounds();
   const int nb = model.n_boundary();
   scratch.change.clear();
   scratch.changed.clear();
@@ -158,15 +171,14 @@ double possible_area(int n, const float* __restrict slack, const double* __restr
 // area) have a slack, less the margin, below B_e = sum_k change_k b_ek, the sum over the given nodes and
 // their bounds on |f^_k - f_r,k| (summed in double from the 16-bit columns: the rounding, a relative
 // ~1e-15, is far inside the margin).
-bool too_few_possible(const fem::BodyModel& model, const BreakageParams& params, const Reference& ref,
-                      std::span<const int> nodes, std::span<const double> change, double margin,
-                      std::vector<double>& bound) {
+bool too_few_possible(const fem::BodyModel& model, const Bounds& bounds, const BreakageParams& params,
+                      const Reference& ref, std::span<const int> nodes, std::span<const double> change,
+                      double margin, std::vector<double>& bound) {
   const int ne = model.n_elements();
   bound.assign(ne, 0.0);
   for (std::size_t i = 0; i < nodes.size(); ++i)
     if (change[i] > 0.0)
-      add_scaled(ne, model.stress_bound_column(nodes[i]).data(),
-                 change[i] * model.stress_bound_scale(nodes[i]), bound.data());
+      add_scaled(ne, bounds.column(nodes[i]).data(), change[i] * bounds.scale(nodes[i]), bound.data());
   const Budget budget = plastic_budget(model, params);
   const double possible =
       budget.by_area ? possible_area(ne, ref.slack.data(), bound.data(), margin, model.areas().data())
@@ -182,32 +194,34 @@ bool too_few_possible(const fem::BodyModel& model, const BreakageParams& params,
 // without them, or when they do not settle it, the same two tests on the solved forces (levels 4 and 5).
 // `solved` says whether scratch.ws then holds solve()'s own boundary forces (supports, no inertia), from
 // which a full analysis can go on. Returns the level that proved it, 0 when none did.
-int cannot_break(const fem::BodyModel& model, const BreakageParams& params, Scratch& scratch,
-                 const Reference& ref, bool& solved) {
+int cannot_break(const fem::BodyModel& model, const Bounds& bounds, const BreakageParams& params,
+                 Scratch& scratch, const Reference& ref, bool& solved) {
   const fem::LoadCase& lc = scratch.analysis.load_case;
   if (ref.pins.valid && two_pins(lc) && model.pinned_route_applies(lc)) {
     double b0 = 0.0, scale0 = 0.0;
     StaticsScratch& st = scratch.statics;
-    if (tie_bound(model, lc, ref.gb, ref.pins, st, b0, scale0)) {
+    if (tie_bound(model, bounds, lc, ref.gb, ref.pins, st, b0, scale0)) {
       const double margin0 = kRelativeMargin * scale0;
       if (static_cast<double>(ref.budget_slack) - margin0 >= b0) return 2;
       if (ref.age >= kRenewPastBudget) return 0;
-      if (too_few_possible(model, params, ref, st.nodes, st.change, margin0, scratch.bound)) return 3;
+      if (too_few_possible(model, bounds, params, ref, st.nodes, st.change, margin0, scratch.bound)) return 3;
     } else if (ref.age >= kRenewOtherPins) {
       return 0;
     }
   }
-  if (!model.estimate_boundary_forces(lc, scratch.analysis.ws)) return 0;
+  if (!estimate_boundary_forces(model, lc, scratch.analysis.ws)) return 0;
   solved = !lc.inertia;
   double b_max = 0.0;
-  const double scale = force_changes(model, ref, scratch, b_max);
+  const double scale = force_changes(model, bounds, ref, scratch, b_max);
   if (!std::isfinite(scale)) return 0;
   const double margin = kRelativeMargin * scale;
   if (static_cast<double>(ref.budget_slack) - margin >= b_max) return 4;
-  return too_few_possible(model, params, ref, scratch.changed, scratch.change, margin, scratch.bound) ? 5 : 0;
+  return too_few_possible(model, bounds, params, ref, scratch.changed, scratch.change, margin, scratch.bound)
+             ? 5
+             : 0;
 }
 
-void remember(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+void remember(const fem::BodyModel& model, const Bounds& bounds, std::span<const ContactLoad> contacts,
               const BreakageParams& params, Scratch& scratch, const BreakageDecision& d, Reference& ref) {
   const breakage::Scratch& a = scratch.analysis;
   ref.contacts.valid = false;
@@ -239,7 +253,7 @@ void remember(const fem::BodyModel& model, std::span<const ContactLoad> contacts
   }
   remember_pins(model, a.load_case, ref.gb, ref.pins);
   if (params.support == breakage::Support::kPaper && !d.support_fallback)
-    remember_contacts(model, contacts, scratch.arcs, a, ref.gb, ref.pins, ref.contacts);
+    remember_contacts(model, bounds, contacts, scratch.arcs, a, ref.gb, ref.pins, ref.contacts);
 }
 
 // Level 1 (contacts.hpp): the contact level's bound against the budget slack.
@@ -260,7 +274,7 @@ bool contact_level_first(const Reference& ref) {
 }
 
 // The full analysis after the screen: the screen's boundary forces are solve()'s own
-// (fem::BodyModel::estimate_boundary_forces), so when it solved for them the analysis goes on from them,
+// (estimate_boundary_forces), so when it solved for them the analysis goes on from them,
 // and the decision is the one breakage::analyse() gives, bit for bit.
 BreakageDecision analyse_in_full(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
                                  const BreakageParams& params, breakage::Scratch& a, bool solved) {
@@ -271,22 +285,22 @@ BreakageDecision analyse_in_full(const fem::BodyModel& model, std::span<const Co
 
 }  // namespace
 
-void prefetch(const fem::BodyModel& model, const Reference& ref) {
-  auto ask = [](const auto& v) { fem::prefetch_range(v.data(), v.size() * sizeof(v[0])); };
+void prefetch(const fem::BodyModel& model, const Bounds& bounds, const Reference& ref) {
+  auto ask = [](const auto& v) { prefetch_range(v.data(), v.size() * sizeof(v[0])); };
   ask(ref.patch_hints);
   // The contact level (which settles most checks when it is tried) reads its slots' own copies of the
   // node data (SlotNode), the corners and the arc lengths, and the node positions only where a patch's
   // arc choice is not proven by its hint.
   if (contact_level_first(ref)) {
-    model.prefetch_arcs();
+    prefetch_arcs(model.boundary());
     ask(ref.contacts.slots);
     ask(ref.contacts.nodes);
     ask(ref.contacts.pin_nodes);
     return;
   }
-  model.prefetch_boundary();
+  prefetch_boundary(model.boundary());
   if (!ref.valid || ref.hopeless) return;
-  ask(model.node_stress_bounds());
+  ask(bounds.node_bounds());
   ask(ref.gb);
   if (!ref.pins.valid) return;
   ask(ref.pins.tie);
@@ -295,9 +309,19 @@ void prefetch(const fem::BodyModel& model, const Reference& ref) {
   ask(ref.pins.nodes);
 }
 
-void prefetch_fields(const fem::BodyModel& model, const Reference& ref) {
+void prefetch_fields(const fem::BodyModel& model, const Bounds& bounds, const Reference& ref) {
   model.prefetch_fields();
-  fem::prefetch_range(&ref, sizeof(Reference));
+  prefetch_range(&bounds, sizeof(Bounds));
+  prefetch_range(&ref, sizeof(Reference));
+}
+
+bool estimate_boundary_forces(const fem::BodyModel& model, const fem::LoadCase& lc, fem::Workspace& ws) {
+  if (!model.has_influence()) return false;
+  if (!lc.inertia) return model.solve_pinned_forces(lc, ws);
+  if (!lc.constraints.empty()) return false;
+  ws.gb.assign(2 * static_cast<std::size_t>(model.n_boundary()), 0.0);
+  for (const auto& ld : lc.loads) fem::spread(lc, ld.patch, ld.force, ws.gb);
+  return true;
 }
 
 double element_slack(const breakage::ElementStrength& k, double sigma1, double sigma3) {
@@ -313,27 +337,27 @@ double element_slack(const breakage::ElementStrength& k, double sigma1, double s
   return std::min(sigma3 - k.sigma_t, std::max(shear_root, -sigma1));
 }
 
-bool applies(const fem::BodyModel& model, const BreakageParams& params) {
-  return model.has_screen_bounds() && params.rock.a == 0.5;
+bool applies(const Bounds& bounds, const BreakageParams& params) {
+  return !bounds.empty() && params.rock.a == 0.5;
 }
 
-Outcome analyse(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+Outcome analyse(const fem::BodyModel& model, const Bounds& bounds, std::span<const ContactLoad> contacts,
                 const BreakageParams& params, Scratch& scratch, Reference& ref) {
   Outcome out;
   out.decision.n_elements = model.n_elements();
   if (contact_level_first(ref))
-    model.prefetch_arcs();
+    prefetch_arcs(model.boundary());
   else
-    model.prefetch_boundary();
+    prefetch_boundary(model.boundary());
   if (!breakage::loads_to_analyse(contacts, params)) return out;
   patch_arcs(model, contacts, ref.patch_hints, scratch.arcs);
-  const bool applicable = applies(model, params);
+  const bool applicable = applies(bounds, params);
   const bool screen = applicable && ref.valid && !ref.hopeless;
   bool solved = false, tried = false;
   out.level = screen && contacts_settle(model, contacts, params, scratch, ref, tried) ? 1 : 0;
   if (out.level == 0) {
     breakage::build_load_case(model, contacts, scratch.arcs, params, scratch.analysis);
-    if (screen) out.level = cannot_break(model, params, scratch, ref, solved);
+    if (screen) out.level = cannot_break(model, bounds, params, scratch, ref, solved);
     // The miss rule (Reference::contacts_missed).
     if (tried && out.level != 2) ref.contacts_missed = true;
     if (out.level == 2) ref.contacts_missed = false;
@@ -344,7 +368,7 @@ Outcome analyse(const fem::BodyModel& model, std::span<const ContactLoad> contac
     return out;
   }
   out.decision = analyse_in_full(model, contacts, params, scratch.analysis, solved);
-  if (applicable) remember(model, contacts, params, scratch, out.decision, ref);
+  if (applicable) remember(model, bounds, contacts, params, scratch, out.decision, ref);
   return out;
 }
 

@@ -13,7 +13,7 @@
 //    the sum of the balancing body forces, and it is zero for a self-equilibrated set). So
 //    sigma^_e - sigma_e = sum_k S_ek (f^_k - f_k), where S_ek (3 x 2) is the stress at element e per unit
 //    force at boundary node k, and |sigma^_e - sigma_e| <= B_e = sum_k |f^_k - f_k| b_ek, with b_ek >=
-//    max_{|u|=1} |S_ek u| cached by the body model (fem::BodyModel::stress_bound). Whatever pins `paper`
+//    max_{|u|=1} |S_ek u| cached with the body model (screen::Bounds). Whatever pins `paper`
 //    chooses, this holds: the supports only decide the reactions, and the reactions are part of f.
 // 2. Eigenvalues are 1-Lipschitz in the spectral norm (Weyl): |sigma^_e - sigma_e| <= B implies
 //    sigma1^ <= sigma1 + B and sigma3^ >= sigma3 - B (compression positive).
@@ -60,6 +60,7 @@
 
 #include "breakage/analyse.hpp"
 #include "breakage/hoek_brown.hpp"
+#include "screen/bounds.hpp"
 #include "screen/contacts.hpp"
 #include "screen/patch_hint.hpp"
 #include "screen/statics.hpp"
@@ -132,26 +133,34 @@ struct Outcome {
   bool screened() const { return level > 0; }
 };
 
+// The boundary nodal forces ws.gb (loads + support reactions) of a load case, as the screen takes them:
+// with supports solve_forces() itself, bit for bit, when solve() takes the pinned route, so that a check
+// the screen cannot skip goes on from them without solving again; with inertia the loads alone (the body
+// force that balances them is implied by the inertia-relief bounds). False where neither applies.
+bool estimate_boundary_forces(const fem::BodyModel& model, const fem::LoadCase& lc, fem::Workspace& ws);
+
 // The largest spectral-norm change of an element's stress that cannot make it plastic (point 4 above;
 // Hoek-Brown with a = 0.5), Pa. Negative when the element is plastic.
 double element_slack(const breakage::ElementStrength& k, double sigma1, double sigma3);
 
-// Whether the screen can work for this body and these parameters: the body has the screen's bounds and
-// the criterion has a = 0.5.
-bool applies(const fem::BodyModel& model, const breakage::BreakageParams& params);
+// Whether the screen can work for a body with these bounds and these parameters: the bounds were built
+// (the model keeps influence data) and the criterion has a = 0.5.
+bool applies(const Bounds& bounds, const breakage::BreakageParams& params);
 
 // Hints, with no effect on any result, for a check of a model in main memory. prefetch() asks the memory
 // system for what a screened check of this body reads first (the boundary data its patches need, the
 // nodes' stress bounds, the reference's forces and its statics data): called for the next body while one
 // is being checked, its cache misses overlap with that check's work. prefetch_fields() asks for the
 // body's own fields that prefetch() reads first (the arrays' bounds), one body earlier still.
-void prefetch(const fem::BodyModel& model, const Reference& ref);
-void prefetch_fields(const fem::BodyModel& model, const Reference& ref);
+void prefetch(const fem::BodyModel& model, const Bounds& bounds, const Reference& ref);
+void prefetch_fields(const fem::BodyModel& model, const Bounds& bounds, const Reference& ref);
 
 // Breakage analysis with the screen in front: breakage::analyse()'s decision, except that a body `ref`
 // proves unbreakable gets {analysed, no break} and the level of the proof, with nothing else computed.
 // After a full analysis `ref` holds it. Like analyse(), the decision depends only on its arguments.
-Outcome analyse(const fem::BodyModel& model, std::span<const breakage::ContactLoad> contacts,
-                const breakage::BreakageParams& params, Scratch& scratch, Reference& ref);
+// `bounds` are the model's (Bounds::into, at its construction).
+Outcome analyse(const fem::BodyModel& model, const Bounds& bounds,
+                std::span<const breakage::ContactLoad> contacts, const breakage::BreakageParams& params,
+                Scratch& scratch, Reference& ref);
 
 }  // namespace talus::screen

@@ -1,6 +1,8 @@
 // The breakage screen's statics level (the proof is in statics.hpp).
 #include "screen/statics.hpp"
 
+#include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 namespace talus::screen {
@@ -41,6 +43,46 @@ void loads_and_particular_reactions(const fem::LoadCase& lc, Vec2 e, std::vector
 
 }  // namespace
 
+double equilibrated_flexibility_bound(const fem::BodyModel& model) {
+  // P D P with P the orthogonal projector onto the self-equilibrated nodal force vectors (orthogonal to
+  // the rigid motions: the two translations and the rotation (-y, x) at each boundary node), then its
+  // largest eigenvalue. The symmetric eigensolver is backward stable (error ~ eps |PDP|_2), so 1e-10
+  // |PDP|_F on top covers it and the rounding of forming P D P many times over.
+  if (!model.has_influence()) return 0.0;
+  const int nb = model.n_boundary();
+  const int m = 2 * nb;
+  const auto xy = model.boundary().nodes();
+  Eigen::MatrixXd rigid = Eigen::MatrixXd::Zero(m, 3);
+  for (int k = 0; k < nb; ++k) {
+    rigid(2 * k, 0) = 1.0;
+    rigid(2 * k + 1, 1) = 1.0;
+    rigid(2 * k, 2) = -xy[k].y;
+    rigid(2 * k + 1, 2) = xy[k].x;
+  }
+  const Eigen::MatrixXd q = rigid.householderQr().householderQ() * Eigen::MatrixXd::Identity(m, 3);
+  const Eigen::Map<const Eigen::MatrixXd> d(model.influence().flexibility_matrix().data(), m, m);
+  const Eigen::MatrixXd dq = d * q;
+  // P D P = D - Q (Q^T D) - (D Q) Q^T + Q (Q^T D Q) Q^T, with D symmetrised (it is, up to rounding).
+  Eigen::MatrixXd pdp = 0.5 * (d + d.transpose());
+  pdp -= q * dq.transpose() + dq * q.transpose();
+  pdp += q * (q.transpose() * dq) * q.transpose();
+  pdp = 0.5 * (pdp + pdp.transpose()).eval();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(pdp, Eigen::EigenvaluesOnly);
+  return std::max(eig.eigenvalues().maxCoeff(), 0.0) + 1e-10 * pdp.norm();
+}
+
+void boundary_displacements(const fem::BodyModel& model, const std::vector<double>& f,
+                            std::vector<double>& u) {
+  const std::size_t m = 2 * static_cast<std::size_t>(model.n_boundary());
+  u.assign(m, 0.0);
+  // D is symmetric: what f_j contributes is column j of D, contiguous.
+  for (std::size_t j = 0; j < m; ++j) {
+    if (f[j] == 0.0) continue;
+    const double* col = model.influence().flexibility(static_cast<int>(j)).data();
+    for (std::size_t i = 0; i < m; ++i) u[i] += f[j] * col[i];
+  }
+}
+
 bool two_pins(const fem::LoadCase& lc) {
   if (lc.inertia || lc.constraints.size() != 4) return false;
   const auto& c = lc.constraints;
@@ -54,9 +96,9 @@ void remember_pins(const fem::BodyModel& model, const fem::LoadCase& lc, const s
   Vec2 e;
   ref.valid = two_pins(lc) && tie_of(model, lc, ref.tie, e);
   if (!ref.valid) return;
-  if (ref.flex_bound == 0.0) ref.flex_bound = model.equilibrated_flexibility_bound();
-  model.boundary_displacements(ref.tie, ref.tie_disp);
-  model.boundary_displacements(gb, ref.force_disp);
+  if (ref.flex_bound == 0.0) ref.flex_bound = equilibrated_flexibility_bound(model);
+  boundary_displacements(model, ref.tie, ref.tie_disp);
+  boundary_displacements(model, gb, ref.force_disp);
   ref.tie_work = 0.0;
   ref.tie_energy = 0.0;
   for (std::size_t i = 0; i < gb.size(); ++i) {
@@ -70,8 +112,9 @@ void remember_pins(const fem::BodyModel& model, const fem::LoadCase& lc, const s
   ref.valid = ref.tie_energy > 0.0 && ref.flex_bound > 0.0;
 }
 
-bool tie_bound(const fem::BodyModel& model, const fem::LoadCase& lc, const std::vector<double>& f_ref,
-               const PinnedReference& ref, StaticsScratch& ws, double& b_max, double& scale) {
+bool tie_bound(const fem::BodyModel& model, const Bounds& bounds, const fem::LoadCase& lc,
+               const std::vector<double>& f_ref, const PinnedReference& ref, StaticsScratch& ws,
+               double& b_max, double& scale) {
   Vec2 e;
   std::vector<double>&f = ws.f, &tie = ws.tie;
   if (!ref.valid || !two_pins(lc) || !tie_of(model, lc, tie, e)) return false;
@@ -107,7 +150,7 @@ bool tie_bound(const fem::BodyModel& model, const fem::LoadCase& lc, const std::
   const double energy_low = ref.tie_energy + 2.0 * du;  // <= <T^, T^>
   if (!(energy_low >= 0.5 * ref.tie_energy) || !(a1 > 0.0)) return false;
   const double t = -a0 / a1;
-  const auto top = model.node_stress_bounds();
+  const auto top = bounds.node_bounds();
   double df2 = 0.0, near = 0.0, spread_tie = 0.0;
   scale = 0.0;
   // ws.change holds |f~_k - f_r,k| until tau_max is known, tie_norm |T^_k|.

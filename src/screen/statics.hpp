@@ -10,7 +10,7 @@
 //    e - e = 0, net moment (m1 - m2) x e = 0). With T^ the tie's nodal forces (+e spread over the first
 //    pin's patch, -e over the second's) and f~ = loads + any admissible reactions, the solved forces are
 //    f^ = f~ + tau T^ for one number tau.
-// 2. Compatibility. The pinned solve (fem::BodyModel::solve_supports_small) holds each pin's patch mean at
+// 2. Compatibility. The pinned solve (fem::BodyModel::solve_pinned_forces) holds each pin's patch mean at
 //    a common rigid motion; T^ is self-equilibrated, so it does no work on a rigid motion:
 //    <T^, f^> = 0, hence tau = -<T^, f~> / <T^, T^>.
 // 3. Expansion about the reference. With dT = T^ - T_r and df = f~ - f_r (f_r: the reference's solved
@@ -30,7 +30,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/vec2.hpp"
 #include "fem/body_model.hpp"
+#include "screen/bounds.hpp"
 
 namespace talus::screen {
 
@@ -42,7 +44,7 @@ struct PinnedReference {
   std::vector<double> force_disp;  // D f_r, m
   double tie_work = 0.0;           // T_r . D f_r, m (0 up to the rounding of the solve)
   double tie_energy = 0.0;         // T_r . D T_r, m/N
-  double flex_bound = 0.0;         // the body's equilibrated_flexibility_bound(), m/N (0: not yet asked)
+  double flex_bound = 0.0;         // equilibrated_flexibility_bound() of the body, m/N (0: not yet asked)
   std::vector<int> nodes;          // the boundary nodes where f_r or T_r is not zero, ascending
 };
 
@@ -71,6 +73,15 @@ inline PinReactions particular_reactions(Vec2 m1, Vec2 e, double len, Vec2 total
   return {along * e + r1n * n, along * e + r2n * n};
 }
 
+// An upper bound on a^T D a / |a|^2 over the self-equilibrated boundary nodal force vectors a (D the
+// boundary flexibility, m/N): the largest eigenvalue of D on that subspace, plus a margin for its
+// rounding (the Lambda of point 3). Computed at each call (one 2 n_b symmetric eigenproblem, about a
+// tenth of the cost of building the model): remember_pins asks once per body. 0 without influence data.
+double equilibrated_flexibility_bound(const fem::BodyModel& model);
+// u = D f, m, for a boundary nodal force vector f (2 n_b, N), from the columns of D at f's non-zero DOFs.
+void boundary_displacements(const fem::BodyModel& model, const std::vector<double>& f,
+                            std::vector<double>& u);
+
 // Whether the load case holds the body by two pins: four constraints, x and y on one patch, then x and y
 // on another (as build_load_case makes them), no inertia.
 bool two_pins(const fem::LoadCase& lc);
@@ -87,7 +98,8 @@ void remember_pins(const fem::BodyModel& model, const fem::LoadCase& lc, const s
 // the rounding margin). Returns false when the level does not apply (no reference pins, pins too close,
 // the tie's energy not bounded away from 0). Only the nodes that either state touches are visited, in
 // ascending order (the sums are those of a loop over every node).
-bool tie_bound(const fem::BodyModel& model, const fem::LoadCase& lc, const std::vector<double>& f_ref,
-               const PinnedReference& ref, StaticsScratch& ws, double& b_max, double& scale);
+bool tie_bound(const fem::BodyModel& model, const Bounds& bounds, const fem::LoadCase& lc,
+               const std::vector<double>& f_ref, const PinnedReference& ref, StaticsScratch& ws,
+               double& b_max, double& scale);
 
 }  // namespace talus::screen

@@ -32,13 +32,13 @@ fem::BodyModelOptions beam_options(std::vector<fem::WeakZone> zones) {
 BreakageDecision bend(const fem::BodyModel& model, double p, Scratch& s) {
   fem::LoadCase& lc = s.load_case;
   lc.clear();
-  const double sl = model.arc_position({0.0, kDepth / 2});
-  lc.loads.push_back({model.add_arc_patch(lc, sl - 0.001, sl + 0.001), {0.0, -p}});
-  const double s_left = model.arc_position({-kSpan / 2, -kDepth / 2});
-  const double s_right = model.arc_position({kSpan / 2, -kDepth / 2});
+  const double sl = model.boundary().arc_position({0.0, kDepth / 2});
+  lc.loads.push_back({model.boundary().add_arc_patch(lc, sl - 0.001, sl + 0.001), {0.0, -p}});
+  const double s_left = model.boundary().arc_position({-kSpan / 2, -kDepth / 2});
+  const double s_right = model.boundary().arc_position({kSpan / 2, -kDepth / 2});
   // Supports spread over 2 mm of the bottom face at each end (a point reaction would crush its corner).
-  const int left = model.add_arc_patch(lc, s_left, s_left + 0.002);
-  const int right = model.add_arc_patch(lc, s_right - 0.002, s_right);
+  const int left = model.boundary().add_arc_patch(lc, s_left, s_left + 0.002);
+  const int right = model.boundary().add_arc_patch(lc, s_right - 0.002, s_right);
   lc.constraints = {{left, {1.0, 0.0}}, {left, {0.0, 1.0}}, {right, {0.0, 1.0}}};
   EXPECT_EQ(model.solve(lc, s.ws), fem::SolveStatus::kOk);
   BreakageParams params;  // reference rock: sigma_t = -12 MPa
@@ -335,12 +335,12 @@ TEST(Decide, RatAndIndByCountAndByAreaFromTheElements) {
 
 // A contact's patch is the arc between its crossing points whose middle is nearer the overlap centroid
 // (ties: the counter-clockwise one from zone_a). build_load_case must follow this rule as evaluated here
-// on boundary_point, bit for bit, for centroids all over the body and for near-ties down to round-off:
+// on Boundary::point, bit for bit, for centroids all over the body and for near-ties down to round-off:
 // the guard for any faster way of deciding it (a corner-only shortcut with a fallback near ties was
 // tried, passed this test - and failed it with the fallback's margin set to zero - but was slower).
 TEST(Analyse, ContactPatchIsTheArcWhoseMiddleIsNearerTheCentroid) {
   const fem::BodyModel model = particle_model();
-  const double p = model.perimeter();
+  const double p = model.boundary().perimeter();
   BreakageParams params;
   params.support = Support::kEquilibrium;
   Scratch scratch;
@@ -348,11 +348,11 @@ TEST(Analyse, ContactPatchIsTheArcWhoseMiddleIsNearerTheCentroid) {
   int near_ties = 0, second_arc = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     const double sa = rng.uniform(0.0, p), sb = sa + rng.uniform(0.02, 0.98) * p;
-    const Vec2 za = model.boundary_point(sa), zb = model.boundary_point(sb);
-    const double a = model.arc_position(za), b = model.arc_position(zb);
+    const Vec2 za = model.boundary().point(sa), zb = model.boundary().point(sb);
+    const double a = model.boundary().arc_position(za), b = model.boundary().arc_position(zb);
     const double forward = fem::fmod_positive(b - a + p, p);
-    const Vec2 m_ab = model.boundary_point(a + 0.5 * forward),
-               m_ba = model.boundary_point(b + 0.5 * (p - forward));
+    const Vec2 m_ab = model.boundary().point(a + 0.5 * forward),
+               m_ba = model.boundary().point(b + 0.5 * (p - forward));
     Vec2 x{rng.uniform(-0.008, 0.008), rng.uniform(-0.007, 0.007)};
     // Every other trial: on the bisector of the two middles, then off it by 1e-20 to 1e-2 of their
     // distance.
@@ -365,8 +365,8 @@ TEST(Analyse, ContactPatchIsTheArcWhoseMiddleIsNearerTheCentroid) {
     const bool first = length_squared(m_ab - x) <= length_squared(m_ba - x);
     second_arc += first ? 0 : 1;
     fem::LoadCase want;
-    const int w =
-        first ? model.add_arc_patch(want, a, a + forward) : model.add_arc_patch(want, b, b + (p - forward));
+    const int w = first ? model.boundary().add_arc_patch(want, a, a + forward)
+                        : model.boundary().add_arc_patch(want, b, b + (p - forward));
     const std::vector<ContactLoad> contacts{{x, {0.0, 1.0}, za, zb}};
     ASSERT_TRUE(build_load_case(model, contacts, params, scratch));
     const fem::LoadCase& got = scratch.load_case;
@@ -388,7 +388,7 @@ TEST(Analyse, ContactPatchIsTheArcWhoseMiddleIsNearerTheCentroid) {
 TEST(Analyse, PaperOrdersContactsAsAStableSortByForce) {
   const Particle part(1.0);
   const fem::BodyModel model(part.poly, {});
-  const double p = model.perimeter();
+  const double p = model.boundary().perimeter();
   BreakageParams params;
   Scratch scratch;
   Rng rng(11);
@@ -397,7 +397,7 @@ TEST(Analyse, PaperOrdersContactsAsAStableSortByForce) {
     std::vector<ContactLoad> contacts;
     for (int i = 0; i < n; ++i) {
       const double s = (i + 0.5) * p / n;
-      const Vec2 a = model.boundary_point(s - 0.1 * p / n), b = model.boundary_point(s + 0.1 * p / n);
+      const Vec2 a = model.boundary().point(s - 0.1 * p / n), b = model.boundary().point(s + 0.1 * p / n);
       // ties are common: four magnitudes, along the axes so that equal magnitudes square alike
       const double magnitude = 1.0 + std::floor(rng.uniform(0.0, 4.0));
       const Vec2 f = (i % 2 == 0 ? Vec2{magnitude, 0.0} : Vec2{0.0, -magnitude});

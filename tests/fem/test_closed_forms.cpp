@@ -49,8 +49,8 @@ BrazilianError brazilian(int elements, int segments, bool edge_smoothing = false
   // Loads spread over D/100 of arc: the change of the centre stresses from point loads is O(alpha^2) ~ 1e-4.
   const double w = d / 100;
   for (double sign : {1.0, -1.0}) {
-    const double s = model.arc_position({0.0, sign * r});
-    lc.loads.push_back({model.add_arc_patch(lc, s - w / 2, s + w / 2), {0.0, -sign * p}});
+    const double s = model.boundary().arc_position({0.0, sign * r});
+    lc.loads.push_back({model.boundary().add_arc_patch(lc, s - w / 2, s + w / 2), {0.0, -sign * p}});
   }
   lc.inertia = true;
   Workspace ws;
@@ -178,12 +178,12 @@ namespace {
 // at the bottom-left corner and a roller (vertical support) at the bottom-right corner.
 LoadCase simply_supported(const BodyModel& model, double span, double h, double p) {
   LoadCase lc;
-  const double s_load = model.arc_position({0.0, h / 2});
-  lc.loads.push_back({model.add_arc_patch(lc, s_load - h / 20, s_load + h / 20), {0.0, -p}});
-  const double s_left = model.arc_position({-span / 2, -h / 2}),
-               s_right = model.arc_position({span / 2, -h / 2});
-  const int left = model.add_arc_patch(lc, s_left, s_left);
-  const int right = model.add_arc_patch(lc, s_right, s_right);
+  const double s_load = model.boundary().arc_position({0.0, h / 2});
+  lc.loads.push_back({model.boundary().add_arc_patch(lc, s_load - h / 20, s_load + h / 20), {0.0, -p}});
+  const double s_left = model.boundary().arc_position({-span / 2, -h / 2}),
+               s_right = model.boundary().arc_position({span / 2, -h / 2});
+  const int left = model.boundary().add_arc_patch(lc, s_left, s_left);
+  const int right = model.boundary().add_arc_patch(lc, s_right, s_right);
   lc.constraints.push_back({left, {1.0, 0.0}});
   lc.constraints.push_back({left, {0.0, 1.0}});
   lc.constraints.push_back({right, {0.0, 1.0}});

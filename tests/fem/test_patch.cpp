@@ -23,8 +23,8 @@ void uniform_stress_loads(const BodyModel& model, std::span<const Vec2> poly, do
     const double len = length(b - a);
     const Vec2 n = normalized(Vec2{b.y - a.y, a.x - b.x});  // outward for counter-clockwise order
     const Vec2 traction{sxx * n.x + sxy * n.y, sxy * n.x + syy * n.y};
-    const double s0 = model.arc_position(a + 1e-9 * (b - a));
-    const int p = model.add_arc_patch(lc, s0 - 1e-9 * len, s0 - 1e-9 * len + len);
+    const double s0 = model.boundary().arc_position(a + 1e-9 * (b - a));
+    const int p = model.boundary().add_arc_patch(lc, s0 - 1e-9 * len, s0 - 1e-9 * len + len);
     lc.loads.push_back({p, traction * (len * t)});
   }
 }
@@ -41,10 +41,10 @@ BodyModelOptions options(int elements) {
 // one a point force) and three constraints give the same stresses, to `tol` of the largest |syy|.
 void expect_influence_matches_direct(const BodyModel& model, double tol) {
   LoadCase lc;
-  const double s = model.perimeter();
-  const int p0 = model.add_arc_patch(lc, 0.9 * s, 1.03 * s);  // wraps past node 0
-  const int p1 = model.add_arc_patch(lc, 0.3 * s, 0.3 * s);   // point force
-  const int p2 = model.add_arc_patch(lc, 0.55 * s, 0.6 * s);
+  const double s = model.boundary().perimeter();
+  const int p0 = model.boundary().add_arc_patch(lc, 0.9 * s, 1.03 * s);  // wraps past node 0
+  const int p1 = model.boundary().add_arc_patch(lc, 0.3 * s, 0.3 * s);   // point force
+  const int p2 = model.boundary().add_arc_patch(lc, 0.55 * s, 0.6 * s);
   lc.loads.push_back({p0, {500.0, 1200.0}});
   lc.loads.push_back({p1, {-100.0, -700.0}});
   lc.constraints.push_back({p2, {1.0, 0.0}});
@@ -129,10 +129,10 @@ TEST(Equilibrium, LoadsAndReactionsBalanceForEverySupport) {
     const int mode = variant % 3;
     for (SolvePath path : {SolvePath::kInfluence, SolvePath::kDirect}) {
       LoadCase lc;
-      const double s = model.perimeter();
-      const int p0 = model.add_arc_patch(lc, 0.05 * s, 0.08 * s);
-      const int p1 = model.add_arc_patch(lc, 0.40 * s, 0.44 * s);
-      const int p2 = model.add_arc_patch(lc, 0.71 * s, 0.73 * s);
+      const double s = model.boundary().perimeter();
+      const int p0 = model.boundary().add_arc_patch(lc, 0.05 * s, 0.08 * s);
+      const int p1 = model.boundary().add_arc_patch(lc, 0.40 * s, 0.44 * s);
+      const int p2 = model.boundary().add_arc_patch(lc, 0.71 * s, 0.73 * s);
       lc.loads.push_back({p0, {-300.0, 800.0}});
       if (mode == 0) {  // "given": a pin and a roller
         lc.constraints.push_back({p1, {1.0, 0.0}});
@@ -196,7 +196,7 @@ TEST(Equilibrium, InfluenceAndDirectPathsAgree) {
 TEST(Equilibrium, MechanismAndUnbalancedAreReported) {
   const BodyModel model(rectangle(0.02, 0.01), options(100));
   LoadCase lc;
-  const int p0 = model.add_arc_patch(lc, 0.0, 0.01);
+  const int p0 = model.boundary().add_arc_patch(lc, 0.0, 0.01);
   lc.loads.push_back({p0, {0.0, 10.0}});
   Workspace ws;
   EXPECT_EQ(model.solve(lc, ws), SolveStatus::kUnbalanced);
@@ -207,15 +207,15 @@ TEST(Equilibrium, MechanismAndUnbalancedAreReported) {
 TEST(Patches, WeightsSumToOneAndMeanIsArcCentre) {
   const BodyModel model(rectangle(0.04, 0.02), options(200));
   LoadCase lc;
-  const double s = model.perimeter();
+  const double s = model.boundary().perimeter();
   for (double s0 : {0.01, 0.3 * s, 0.95 * s}) {
-    const int p = model.add_arc_patch(lc, s0, s0 + 0.006);
+    const int p = model.boundary().add_arc_patch(lc, s0, s0 + 0.006);
     double w = 0.0;
     for (int i = lc.patches[p].begin; i < lc.patches[p].end; ++i) w += lc.entries[i].weight;
     EXPECT_NEAR(w, 1.0, 1e-14);
     // on a straight part of the outline the resultant of a uniform traction acts at the arc's middle
-    const Vec2 mid = model.boundary_point(s0 + 0.003);
-    if (model.boundary_tangent(s0) == model.boundary_tangent(s0 + 0.006)) {
+    const Vec2 mid = model.boundary().point(s0 + 0.003);
+    if (model.boundary().tangent(s0) == model.boundary().tangent(s0 + 0.006)) {
       EXPECT_NEAR(lc.patches[p].mean.x, mid.x, 1e-14);
       EXPECT_NEAR(lc.patches[p].mean.y, mid.y, 1e-14);
     }
@@ -223,7 +223,7 @@ TEST(Patches, WeightsSumToOneAndMeanIsArcCentre) {
 }
 
 TEST(Patches, BoundaryLookupMatchesABinarySearchBitForBit) {
-  // boundary_point() finds the edge of an arc position from a proportional guess; it must land on the
+  // Boundary::point() finds the edge of an arc position from a proportional guess; it must land on the
   // edge std::upper_bound finds, for positions on nodes, next to them, around the loop and beyond it.
   const Polygon body{{-0.011, -0.009}, {0.012, -0.01}, {0.016, 0.004}, {0.003, 0.013}, {-0.013, 0.006}};
   const BodyModel model(body, options(180));
@@ -232,7 +232,7 @@ TEST(Patches, BoundaryLookupMatchesABinarySearchBitForBit) {
   const int nb = model.n_boundary();
   std::vector<double> arc(nb + 1, 0.0);
   for (int k = 0; k < nb; ++k) arc[k + 1] = arc[k] + length(nodes[loop[(k + 1) % nb]] - nodes[loop[k]]);
-  const double p = model.perimeter();
+  const double p = model.boundary().perimeter();
   ASSERT_EQ(arc[nb], p);
   auto reference = [&](double s) {
     double local = std::fmod(s, p);
@@ -248,55 +248,10 @@ TEST(Patches, BoundaryLookupMatchesABinarySearchBitForBit) {
     for (double d : {-1e-12, 0.0, 1e-12}) probes.push_back(arc[k] + d * p);
   for (int i = 0; i < 2000; ++i) probes.push_back((-1.0 + 3.0 * i / 2000.0) * p);
   for (double s : probes) {
-    const Vec2 got = model.boundary_point(s), want = reference(s);
+    const Vec2 got = model.boundary().point(s), want = reference(s);
     EXPECT_EQ(got.x, want.x) << s;
     EXPECT_EQ(got.y, want.y) << s;
   }
-}
-
-// arc_position with a hint must give the full search's value bit for bit, however far the point moved
-// from the hint's: random walks of points on the outline, just off it (either side) and through the
-// interior (where the nearest corner run changes across the corners' bisectors), at step sizes from
-// 1e-9 to 1e-2 of the perimeter, from corners and from anywhere, with jumps. Both of the hinted search's
-// paths must occur: a walk that never uses the hint proves nothing about it.
-TEST(Patches, HintedArcSearchGivesTheFullSearchBitForBit) {
-  const Polygon body{{-0.011, -0.009}, {0.012, -0.01}, {0.016, 0.004}, {0.003, 0.013}, {-0.013, 0.006}};
-  const BodyModel model(body, options(180));
-  const double p = model.perimeter();
-  Rng rng(7);
-  int hinted = 0, searched = 0;
-  for (int walk = 0; walk < 120; ++walk) {
-    const double step = p * std::pow(10.0, -rng.uniform(2.0, 9.0));
-    // 0: on the outline, 1: within 1e-6 m of it, 2: anywhere in the body's box
-    const int kind = walk % 3;
-    ArcHint hint;
-    // every other walk starts at a corner, where the nearest run changes
-    double s = walk % 2 == 0 ? model.arc_position(body[walk / 2 % body.size()]) : rng.uniform(0.0, p);
-    Vec2 x = model.boundary_point(s);
-    if (kind == 2 && walk % 2 == 1) x = {rng.uniform(-0.013, 0.016), rng.uniform(-0.01, 0.013)};
-    for (int i = 0; i < 300; ++i) {
-      if (rng.uniform() < 0.02) {  // a jump: the hint is then far from the point
-        s = rng.uniform(0.0, p);
-        x = model.boundary_point(s);
-      } else if (kind == 2) {
-        x += Vec2{rng.uniform(-step, step), rng.uniform(-step, step)};
-      } else {
-        s += rng.uniform(-step, step);
-        x = model.boundary_point(s);
-      }
-      const Vec2 q = kind == 1 ? x + Vec2{rng.uniform(-1e-6, 1e-6), rng.uniform(-1e-6, 1e-6)} : x;
-      const ArcHint before = hint;
-      const double got = model.arc_position(q, hint), want = model.arc_position(q);
-      ASSERT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(want))
-          << "walk " << walk << " step " << i;
-      // The full search refreshes the hint with the point: an unchanged hint was used.
-      const bool used = before.run >= 0 && hint.at == before.at && !(q == before.at);
-      hinted += used ? 1 : 0;
-      searched += used ? 0 : 1;
-    }
-  }
-  EXPECT_GT(hinted, 10000);
-  EXPECT_GT(searched, 2000);
 }
 
 // ES-FEM: the edge-smoothed stress recoveries (BodyModelOptions::stress_recovery) keep a uniform

@@ -13,7 +13,7 @@
 //
 // Tolerances. A run is bit-reproducible with one binary on one machine (regenerating gives byte-identical
 // files), but CI runs on another machine: the FE kernels of the breakage check are compiled twice (AVX2 and
-// SSE2, fem/simd.hpp) and picked at load time, glibc picks its libm variants (sin, cos) by CPU too, and a
+// SSE2, core/simd.hpp) and picked at load time, glibc picks its libm variants (sin, cos) by CPU too, and a
 // different compiler may round differently. So the comparison allows round-off-level differences:
 //   x, y           kPositionTol x the mean particle size (min Feret width) of the stored state
 //   angle          kAngleTol rad (moves a vertex by 1e-9 x its distance from the centroid: about the same)

@@ -303,10 +303,10 @@ Polygon fea_particle(Rng& rng) {
 std::vector<breakage::ContactLoad> fea_contacts(const fem::BodyModel& m, Rng& rng) {
   const int n = rng.uniform_int(3, 5);
   std::vector<breakage::ContactLoad> cs;
-  const double per = m.perimeter();
+  const double per = m.boundary().perimeter();
   for (int k = 0; k < n; ++k) {
     const double s = per * (k + rng.uniform(0.1, 0.9)) / n;
-    const Vec2 a = m.boundary_point(s - 0.02 * per), b = m.boundary_point(s + 0.02 * per);
+    const Vec2 a = m.boundary().point(s - 0.02 * per), b = m.boundary().point(s + 0.02 * per);
     const Vec2 inward = perp(normalized(b - a));
     const Vec2 f = rng.uniform(1e3, 6e3) * normalized(inward + rng.uniform(-0.3, 0.3) * normalized(b - a));
     cs.push_back({0.5 * (a + b) + 1e-5 * inward, f, a, b});

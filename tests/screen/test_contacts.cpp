@@ -37,7 +37,8 @@ struct Made {
   ContactReference slots;
 };
 
-bool make_reference(const fem::BodyModel& model, const std::vector<ContactLoad>& loads, Made& r) {
+bool make_reference(const fem::BodyModel& model, const Bounds& bounds, const std::vector<ContactLoad>& loads,
+                    Made& r) {
   const BreakageParams params;  // paper supports
   std::vector<PatchArc> arcs;
   patch_arcs(model, loads, r.hints, arcs);
@@ -45,7 +46,7 @@ bool make_reference(const fem::BodyModel& model, const std::vector<ContactLoad>&
   if (model.solve_forces(r.scratch.load_case, r.scratch.ws) != fem::SolveStatus::kOk) return false;
   r.f = r.scratch.ws.gb;
   remember_pins(model, r.scratch.load_case, r.f, r.pins);
-  remember_contacts(model, loads, arcs, r.scratch, r.f, r.pins, r.slots);
+  remember_contacts(model, bounds, loads, arcs, r.scratch, r.f, r.pins, r.slots);
   return r.pins.valid && r.slots.valid;
 }
 
@@ -64,16 +65,18 @@ TEST(ScreenContacts, BoundCoversTheSolvedForcesAndIsNearTheStaticsBound) {
   const BreakageParams params;
   int applied = 0, early = 0, near = 0, with_point = 0;
   for (int body = 0; body < 16; ++body) {
-    const fem::BodyModel model(talus_test::random_body(rng), {});
+    Bounds bounds;
+    const fem::BodyModel model(talus_test::random_body(rng), {}, Bounds::into(bounds));
     const int n = rng.uniform_int(3, 6);
     std::vector<Contact> cs;
     for (int k = 0; k < n; ++k) {
-      const double half = k == 1 && body % 2 == 0 ? 0.0 : rng.uniform(0.003, 0.03) * model.perimeter();
-      cs.push_back({model.perimeter() * (k + rng.uniform(0.2, 0.8)) / n, half,
+      const double half =
+          k == 1 && body % 2 == 0 ? 0.0 : rng.uniform(0.003, 0.03) * model.boundary().perimeter();
+      cs.push_back({model.boundary().perimeter() * (k + rng.uniform(0.2, 0.8)) / n, half,
                     rng.uniform(200.0, 3000.0) * Vec2{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)}});
     }
     Made ref;
-    ASSERT_TRUE(make_reference(model, loads_of(model, cs), ref)) << body;
+    ASSERT_TRUE(make_reference(model, bounds, loads_of(model, cs), ref)) << body;
     std::vector<PatchHint> hints = ref.hints;
     breakage::Scratch full;
     StaticsScratch statics;
@@ -82,7 +85,7 @@ TEST(ScreenContacts, BoundCoversTheSolvedForcesAndIsNearTheStaticsBound) {
       const double rel = std::pow(10.0, rng.uniform(-4.0, -1.5));
       for (Contact& c : cs) {
         c.force += rel * length(c.force) * Vec2{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)};
-        c.s += rel * 0.1 * model.perimeter() * rng.uniform(-1.0, 1.0);
+        c.s += rel * 0.1 * model.boundary().perimeter() * rng.uniform(-1.0, 1.0);
         if (c.half > 0.0) c.half *= 1.0 + rel * rng.uniform(-1.0, 1.0);
       }
       const std::vector<ContactLoad> loads = loads_of(model, cs);
@@ -91,13 +94,13 @@ TEST(ScreenContacts, BoundCoversTheSolvedForcesAndIsNearTheStaticsBound) {
       ASSERT_TRUE(build_load_case(model, loads, params, full));
       ASSERT_TRUE(two_pins(full.load_case) && model.pinned_route_applies(full.load_case));
       ASSERT_EQ(model.solve_forces(full.load_case, full.ws), fem::SolveStatus::kOk);
-      const double exact = solved_change(model, full.ws.gb, ref.f);
+      const double exact = solved_change(bounds, full.ws.gb, ref.f);
       // The solve rounds at ~1e-16 of the forces: 1e-12 of the scale is room for it, nothing more.
       EXPECT_LE(exact, q + 1e-12 * scale) << body << " " << step;
       ++applied;
       with_point += body % 2 == 0 ? 1 : 0;
       double b_max = 0.0, scale0 = 0.0;
-      ASSERT_TRUE(tie_bound(model, full.load_case, ref.f, ref.pins, statics, b_max, scale0));
+      ASSERT_TRUE(tie_bound(model, bounds, full.load_case, ref.f, ref.pins, statics, b_max, scale0));
       // Within ten steps of the reference the changes are small: the two bounds should be close.
       if (step < 10) {
         ++early;
@@ -116,14 +119,15 @@ TEST(ScreenContacts, BoundCoversTheSolvedForcesAndIsNearTheStaticsBound) {
 
 TEST(ScreenContacts, OnlyForTheReferencesSlotsAndPins) {
   Rng rng(53);
-  const fem::BodyModel model(talus_test::random_body(rng), {});
-  const double p = model.perimeter();
+  Bounds bounds;
+  const fem::BodyModel model(talus_test::random_body(rng), {}, Bounds::into(bounds));
+  const double p = model.boundary().perimeter();
   std::vector<Contact> cs = {{0.1 * p, 0.01 * p, {400.0, 100.0}},
                              {0.4 * p, 0.01 * p, {-300.0, 200.0}},
                              {0.7 * p, 0.01 * p, {-2000.0, -900.0}},
                              {0.9 * p, 0.01 * p, {1900.0, 600.0}}};
   Made ref;
-  ASSERT_TRUE(make_reference(model, loads_of(model, cs), ref));
+  ASSERT_TRUE(make_reference(model, bounds, loads_of(model, cs), ref));
   double q = 0.0, scale = 0.0;
   std::vector<PatchHint> hints = ref.hints;
   // The same contacts: it applies, and bounds no change by (nearly) nothing.

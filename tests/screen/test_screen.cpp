@@ -47,9 +47,10 @@ std::vector<Contact> random_contacts(const fem::BodyModel& m, Rng& rng, double f
   const int n = rng.uniform_int(2, 6);
   std::vector<Contact> cs;
   for (int k = 0; k < n; ++k) {
-    const double s = m.perimeter() * (k + rng.uniform(0.1, 0.9)) / n;
-    const double half = rng.uniform() < 0.3 ? 0.0 : rng.uniform(0.001, 0.06) * m.perimeter();
-    const Vec2 a = m.boundary_point(s - 0.01 * m.perimeter()), b = m.boundary_point(s + 0.01 * m.perimeter());
+    const double s = m.boundary().perimeter() * (k + rng.uniform(0.1, 0.9)) / n;
+    const double half = rng.uniform() < 0.3 ? 0.0 : rng.uniform(0.001, 0.06) * m.boundary().perimeter();
+    const Vec2 a = m.boundary().point(s - 0.01 * m.boundary().perimeter()),
+               b = m.boundary().point(s + 0.01 * m.boundary().perimeter());
     const Vec2 in = perp(normalized(b - a)), t = normalized(b - a);
     cs.push_back({s, half, rng.uniform(0.2, 1.0) * force * normalized(in + rng.uniform(-0.5, 0.5) * t)});
   }
@@ -60,7 +61,7 @@ std::vector<Contact> random_contacts(const fem::BodyModel& m, Rng& rng, double f
 void drift(const fem::BodyModel& m, Rng& rng, std::vector<Contact>& cs, double force) {
   for (Contact& c : cs) {
     c.force += 0.01 * force * Vec2{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)};
-    c.s += 1e-3 * m.perimeter() * rng.uniform(-1.0, 1.0);
+    c.s += 1e-3 * m.boundary().perimeter() * rng.uniform(-1.0, 1.0);
     if (c.half > 0.0) c.half = std::max(1e-6, c.half * (1.0 + 0.02 * rng.uniform(-1.0, 1.0)));
   }
   if (rng.uniform() < 0.05) cs[rng.uniform_int(0, static_cast<int>(cs.size()) - 1)].force *= 1.8;
@@ -77,11 +78,11 @@ bool same(const BreakageDecision& a, const BreakageDecision& b) {
 // Four light contacts a quarter of the perimeter apart, 10, 20, 30 and 40 N inwards (the first two
 // pinned by `paper`), each over 2 % of the perimeter.
 std::vector<Contact> four_light_contacts(const fem::BodyModel& model) {
-  const double p = model.perimeter();
+  const double p = model.boundary().perimeter();
   std::vector<Contact> cs;
   for (int k = 0; k < 4; ++k) {
     const double s = p * (k + 0.5) / 4.0;
-    const Vec2 in = perp(model.boundary_tangent(s));
+    const Vec2 in = perp(model.boundary().tangent(s));
     cs.push_back({s, 0.02 * p, (10.0 + 10.0 * k) * in});
   }
   return cs;
@@ -128,7 +129,8 @@ struct ScreenTally {
   // solved forces against the budget slack, solved forces per element
   long level[screen::kLevels] = {};
 };
-void screen_history(const fem::BodyModel& model, int body, Rng& rng, ScreenTally& t) {
+void screen_history(const fem::BodyModel& model, const screen::Bounds& bounds, int body, Rng& rng,
+                    ScreenTally& t) {
   BreakageParams params;
   params.support = body % 3 == 2 ? Support::kEquilibrium : Support::kPaper;
   params.criterion = body % 5 == 3 ? Criterion::kInd : body % 5 == 4 ? Criterion::kBoth : Criterion::kRat;
@@ -143,7 +145,7 @@ void screen_history(const fem::BodyModel& model, int body, Rng& rng, ScreenTally
   for (int step = 0; step < 300; ++step) {
     drift(model, rng, cs, force);
     const std::vector<ContactLoad> loads = loads_of(model, cs);
-    const Outcome screened_d = screen::analyse(model, loads, params, a, ref);
+    const Outcome screened_d = screen::analyse(model, bounds, loads, params, a, ref);
     const BreakageDecision full = analyse(model, loads, params, b);
     ++t.checks;
     t.breaks += full.breaks;
@@ -171,8 +173,9 @@ ScreenTally screen_histories(std::uint64_t seed, int n, Options options) {
     o.mesh.target_elements = 150 + 25 * (body % 3);
     o.elastic.thickness = 0.01;
     options(body, rng, o);
-    const fem::BodyModel model(random_body(rng), o);
-    screen_history(model, body, rng, tally);
+    screen::Bounds bounds;
+    const fem::BodyModel model(random_body(rng), o, screen::Bounds::into(bounds));
+    screen_history(model, bounds, body, rng, tally);
     if (::testing::Test::HasFatalFailure()) break;
   }
   return tally;
@@ -221,17 +224,18 @@ TEST(Screen, HoldsForTheEdgeSmoothedRecovery) {
 
 TEST(Screen, OnlyForTheSquareRootCriterion) {
   Rng rng(29);
-  const fem::BodyModel model(random_body(rng), {});
+  screen::Bounds bounds;
+  const fem::BodyModel model(random_body(rng), {}, screen::Bounds::into(bounds));
   BreakageParams params;
-  EXPECT_TRUE(screen::applies(model, params));
+  EXPECT_TRUE(screen::applies(bounds, params));
   params.rock.a = 0.55;  // the slack's closed form is for a = 0.5
-  EXPECT_FALSE(screen::applies(model, params));
+  EXPECT_FALSE(screen::applies(bounds, params));
   std::vector<Contact> cs = random_contacts(model, rng, 100.0);
   screen::Reference ref;
   screen::Scratch s;
   for (int step = 0; step < 5; ++step) {
     drift(model, rng, cs, 100.0);
-    EXPECT_FALSE(screen::analyse(model, loads_of(model, cs), params, s, ref).screened());
+    EXPECT_FALSE(screen::analyse(model, bounds, loads_of(model, cs), params, s, ref).screened());
   }
   EXPECT_FALSE(ref.valid);
 }
@@ -240,17 +244,18 @@ TEST(Screen, ReferenceIsPerBodyAndSurvivesAnyLoadChange) {
   // A reference stays a valid certificate however far the loads move from it: after a jump to loads
   // that break the body, the screen gives up and the full analysis decides.
   Rng rng(31);
-  const fem::BodyModel model(random_body(rng), {});
+  screen::Bounds bounds;
+  const fem::BodyModel model(random_body(rng), {}, screen::Bounds::into(bounds));
   const BreakageParams params;
   std::vector<Contact> cs = random_contacts(model, rng, 100.0);
   screen::Reference ref;
   screen::Scratch s;
   breakage::Scratch t;
-  (void)screen::analyse(model, loads_of(model, cs), params, s, ref);
+  (void)screen::analyse(model, bounds, loads_of(model, cs), params, s, ref);
   ASSERT_TRUE(ref.valid);
-  EXPECT_TRUE(screen::analyse(model, loads_of(model, cs), params, s, ref).screened());
+  EXPECT_TRUE(screen::analyse(model, bounds, loads_of(model, cs), params, s, ref).screened());
   for (Contact& c : cs) c.force *= 200.0;
-  const Outcome d = screen::analyse(model, loads_of(model, cs), params, s, ref);
+  const Outcome d = screen::analyse(model, bounds, loads_of(model, cs), params, s, ref);
   EXPECT_FALSE(d.screened());
   EXPECT_TRUE(same(d.decision, analyse(model, loads_of(model, cs), params, t)));
 }
@@ -260,7 +265,8 @@ TEST(Screen, AReferenceThatBrokeIsHopelessUntilTheLoadsFall) {
   // covered: the screen is not tried, and the decisions are the full analysis's, also after the loads
   // fall back (the screen works again from the next reference).
   Rng rng(57);
-  const fem::BodyModel model(random_body(rng), {});
+  screen::Bounds bounds;
+  const fem::BodyModel model(random_body(rng), {}, screen::Bounds::into(bounds));
   const BreakageParams params;
   std::vector<Contact> cs = random_contacts(model, rng, 100.0);
   screen::Reference ref;
@@ -270,17 +276,17 @@ TEST(Screen, AReferenceThatBrokeIsHopelessUntilTheLoadsFall) {
   std::vector<Contact> heavy = cs;
   for (int k = 0; k < 20 && !analyse(model, loads_of(model, heavy), params, t).breaks; ++k)
     for (Contact& c : heavy) c.force *= 3.0;
-  const Outcome broke = screen::analyse(model, loads_of(model, heavy), params, s, ref);
+  const Outcome broke = screen::analyse(model, bounds, loads_of(model, heavy), params, s, ref);
   ASSERT_TRUE(broke.decision.breaks) << "the test needs loads that break the body";
   EXPECT_TRUE(ref.hopeless);
-  const Outcome again = screen::analyse(model, loads_of(model, heavy), params, s, ref);
+  const Outcome again = screen::analyse(model, bounds, loads_of(model, heavy), params, s, ref);
   EXPECT_FALSE(again.screened());
   EXPECT_TRUE(same(again.decision, analyse(model, loads_of(model, heavy), params, t)));
-  const Outcome light = screen::analyse(model, loads_of(model, cs), params, s, ref);
+  const Outcome light = screen::analyse(model, bounds, loads_of(model, cs), params, s, ref);
   EXPECT_FALSE(light.screened());
   EXPECT_TRUE(same(light.decision, analyse(model, loads_of(model, cs), params, t)));
   EXPECT_FALSE(ref.hopeless);
-  EXPECT_TRUE(screen::analyse(model, loads_of(model, cs), params, s, ref).screened());
+  EXPECT_TRUE(screen::analyse(model, bounds, loads_of(model, cs), params, s, ref).screened());
 }
 
 TEST(Screen, AReferenceWhosePinsChangedIsRenewed) {
@@ -290,28 +296,29 @@ TEST(Screen, AReferenceWhosePinsChangedIsRenewed) {
   // then the body is analysed in full (the decision analyse() gives) and the next check settles at level 1
   // (the contact level) from the new reference.
   Rng rng(5);
-  const fem::BodyModel model(random_body(rng), {});
+  screen::Bounds bounds;
+  const fem::BodyModel model(random_body(rng), {}, screen::Bounds::into(bounds));
   const BreakageParams params;
   std::vector<Contact> cs = four_light_contacts(model);
   screen::Reference ref;
   screen::Scratch s;
   breakage::Scratch t;
-  ASSERT_FALSE(screen::analyse(model, loads_of(model, cs), params, s, ref).screened());
+  ASSERT_FALSE(screen::analyse(model, bounds, loads_of(model, cs), params, s, ref).screened());
   ASSERT_TRUE(ref.valid && ref.pins.valid);
-  EXPECT_EQ(screen::analyse(model, loads_of(model, cs), params, s, ref).level, 1);
+  EXPECT_EQ(screen::analyse(model, bounds, loads_of(model, cs), params, s, ref).level, 1);
   // Contact 1 becomes the strongest (the body still far from breaking): the pins are contacts 0 and 2.
   cs[1].force *= 5.0;
   for (int k = 0; k < screen::kRenewOtherPins - 1; ++k) {
-    const Outcome d = screen::analyse(model, loads_of(model, cs), params, s, ref);
+    const Outcome d = screen::analyse(model, bounds, loads_of(model, cs), params, s, ref);
     EXPECT_TRUE(d.screened()) << k;
     EXPECT_GE(d.level, 4) << k;
   }
   ASSERT_EQ(ref.age, screen::kRenewOtherPins);
-  const Outcome renewed = screen::analyse(model, loads_of(model, cs), params, s, ref);
+  const Outcome renewed = screen::analyse(model, bounds, loads_of(model, cs), params, s, ref);
   EXPECT_FALSE(renewed.screened());
   EXPECT_TRUE(same(renewed.decision, analyse(model, loads_of(model, cs), params, t)));
   EXPECT_EQ(ref.age, 0);
-  EXPECT_EQ(screen::analyse(model, loads_of(model, cs), params, s, ref).level, 1);
+  EXPECT_EQ(screen::analyse(model, bounds, loads_of(model, cs), params, s, ref).level, 1);
 }
 
 TEST(Screen, BudgetSlackLeavesTooFewElementsBelowIt) {
@@ -319,7 +326,8 @@ TEST(Screen, BudgetSlackLeavesTooFewElementsBelowIt) {
   // slack: the elements of smaller slack must be too few (or weigh too little) for a break, and it is
   // the tightest such value by count. Checked against a full sort of the slacks, for each criterion.
   Rng rng(61);
-  const fem::BodyModel model(random_body(rng), {});
+  screen::Bounds bounds;
+  const fem::BodyModel model(random_body(rng), {}, screen::Bounds::into(bounds));
   const int ne = model.n_elements();
   const std::vector<ContactLoad> loads = loads_of(model, random_contacts(model, rng, 2000.0));
   for (int variant = 0; variant < 3; ++variant) {
@@ -328,7 +336,7 @@ TEST(Screen, BudgetSlackLeavesTooFewElementsBelowIt) {
     params.count_by_area = variant == 1;
     screen::Reference ref;
     screen::Scratch s;
-    (void)screen::analyse(model, loads, params, s, ref);
+    (void)screen::analyse(model, bounds, loads, params, s, ref);
     ASSERT_TRUE(ref.valid);
     std::vector<float> sorted = ref.slack;
     std::sort(sorted.begin(), sorted.end());
@@ -355,13 +363,14 @@ TEST(Screen, AContactLevelThatMissedWaitsForTheStaticsLevelOrARenewal) {
   // the next check starts at the statics level, even for loads the contact level would settle; a check
   // the statics level settles clears the mark, and so does a full analysis that renews the reference.
   Rng rng(5);
-  const fem::BodyModel model(random_body(rng), {});
+  screen::Bounds bounds;
+  const fem::BodyModel model(random_body(rng), {}, screen::Bounds::into(bounds));
   const BreakageParams params;
-  const double p = model.perimeter();
+  const double p = model.boundary().perimeter();
   std::vector<Contact> cs = four_light_contacts(model);
   screen::Reference ref;
   screen::Scratch s;
-  ASSERT_FALSE(screen::analyse(model, loads_of(model, cs), params, s, ref).screened());
+  ASSERT_FALSE(screen::analyse(model, bounds, loads_of(model, cs), params, s, ref).screened());
   ASSERT_TRUE(ref.valid && ref.contacts.valid && !ref.contacts_missed);
   // The strongest contact pushed harder, in steps of 2x, until a check is settled by a level past the
   // statics budget (3 to 5) after the contact level was tried: a miss.
@@ -371,7 +380,7 @@ TEST(Screen, AContactLevelThatMissedWaitsForTheStaticsLevelOrARenewal) {
     std::vector<Contact> heavier = cs;
     heavier[3].force *= std::pow(2.0, k);
     missed = ref;
-    const Outcome d = screen::analyse(model, loads_of(model, heavier), params, s, missed);
+    const Outcome d = screen::analyse(model, bounds, loads_of(model, heavier), params, s, missed);
     found = d.screened() && d.level >= 3 && missed.contacts_missed;
     if (!d.screened()) break;  // past what the screen covers: no miss to be had
   }
@@ -379,23 +388,23 @@ TEST(Screen, AContactLevelThatMissedWaitsForTheStaticsLevelOrARenewal) {
   // The reference's own loads: level 1 from an unmarked copy; from the marked one the statics level,
   // which clears the mark, then level 1 again.
   screen::Reference unmarked = ref;
-  EXPECT_EQ(screen::analyse(model, loads_of(model, cs), params, s, unmarked).level, 1);
+  EXPECT_EQ(screen::analyse(model, bounds, loads_of(model, cs), params, s, unmarked).level, 1);
   screen::Reference marked = missed;
-  EXPECT_EQ(screen::analyse(model, loads_of(model, cs), params, s, marked).level, 2);
+  EXPECT_EQ(screen::analyse(model, bounds, loads_of(model, cs), params, s, marked).level, 2);
   EXPECT_FALSE(marked.contacts_missed);
-  EXPECT_EQ(screen::analyse(model, loads_of(model, cs), params, s, marked).level, 1);
+  EXPECT_EQ(screen::analyse(model, bounds, loads_of(model, cs), params, s, marked).level, 1);
   // A full analysis renews the reference: here a fifth contact, the weakest, so that the pins change and
   // neither the contact nor the statics level applies; the solved forces screen it until the reference
   // is due for renewal.
   std::vector<Contact> more = cs;
-  more.push_back({p * 0.6, 0.02 * p, 5.0 * perp(model.boundary_tangent(p * 0.6))});
+  more.push_back({p * 0.6, 0.02 * p, 5.0 * perp(model.boundary().tangent(p * 0.6))});
   ASSERT_TRUE(missed.contacts_missed);
   for (int k = 0; k <= screen::kRenewOtherPins; ++k) {
-    const Outcome d = screen::analyse(model, loads_of(model, more), params, s, missed);
+    const Outcome d = screen::analyse(model, bounds, loads_of(model, more), params, s, missed);
     ASSERT_NE(d.level, 2) << "the statics level would clear the mark itself";
     if (!d.screened()) break;
     EXPECT_TRUE(missed.contacts_missed) << k;
   }
   EXPECT_FALSE(missed.contacts_missed);
-  EXPECT_EQ(screen::analyse(model, loads_of(model, more), params, s, missed).level, 1);
+  EXPECT_EQ(screen::analyse(model, bounds, loads_of(model, more), params, s, missed).level, 1);
 }

@@ -32,12 +32,14 @@ TEST(ScreenStatics, BoundCoversTheSolvedForcesAndStaysClose) {
   BreakageParams params;  // paper supports: the two weakest contacts pinned
   int applied = 0, early = 0, tight = 0;
   for (int body = 0; body < 12; ++body) {
-    const fem::BodyModel model(talus_test::random_body(rng), {});
-    ASSERT_GT(model.equilibrated_flexibility_bound(), 0.0);
+    Bounds bounds;
+    const fem::BodyModel model(talus_test::random_body(rng), {}, Bounds::into(bounds));
+    ASSERT_GT(equilibrated_flexibility_bound(model), 0.0);
     const int n = rng.uniform_int(3, 6);
     std::vector<Contact> cs;
     for (int k = 0; k < n; ++k)
-      cs.push_back({model.perimeter() * (k + rng.uniform(0.2, 0.8)) / n, 0.01 * model.perimeter(),
+      cs.push_back({model.boundary().perimeter() * (k + rng.uniform(0.2, 0.8)) / n,
+                    0.01 * model.boundary().perimeter(),
                     rng.uniform(200.0, 3000.0) * Vec2{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)}});
     breakage::Scratch ref_scratch, now;
     StaticsScratch statics;
@@ -52,15 +54,15 @@ TEST(ScreenStatics, BoundCoversTheSolvedForcesAndStaysClose) {
       const double rel = std::pow(10.0, rng.uniform(-4.0, -1.5));
       for (Contact& c : cs) {
         c.force += rel * length(c.force) * Vec2{rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)};
-        c.s += rel * 0.1 * model.perimeter() * rng.uniform(-1.0, 1.0);
+        c.s += rel * 0.1 * model.boundary().perimeter() * rng.uniform(-1.0, 1.0);
       }
       ASSERT_TRUE(build_load_case(model, loads_of(model, cs), params, now));
       const fem::LoadCase& lc = now.load_case;
       if (!two_pins(lc) || !model.pinned_route_applies(lc)) continue;
       double b_max = 0.0, scale = 0.0;
-      if (!tie_bound(model, lc, f_ref, pins, statics, b_max, scale)) continue;
+      if (!tie_bound(model, bounds, lc, f_ref, pins, statics, b_max, scale)) continue;
       ASSERT_EQ(model.solve_forces(lc, now.ws), fem::SolveStatus::kOk);
-      const double exact = solved_change(model, now.ws.gb, f_ref);
+      const double exact = solved_change(bounds, now.ws.gb, f_ref);
       // The solve rounds at ~1e-16 of the forces: 1e-12 of the scale is room for it, nothing more.
       EXPECT_LE(exact, b_max + 1e-12 * scale) << body << " " << step;
       // Node by node (the per-element level's input): every solved change within its bound, and every
@@ -92,18 +94,19 @@ TEST(ScreenStatics, BoundCoversTheSolvedForcesAndStaysClose) {
 
 TEST(ScreenStatics, OnlyForTwoPins) {
   Rng rng(43);
-  const fem::BodyModel model(talus_test::random_body(rng), {});
+  Bounds bounds;
+  const fem::BodyModel model(talus_test::random_body(rng), {}, Bounds::into(bounds));
   BreakageParams params;
   // Two contacts: a pin and a roller (three constraints), not two pins.
-  std::vector<Contact> cs = {{0.1 * model.perimeter(), 1e-4, {1000.0, 0.0}},
-                             {0.6 * model.perimeter(), 1e-4, {-1000.0, 0.0}}};
+  std::vector<Contact> cs = {{0.1 * model.boundary().perimeter(), 1e-4, {1000.0, 0.0}},
+                             {0.6 * model.boundary().perimeter(), 1e-4, {-1000.0, 0.0}}};
   breakage::Scratch s;
   ASSERT_TRUE(build_load_case(model, loads_of(model, cs), params, s));
   EXPECT_FALSE(two_pins(s.load_case));
   PinnedReference pins;
   remember_pins(model, s.load_case, std::vector<double>(2 * model.n_boundary(), 0.0), pins);
   EXPECT_FALSE(pins.valid);
-  cs.push_back({0.85 * model.perimeter(), 1e-4, {0.0, 500.0}});
+  cs.push_back({0.85 * model.boundary().perimeter(), 1e-4, {0.0, 500.0}});
   ASSERT_TRUE(build_load_case(model, loads_of(model, cs), params, s));
   EXPECT_TRUE(two_pins(s.load_case));
   // Equilibrium support never pins.

@@ -17,9 +17,9 @@ inline std::vector<talus::breakage::ContactLoad> loads_of(const talus::fem::Body
                                                           const std::vector<BoundaryContact>& cs) {
   std::vector<talus::breakage::ContactLoad> out;
   for (const BoundaryContact& c : cs) {
-    const talus::Vec2 a = m.boundary_point(c.s - c.half), b = m.boundary_point(c.s + c.half);
+    const talus::Vec2 a = m.boundary().point(c.s - c.half), b = m.boundary().point(c.s + c.half);
     const talus::Vec2 inward =
-        c.half > 0.0 ? talus::perp(talus::normalized(b - a)) : talus::perp(m.boundary_tangent(c.s));
+        c.half > 0.0 ? talus::perp(talus::normalized(b - a)) : talus::perp(m.boundary().tangent(c.s));
     out.push_back({0.5 * (a + b) + 1e-6 * inward, c.force, a, b});
   }
   return out;

@@ -4,15 +4,15 @@
 #include <cmath>
 #include <vector>
 
-#include "fem/body_model.hpp"
+#include "screen/bounds.hpp"
 
 namespace talus_test {
 
-inline double solved_change(const talus::fem::BodyModel& m, const std::vector<double>& f,
+inline double solved_change(const talus::screen::Bounds& bounds, const std::vector<double>& f,
                             const std::vector<double>& ref) {
-  const auto top = m.node_stress_bounds();
+  const auto top = bounds.node_bounds();
   double b = 0.0;
-  for (int k = 0; k < m.n_boundary(); ++k)
+  for (std::size_t k = 0; 2 * k < f.size(); ++k)
     b += std::hypot(f[2 * k] - ref[2 * k], f[2 * k + 1] - ref[2 * k + 1]) * top[k];
   return b;
 }

@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace talus::fem {
+namespace talus {
 
 inline constexpr std::size_t kCacheLine = 64;  // bytes, x86-64
 
@@ -17,4 +17,4 @@ inline void prefetch_range(const void* p, std::size_t bytes) {
     __builtin_prefetch(reinterpret_cast<const void*>(a));
 }
 
-}  // namespace talus::fem
+}  // namespace talus

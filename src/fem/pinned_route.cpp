@@ -1,30 +1,19 @@
-// BodyModel: the breakage screen's data (bounds of the stress a unit boundary force can cause) and its
-// cheap estimate of the boundary forces of a load case (screen/screen.hpp uses both).
+// BodyModel's pinned route: the support reactions of up to four well-posed constraints without inertia,
+// from the saddle-point system of balance() assembled from the few boundary flexibility entries it needs
+// and solved at fixed size (partial pivoting). balance() takes it whenever it applies; where the system is
+// within round-off of singular it falls back to its rank-revealing LU, which decides between a solution
+// and a mechanism.
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>
 
+#include "core/prefetch.hpp"
 #include "fem/body_model.hpp"
-#include "fem/prefetch.hpp"
 
 namespace talus::fem {
 namespace {
-
-// Upper bound on max over unit vectors u of |u_x A + u_y B|_2, for two symmetric 2x2 tensors given as
-// (xx, yy, xy). T(u) = u_x A + u_y B has the eigenvalues p(u) +- r(u), so |T(u)|_2 = |p(u)| + r(u), with
-// the mean p(u) = c . u, c = (tr A, tr B) / 2, and the radius r(u) = |H u|, H = [[(A_xx - A_yy) / 2,
-// (B_xx - B_yy) / 2], [A_xy, B_xy]]. Hence max_u |T(u)|_2 <= |c| + |H|_2, where |H|_2^2 is the larger
-// eigenvalue of H^T H, (F + sqrt(F^2 - 4 det(H)^2)) / 2 with F = |H|_F^2.
-double pair_norm_bound(const double a[3], const double b[3]) {
-  const double ca = 0.5 * (a[0] + a[1]), cb = 0.5 * (b[0] + b[1]);
-  const double h11 = 0.5 * (a[0] - a[1]), h12 = 0.5 * (b[0] - b[1]), h21 = a[2], h22 = b[2];
-  const double f = h11 * h11 + h12 * h12 + h21 * h21 + h22 * h22;
-  const double det = h11 * h22 - h12 * h21;
-  const double h = std::sqrt(0.5 * (f + std::sqrt(std::max(f * f - 4.0 * det * det, 0.0))));
-  return std::hypot(ca, cb) + h;
-}
 
 // Appends boundary node DOFs [dof, dof + 2) to `runs` (begin/end pairs), extending the last run when it
 // ends there.
@@ -108,8 +97,8 @@ inline void dot2(int n, const double* __restrict a, const double* __restrict b, 
 // pieces of balance()'s constraint block: W(P, Q) = sum_{i in P, j in Q} w_i w_j D_ij (2x2 blocks of the
 // boundary flexibility D) and h(P) = sum_{i in P} w_i (D g)_i over the loaded DOFs only, so that
 // A_kl = d_k^T W(P_k, P_l) d_l and v_k^T D g = d_k . h(P_k). D is symmetric: row 2i of D is column 2i
-// of dbb_, contiguous. A patch lists an inner node once per edge it touches, next to each other; those
-// entries are merged first.
+// of the flexibility data, contiguous. A patch lists an inner node once per edge it touches, next to each
+// other; those entries are merged first.
 void BodyModel::support_blocks(const LoadCase& lc, Workspace& ws, SupportBlocks& out) const {
   const std::size_t m = 2 * static_cast<std::size_t>(n_boundary());
   const int n = static_cast<int>(lc.constraints.size());
@@ -135,14 +124,14 @@ void BodyModel::support_blocks(const LoadCase& lc, Workspace& ws, SupportBlocks&
     }
     begin[a + 1] = static_cast<int>(nodes.size());
   }
-  // The pieces of Dbb (~80 kB for 200 elements) read below, asked for first (fem/prefetch.hpp): the
+  // The pieces of Dbb (~80 kB for 200 elements) read below, asked for first (core/prefetch.hpp): the
   // loaded runs and the supported nodes' columns of each supported node's two rows, the latter merged
   // into runs of consecutive DOFs (a patch's nodes are neighbours) so that each line is asked for once.
   std::vector<int>& runs = ws.support_runs;
   runs.clear();
   for (const PatchEntry& e : nodes) append_to_runs(runs, 2 * e.bnode);
   for (const PatchEntry& ea : nodes) {
-    const double* dx = &dbb_[static_cast<std::size_t>(2 * ea.bnode) * m];
+    const double* dx = influence_.flexibility(2 * ea.bnode).data();
     for (const double* row : {dx, dx + m})
       for (const std::vector<int>* list : {&ws.loaded_runs, &runs})
         for (std::size_t r = 0; r + 1 < list->size(); r += 2)
@@ -152,7 +141,7 @@ void BodyModel::support_blocks(const LoadCase& lc, Workspace& ws, SupportBlocks&
   for (int a = 0; a < out.n; ++a) {
     for (int qa = begin[a]; qa < begin[a + 1]; ++qa) {
       const PatchEntry ea = nodes[qa];
-      const double* dx = &dbb_[static_cast<std::size_t>(2 * ea.bnode) * m];
+      const double* dx = influence_.flexibility(2 * ea.bnode).data();
       const double* dy = dx + m;
       double rx = 0.0, ry = 0.0;
       for (std::size_t r = 0; r + 1 < ws.loaded_runs.size(); r += 2) {
@@ -176,120 +165,23 @@ void BodyModel::support_blocks(const LoadCase& lc, Workspace& ws, SupportBlocks&
   }
 }
 
-void BodyModel::build_screen_bounds() {
-  // Inertia relief: a unit force at boundary DOF j plus the body-force patterns whose coefficients cancel
-  // its net force and moment, as balance() computes them for a load case with inertia. Called while the
-  // double-precision stress influence s_ (with the three held DOFs) and s_body_ are still there.
-  const int nb = n_boundary(), ne = n_elements();
-  const std::size_t len = 3 * static_cast<std::size_t>(ne);
-  Eigen::Matrix3d m;
-  for (int p = 0; p < 3; ++p)
-    for (int c = 0; c < 3; ++c) m(c, p) = pattern_totals_[p][c];
-  const Eigen::PartialPivLU<Eigen::Matrix3d> lu = m.partialPivLu();
-  std::vector<double> col(2 * len);
-  const std::size_t nbs = static_cast<std::size_t>(nb);
-  bound_.assign(nbs * ne, 0);
-  bound_scale_.assign(nb, 0.0);
-  bound_node_.assign(nb, 0.0);
-  std::vector<double> exact(ne);
-  for (int k = 0; k < nb; ++k) {
-    const Vec2 x = mesh_.nodes[mesh_.boundary[k]];
-    for (int d = 0; d < 2; ++d) {
-      const Vec2 f = d == 0 ? Vec2{1.0, 0.0} : Vec2{0.0, 1.0};
-      const Eigen::Vector3d c = lu.solve(-Eigen::Vector3d(f.x, f.y, cross(x, f)));
-      const double* s = &s_[static_cast<std::size_t>(2 * k + d) * len];
-      for (std::size_t i = 0; i < len; ++i)
-        col[d * len + i] = s[i] + c[0] * s_body_[i] + c[1] * s_body_[len + i] + c[2] * s_body_[2 * len + i];
-    }
-    double top = 0.0;
-    for (int e = 0; e < ne; ++e) {
-      const double a[3] = {col[e], col[ne + e], col[2 * ne + e]};
-      const double b[3] = {col[len + e], col[len + ne + e], col[len + 2 * ne + e]};
-      // The relative margin covers the rounding of the bound itself.
-      exact[e] = pair_norm_bound(a, b) * (1.0 + 1e-9);
-      top = std::max(top, exact[e]);
-    }
-    // 65535 levels of `scale` span [0, top] with room for the rounding of q * scale; each level is the
-    // smallest whose value is at or above the bound.
-    constexpr double kLevels = 65535.0;
-    const double scale = top > 0.0 ? top * (1.0 + 1e-12) / kLevels : 1.0;
-    std::uint16_t* column = &bound_[static_cast<std::size_t>(k) * ne];
-    for (int e = 0; e < ne; ++e) {
-      double q = std::min(std::ceil(exact[e] / scale), kLevels);
-      if (!(q >= 0.0)) q = kLevels;  // NaN: no bound (the screen then gives up on this element)
-      while (q < kLevels && q * scale < exact[e]) q += 1.0;
-      column[e] = static_cast<std::uint16_t>(q);
-      bound_node_[k] = std::max(bound_node_[k], q * scale);
-    }
-    bound_scale_[k] = scale;
-  }
-}
-
-double BodyModel::equilibrated_flexibility_bound() const {
-  // P D P with P the orthogonal projector onto the self-equilibrated nodal force vectors (orthogonal to
-  // the rigid motions: the two translations and the rotation (-y, x) at each boundary node), then its
-  // largest eigenvalue. The symmetric eigensolver is backward stable (error ~ eps |PDP|_2), so 1e-10
-  // |PDP|_F on top covers it and the rounding of forming P D P many times over.
-  if (dbb_.empty()) return 0.0;
-  const int m = 2 * n_boundary();
-  Eigen::MatrixXd rigid = Eigen::MatrixXd::Zero(m, 3);
-  for (int k = 0; k < n_boundary(); ++k) {
-    rigid(2 * k, 0) = 1.0;
-    rigid(2 * k + 1, 1) = 1.0;
-    rigid(2 * k, 2) = -boundary_xy_[k].y;
-    rigid(2 * k + 1, 2) = boundary_xy_[k].x;
-  }
-  const Eigen::MatrixXd q = rigid.householderQr().householderQ() * Eigen::MatrixXd::Identity(m, 3);
-  const Eigen::Map<const Eigen::MatrixXd> d(dbb_.data(), m, m);
-  const Eigen::MatrixXd dq = d * q;
-  // P D P = D - Q (Q^T D) - (D Q) Q^T + Q (Q^T D Q) Q^T, with D symmetrised (it is, up to rounding).
-  Eigen::MatrixXd pdp = 0.5 * (d + d.transpose());
-  pdp -= q * dq.transpose() + dq * q.transpose();
-  pdp += q * (q.transpose() * dq) * q.transpose();
-  pdp = 0.5 * (pdp + pdp.transpose()).eval();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(pdp, Eigen::EigenvaluesOnly);
-  return std::max(eig.eigenvalues().maxCoeff(), 0.0) + 1e-10 * pdp.norm();
-}
-
-void BodyModel::boundary_displacements(const std::vector<double>& f, std::vector<double>& u) const {
-  const std::size_t m = 2 * static_cast<std::size_t>(n_boundary());
-  u.assign(m, 0.0);
-  // D is symmetric: column j of D (what f_j contributes) is row j of dbb_, contiguous.
-  for (std::size_t j = 0; j < m; ++j) {
-    if (f[j] == 0.0) continue;
-    const double* row = &dbb_[j * m];
-    for (std::size_t i = 0; i < m; ++i) u[i] += f[j] * row[i];
-  }
-}
-
 bool BodyModel::pinned_route_applies(const LoadCase& lc) const {
   const std::size_t n = lc.constraints.size();
-  if (dbb_.empty() || lc.inertia || n < 1 || n > 4) return false;
+  if (lc.inertia || n < 1 || n > 4) return false;
   Vec2 d[4], x[4];
   for (std::size_t k = 0; k < n; ++k) {
     d[k] = lc.constraints[k].direction;
     x[k] = lc.patches[lc.constraints[k].patch].mean;
   }
-  return supports_well_posed(static_cast<int>(n), d, x, size_);
+  return pinned_route_applies(std::span<const Vec2>(d, n), std::span<const Vec2>(x, n));
 }
 
-bool BodyModel::two_pin_route_applies(Vec2 m1, Vec2 m2) const {
-  const Vec2 d[4] = {{1.0, 0.0}, {0.0, 1.0}, {1.0, 0.0}, {0.0, 1.0}};
-  const Vec2 x[4] = {m1, m1, m2, m2};
-  return !dbb_.empty() && supports_well_posed(4, d, x, size_);
+bool BodyModel::pinned_route_applies(std::span<const Vec2> directions, std::span<const Vec2> points) const {
+  return has_influence() &&
+         supports_well_posed(static_cast<int>(directions.size()), directions.data(), points.data(), size_);
 }
 
-bool BodyModel::estimate_boundary_forces(const LoadCase& lc, Workspace& ws) const {
-  if (dbb_.empty()) return false;
-  if (!lc.inertia) return solve_supports_small(lc, ws);
-  if (!lc.constraints.empty()) return false;
-  // The loads alone: the body force that balances them is implied by the inertia-relief bounds.
-  ws.gb.assign(2 * static_cast<std::size_t>(n_boundary()), 0.0);
-  for (const auto& ld : lc.loads) spread(lc, ld.patch, ld.force, ws.gb);
-  return true;
-}
-
-bool BodyModel::solve_supports_small(const LoadCase& lc, Workspace& ws) const {
+bool BodyModel::solve_pinned_forces(const LoadCase& lc, Workspace& ws) const {
   const int n = static_cast<int>(lc.constraints.size());
   const double size = size_;
   if (!pinned_route_applies(lc)) return false;
