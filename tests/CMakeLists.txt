@@ -23,7 +23,7 @@ function(talus_add_test name)
   endif()
 endfunction()
 
-foreach(module core geometry dem fem breakage screen protocols analysis io app golden)
+foreach(module core geometry dem fem breakage screen coupling protocols analysis io app golden)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

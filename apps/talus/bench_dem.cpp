@@ -10,8 +10,8 @@
 #include <fmt/format.h>
 
 #include "bench.hpp"
+#include "coupling/crusher.hpp"
 #include "protocols/box.hpp"
-#include "protocols/crusher.hpp"
 #include "protocols/run.hpp"
 
 namespace talus::app {
@@ -370,7 +370,7 @@ namespace {
 // the chunks.
 struct Stepped {
   dem::World world;
-  protocols::Crusher* crusher = nullptr;  // none: DEM only
+  coupling::Crusher* crusher = nullptr;  // none: DEM only
   double wall_s = 0.0;
   double cpu_s = 0.0;
   std::int64_t events = 0;
@@ -413,12 +413,12 @@ nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int step
   omp_set_num_threads(threads);
   Preparation prep;
   dem::World world = dense_sample(n_particles, 2e6, &prep);
-  protocols::BreakageConfig b;
+  coupling::BreakageConfig b;
   b.enabled = true;
   b.model.elastic.thickness = world.params().thickness;
   // Two crushers with their own FE models, built here (not timed): one screening as a run does, one
   // analysing every check in full (the screen off).
-  protocols::Crusher screened(b), full(b);
+  coupling::Crusher screened(b), full(b);
   screened.check(world, 0.0);
   full.set_screening(false);
   dem::World primed = world;

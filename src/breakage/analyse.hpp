@@ -15,6 +15,7 @@
 
 #include "breakage/hoek_brown.hpp"
 #include "breakage/line_fit.hpp"
+#include "breakage/params.hpp"
 #include "core/vec2.hpp"
 #include "fem/body_model.hpp"
 
@@ -27,22 +28,6 @@ struct ContactLoad {
   Vec2 zone_a;  // the two points where the boundaries cross, bounding the contact zone, m
   Vec2 zone_b;  //   (equal for a point contact: the force is then applied at the boundary point nearest
                 //   `point`)
-};
-
-enum class Support {
-  kPaper,        // reference: the two weakest contacts pinned (two contacts: pin + roller), others loads
-  kEquilibrium,  // every contact a load, the net force and moment balanced by the body's inertia
-};
-enum class Criterion { kRat, kInd, kBoth };
-
-struct BreakageParams {
-  HoekBrown rock;
-  Support support = Support::kPaper;
-  Criterion criterion = Criterion::kRat;
-  double rat_f = 0.4;          // critical Rat
-  double ind_f = 1.0;          // critical Ind (METHOD.md gives no default; 1.0 is this code's choice)
-  bool count_by_area = false;  // Rat and Ind by element area instead of element count
-  FrictionStress friction_stress = FrictionStress::kElement;
 };
 
 // Per-element results of the last analysis (compression positive), kept in the Scratch.

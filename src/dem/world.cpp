@@ -74,6 +74,7 @@ void World::restore(WorldRestart r) {
   neighbours_ = {};
   pairs_build_ = -1;
   separation_build_ = -1;
+  index_.valid = false;
 }
 
 void World::update_time_step() {
@@ -92,6 +93,7 @@ void World::update_time_step() {
 }
 
 void World::step() {
+  index_.valid = false;  // the contact lists are rebuilt below
   // 1. Geometry of this step's configuration; the neighbour list is rebuilt once a particle moved too far.
   if (refresh_geometry()) rebuild_neighbour_list();
   // 2. Contacts: exact narrow phase and contact laws on the listed pairs and the walls, per block of
@@ -373,6 +375,7 @@ void World::integrate_particle(std::uint32_t i) {
 std::vector<SplitIds> World::apply_splits(std::span<const Split> splits) {
   std::vector<SplitIds> ids;
   if (splits.empty()) return ids;
+  index_.valid = false;  // particles and contacts are renumbered below
   std::vector<std::uint8_t> remove(p_.size_n(), 0);
   std::vector<NewParticle> born;
   for (const Split& s : splits) {

@@ -59,6 +59,15 @@ struct AffineField {
   double eyy = 0;
 };
 
+// The contacts of one particle (World::contacts_of), by index into World::contacts() and
+// World::wall_contacts(): its particle contacts in the list's order, then its wall contacts - the order in
+// which a serial loop over the two lists meets them.
+struct ParticleContacts {
+  std::span<const std::uint32_t> contacts;  // its entries of contacts(), ascending
+  std::uint32_t wall_begin = 0;             // its entries of wall_contacts(): [wall_begin, wall_end)
+  std::uint32_t wall_end = 0;
+};
+
 struct StepStats {
   double kinetic_energy = 0;     // J (free particles, translational + rotational)
   double max_overlap_ratio = 0;  // largest contact depth / smaller particle size
@@ -103,6 +112,10 @@ class World {
   const std::vector<Wall>& walls() const { return walls_; }
   const std::vector<Contact>& contacts() const { return contacts_; }
   const std::vector<WallContact>& wall_contacts() const { return wall_contacts_; }
+  // Particle i's contacts in the current lists. The first call after a step, a topology change or a
+  // restore indexes the lists by particle (O(particles + contacts), dem/contact_view.cpp); later calls
+  // are O(1). Not for concurrent first calls.
+  ParticleContacts contacts_of(std::uint32_t i) const;
   AffineField& boundary_field() { return field_; }
 
   double dt() const { return dt_; }
@@ -156,6 +169,16 @@ class World {
   void sum_loads_of(std::uint32_t i);
   void integrate_particle(std::uint32_t i);
   void hand_over_histories(const std::vector<SplitIds>& ids, std::span<const Split> splits);
+
+  // contacts_of's index of the contact lists by particle: particle i's entries of contacts_ are
+  // by_particle_[by_particle_start_[i] .. by_particle_start_[i + 1]), its wall contacts
+  // wall_contacts_[wall_start_[i] .. wall_start_[i + 1]). Built on demand; stale once the lists change.
+  struct ContactIndex {
+    bool valid = false;
+    std::vector<std::uint32_t> by_particle_start, by_particle, wall_start;
+  };
+  void index_contacts() const;
+  mutable ContactIndex index_;
 
   DemParams params_;
   Particles p_;

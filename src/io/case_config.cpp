@@ -122,7 +122,7 @@ void read_test(TomlView t, protocols::TestParams& p) {
 // [rock], [fem] and [breakage]: the per-particle FE model and the breakage criterion. The rock and the
 // criterion tables are the ones of the FE spec (shared readers); [fem] and the DEM-only breakage keys
 // are read here.
-void read_breakage_tables(TomlView& root, protocols::BreakageConfig& b, double thickness) {
+void read_breakage_tables(TomlView& root, coupling::BreakageConfig& b, double thickness) {
   FeaSpec rock;
   read_rock(root.table("rock"), rock);
   TomlView fem = root.table("fem");

@@ -1,2 +1,2 @@
-add_library(talus_protocols STATIC box.cpp run.cpp crusher.cpp biaxial.cpp)
-target_link_libraries(talus_protocols PUBLIC talus_dem talus_breakage talus_screen talus_analysis)
+add_library(talus_protocols STATIC box.cpp run.cpp biaxial.cpp)
+target_link_libraries(talus_protocols PUBLIC talus_dem talus_coupling talus_analysis)

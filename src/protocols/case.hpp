@@ -3,10 +3,9 @@
 #include <cstdint>
 #include <string>
 
-#include "breakage/analyse.hpp"
+#include "coupling/config.hpp"
 #include "dem/generation.hpp"
 #include "dem/params.hpp"
-#include "fem/body_model.hpp"
 
 namespace talus::protocols {
 
@@ -61,24 +60,13 @@ struct OutputParams {
   std::int64_t checkpoint_every = 0;  // steps between checkpoints (0: none)
 };
 
-// Breakage inside the DEM (METHOD.md sections 5-9).
-struct BreakageConfig {
-  bool enabled = false;
-  breakage::BreakageParams params;    // rock strength, support mode, criterion and thresholds
-  fem::BodyModelOptions model;        // elements per particle, plane strain/stress, E, nu
-  std::int64_t check_every = 1;       // steps between checks (the reference checks every step)
-  double min_fragment_size = 0.0005;  // comminution limit: smallest min Feret width of a fragment, m
-  int max_vertices = 24;              // a fragment with more vertices vetoes the split
-  int min_contacts = 2;               // particles with fewer contacts are not analysed
-};
-
 struct Case {
   std::string name;
   dem::GenerationParams sample;
   dem::DemParams dem;
   TestParams test;
   OutputParams output;
-  BreakageConfig breakage;
+  coupling::BreakageConfig breakage;  // breakage inside the DEM (METHOD.md sections 5-9)
   int threads = 1;
 };
 

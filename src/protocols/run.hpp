@@ -5,12 +5,15 @@
 
 #include <vector>
 
+#include "coupling/crusher.hpp"
 #include "dem/world.hpp"
 #include "protocols/case.hpp"
-#include "protocols/crusher.hpp"
 #include "protocols/state.hpp"
 
 namespace talus::protocols {
+
+// What a breakage check reports to the observer (coupling/crusher.hpp).
+using BreakEvent = coupling::BreakEvent;
 
 // What a protocol tells its observer after each step.
 struct StepInfo {

@@ -2,19 +2,11 @@
 // Everything a protocol carries from one step to the next besides the DEM world: with it and the world
 // saved at the end of a step, a run continues exactly where it stopped (checkpoint and resume).
 #include <cstdint>
-#include <utility>
 #include <vector>
 
-namespace talus::protocols {
+#include "coupling/state.hpp"
 
-// The breakage bookkeeping of a Crusher that outlives a check (its FE models are a cache: rebuilt from
-// the particles' shapes, they come out the same).
-struct CrusherState {
-  std::int64_t n_vetoed = 0;
-  std::int64_t n_mesh_failures = 0;
-  std::vector<std::int64_t> vetoed_ids;                      // ascending
-  std::vector<std::pair<std::int64_t, int>> unmeshable_ids;  // (id, failures), ascending by id
-};
+namespace talus::protocols {
 
 // compact_box's own state.
 struct CompactionState {
@@ -44,7 +36,7 @@ struct ProtocolState {
   // The Stepper.
   bool breakage_on = true;
   std::int64_t n_break_events = 0;
-  CrusherState crusher;
+  coupling::CrusherState crusher;
 };
 
 }  // namespace talus::protocols

@@ -15,7 +15,7 @@ class Stepper {
   // `st` is the run's state (fresh, or restored from a checkpoint) and must outlive the Stepper.
   Stepper(const Case& c, ProtocolState& st) : c_(c), st_(st) {
     if (c.breakage.enabled) {
-      crusher_ = std::make_unique<Crusher>(c.breakage);
+      crusher_ = std::make_unique<coupling::Crusher>(c.breakage);
       crusher_->load(st.crusher);
     }
   }
@@ -79,7 +79,7 @@ class Stepper {
   const Case& c_;
   ProtocolState& st_;
   std::string failure_;
-  std::unique_ptr<Crusher> crusher_;
+  std::unique_ptr<coupling::Crusher> crusher_;
 };
 
 }  // namespace talus::protocols

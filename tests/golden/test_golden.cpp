@@ -55,11 +55,11 @@
 #include <vector>
 
 #include "core/rng.hpp"
+#include "coupling/crusher.hpp"
 #include "dem/health.hpp"
 #include "dem/world.hpp"
 #include "geometry/polygon.hpp"
 #include "protocols/box.hpp"
-#include "protocols/crusher.hpp"
 
 #include "golden_state.hpp"
 
@@ -172,11 +172,11 @@ dem::Particles tessellated_assembly(double density, double thickness) {
   return p;
 }
 
-protocols::BreakageConfig breakage_config(double thickness) {
+coupling::BreakageConfig breakage_config(double thickness) {
   // The reference Hoek-Brown constants, the rat criterion (rat_f = 0.4) and paper supports, but a weak
   // rock (a tenth of the reference strength) so that the short squeeze breaks a particle, and 100
   // elements per particle.
-  protocols::BreakageConfig b;
+  coupling::BreakageConfig b;
   b.enabled = true;
   b.model.elastic.thickness = thickness;
   b.model.mesh.target_elements = 100;
@@ -209,14 +209,14 @@ class CaseRun {
   explicit CaseRun(const CaseSpec& gc, Perturbation pert = Perturbation::kNone)
       : case_(gc), world_(make_world(gc, pert)) {
     if (gc.breakage)
-      crusher_ = std::make_unique<protocols::Crusher>(breakage_config(world_.params().thickness));
+      crusher_ = std::make_unique<coupling::Crusher>(breakage_config(world_.params().thickness));
   }
   void step() {
     world_.step();
     protocols::update_box_lengths(world_.walls());
     for (const dem::Contact& c : world_.contacts()) sliding_contact_steps_ += c.slipped ? 1 : 0;
     if (crusher_ && world_.step_count() % kCheckEvery == 0) {
-      const std::vector<protocols::BreakEvent> events = crusher_->check(world_, 0.0);
+      const std::vector<coupling::BreakEvent> events = crusher_->check(world_, 0.0);
       break_events_ += static_cast<std::int64_t>(events.size());
       if (!events.empty() && first_break_step_ < 0) first_break_step_ = world_.step_count();
     }
@@ -233,7 +233,7 @@ class CaseRun {
  private:
   CaseSpec case_;
   dem::World world_;
-  std::unique_ptr<protocols::Crusher> crusher_;
+  std::unique_ptr<coupling::Crusher> crusher_;
   std::int64_t break_events_ = 0;
   std::int64_t first_break_step_ = -1;
   std::int64_t sliding_contact_steps_ = 0;

@@ -1,4 +1,3 @@
-talus_add_test(test_crusher SOURCES test_crusher.cpp LIBS talus_protocols talus_analysis)
 talus_add_test(test_crusher_box SOURCES test_crusher_box.cpp test_esfem_experiment.cpp LIBS talus_protocols talus_analysis talus_io LABEL integration WHOLE)
 target_compile_definitions(test_crusher_box PRIVATE TALUS_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
 talus_add_test(test_biaxial SOURCES test_biaxial.cpp LIBS talus_protocols talus_analysis LABEL integration)

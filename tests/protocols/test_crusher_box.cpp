@@ -8,12 +8,13 @@
 #include <set>
 
 #include "analysis/measure.hpp"
+#include "coupling/crusher.hpp"
 #include "io/case_config.hpp"
 #include "protocols/box.hpp"
-#include "protocols/crusher.hpp"
 #include "protocols/run.hpp"
 
 using namespace talus;
+using namespace talus::coupling;
 using namespace talus::protocols;
 
 namespace {

@@ -27,13 +27,14 @@
 
 #include "breakage/analyse.hpp"
 #include "core/rng.hpp"
+#include "coupling/crusher.hpp"
 #include "geometry/polygon.hpp"
 #include "geometry/split.hpp"
 #include "io/case_config.hpp"
-#include "protocols/crusher.hpp"
 #include "protocols/run.hpp"
 
 using namespace talus;
+using namespace talus::coupling;
 using namespace talus::protocols;
 
 namespace {

@@ -1,4 +1,4 @@
-#include "protocols/crusher.hpp"
+#include "coupling/crusher.hpp"
 
 #include <omp.h>
 
@@ -9,7 +9,7 @@
 #include "geometry/split.hpp"
 #include "geometry/splittable.hpp"
 
-namespace talus::protocols {
+namespace talus::coupling {
 namespace {
 
 // Whether a cut may replace its parent: both parts at least the comminution limit wide and within the
@@ -47,140 +47,121 @@ BreakEvent break_event(const dem::World& world, std::uint32_t i, double axial_st
 
 Crusher::Crusher(const BreakageConfig& config) : config_(config) {}
 
+Crusher::Record& Crusher::record(std::int64_t id) {
+  const auto slot = static_cast<std::size_t>(id);
+  if (slot >= records_.size()) records_.resize(slot + 1);
+  return records_[slot];
+}
+
+std::size_t Crusher::n_models() const {
+  return static_cast<std::size_t>(
+      std::count_if(records_.begin(), records_.end(), [](const Record& r) { return r.body != nullptr; }));
+}
+
 CrusherState Crusher::save() const {
   CrusherState s;
   s.n_vetoed = n_vetoed_;
   s.n_mesh_failures = n_mesh_failures_;
-  s.vetoed_ids.assign(vetoed_ids_.begin(), vetoed_ids_.end());
-  std::sort(s.vetoed_ids.begin(), s.vetoed_ids.end());
-  s.unmeshable_ids.assign(unmeshable_.begin(), unmeshable_.end());
-  std::sort(s.unmeshable_ids.begin(), s.unmeshable_ids.end());
+  for (std::size_t id = 0; id < records_.size(); ++id) {
+    if (records_[id].vetoed) s.vetoed_ids.push_back(static_cast<std::int64_t>(id));
+    if (records_[id].unmeshable) s.unmeshable_ids.emplace_back(static_cast<std::int64_t>(id), 1);
+  }
   return s;
 }
 
 void Crusher::load(const CrusherState& s) {
   n_vetoed_ = s.n_vetoed;
   n_mesh_failures_ = s.n_mesh_failures;
-  vetoed_ids_ = {s.vetoed_ids.begin(), s.vetoed_ids.end()};
-  unmeshable_ = {s.unmeshable_ids.begin(), s.unmeshable_ids.end()};
-  known_.clear();
+  records_.clear();
+  for (std::int64_t id : s.vetoed_ids) record(id).vetoed = true;
+  for (const auto& [id, failures] : s.unmeshable_ids) record(id).unmeshable = true;
+}
+
+std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
+  last_ = CheckStats{};
+  records_.resize(std::max(records_.size(), static_cast<std::size_t>(world.next_id())));
+  gather(world);
+  build_missing_models(world);
+  evaluate();
+  std::vector<dem::Split> splits;
+  std::vector<BreakEvent> events = cut(world, axial_strain, splits);
+  apply(world, splits, events);
+  return events;
 }
 
 void Crusher::gather(const dem::World& world) {
   const dem::Particles& p = world.particles();
-  const std::size_t n = p.size_n();
-  // Counts, offsets, then the loads in the order the contacts come: each particle's loads are its
-  // particle contacts in list order, then its wall contacts (the order build_load_case's stable sort
-  // sees).
-  start_.assign(n + 1, 0);
-  for (const dem::Contact& c : world.contacts()) ++start_[c.j + 1], ++start_[c.i + 1];
-  for (const dem::WallContact& c : world.wall_contacts()) ++start_[c.i + 1];
-  for (std::size_t i = 0; i < n; ++i) start_[i + 1] += start_[i];
-  loads_.resize(start_[n]);
-  fill_.assign(start_.begin(), start_.end() - 1);
-  // Contact data into particle i's body frame: x_body = R(-theta) (x - x_i), the rotation once per
-  // particle.
-  to_body_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) to_body_[i] = {std::cos(p.angle[i]), -std::sin(p.angle[i])};
-  auto add = [&](std::uint32_t i, const dem::ContactGeometry& g, Vec2 force) {
-    const double c = to_body_[i].x;
-    const double s = to_body_[i].y;
-    auto local = [&](Vec2 x) { return rotate(x - p.position[i], c, s); };
-    loads_[fill_[i]++] = {local(g.point), rotate(force, c, s), local(g.zone_a), local(g.zone_b)};
-  };
-  for (const dem::Contact& c : world.contacts()) {
-    add(c.j, c.geom, c.force);
-    add(c.i, c.geom, -c.force);
-  }
-  for (const dem::WallContact& c : world.wall_contacts()) add(c.i, c.geom, c.force);
+  const auto& contacts = world.contacts();
+  const auto& walls = world.wall_contacts();
   candidates_.clear();
-  known_.resize(n);
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const std::uint32_t count = start_[i + 1] - start_[i];
+  loads_.clear();
+  for (std::uint32_t i = 0; i < p.size_n(); ++i) {
     if (p.motion[i] != dem::Motion::kFree) continue;
+    const dem::ParticleContacts view = world.contacts_of(i);
+    const auto count = static_cast<std::uint32_t>(view.contacts.size() + (view.wall_end - view.wall_begin));
     if (static_cast<int>(count) < config_.min_contacts) continue;
-    if (known_[i].id != p.id[i]) {  // else it passed both tests when it was given its model (known_)
-      if (unmeshable_.count(p.id[i])) continue;
-      if (skip_unsplittable_ && vetoed_ids_.count(p.id[i]) && never_splits(p, i)) continue;
+    Record& r = record(p.id[i]);
+    if (r.unmeshable) continue;
+    if (skip_unsplittable_ && r.vetoed && never_splits(p, i, r)) continue;
+    // Its loads in the order of the contact lists (the order build_load_case's stable sort sees), in its
+    // body frame: x_body = R(-theta) (x - x_i).
+    const double c = std::cos(p.angle[i]), s = -std::sin(p.angle[i]);
+    auto local = [&](Vec2 x) { return rotate(x - p.position[i], c, s); };
+    auto add = [&](const dem::ContactGeometry& g, Vec2 force) {
+      loads_.push_back({local(g.point), rotate(force, c, s), local(g.zone_a), local(g.zone_b)});
+    };
+    const auto begin = static_cast<std::uint32_t>(loads_.size());
+    for (const std::uint32_t k : view.contacts) {
+      const dem::Contact& ct = contacts[k];
+      add(ct.geom, ct.j == i ? ct.force : -ct.force);  // the force on j; on i its opposite
     }
-    candidates_.push_back({i, start_[i], count});
+    for (std::uint32_t k = view.wall_begin; k < view.wall_end; ++k) add(walls[k].geom, walls[k].force);
+    candidates_.push_back({i, p.id[i], begin, count, r.body.get()});
   }
 }
 
 // Proven on the body-frame outline; the crusher cuts the world-frame one, whose widths differ by the
 // round-off of the world coordinates, far inside the certificate's margin of 1e-9 min_fragment_size while
 // the sample lies within ~1e5 particle sizes of the origin.
-bool Crusher::never_splits(const dem::Particles& p, std::uint32_t i) {
-  const std::int64_t id = p.id[i];
-  const auto it = never_splits_.find(id);
-  if (it != never_splits_.end()) return it->second;
+bool Crusher::never_splits(const dem::Particles& p, std::uint32_t i, Record& r) {
+  if (r.never_splits >= 0) return r.never_splits == 1;
   const bool no = splittable(p.local(i), config_.min_fragment_size) == Splittable::kNo;
-  never_splits_.emplace(id, no);
+  r.never_splits = no ? 1 : 0;
   if (no) {
     ++n_unsplittable_;
-    models_.erase(id);  // never analysed again
-    known_[i] = {};
+    r.body.reset();  // never analysed again
   }
   return no;
 }
 
 void Crusher::build_missing_models(const dem::World& world) {
   const dem::Particles& p = world.particles();
-  // One look-up per candidate: its model, or a place in the list of those to build.
-  std::vector<std::uint32_t> missing;
-  std::vector<std::size_t> slot_of_missing;
-  bodies_.resize(candidates_.size());
-  for (std::size_t k = 0; k < candidates_.size(); ++k) {
-    const std::uint32_t i = candidates_[k].index;
-    if (known_[i].id == p.id[i]) {
-      bodies_[k] = known_[i].body;
-      continue;
-    }
-    const auto it = models_.find(p.id[i]);
-    bodies_[k] = it == models_.end() ? nullptr : it->second.get();
-    if (bodies_[k])
-      known_[i] = {p.id[i], bodies_[k]};
-    else
-      missing.push_back(i), slot_of_missing.push_back(k);
-  }
+  std::vector<std::size_t> missing;  // candidates without a model
+  for (std::size_t k = 0; k < candidates_.size(); ++k)
+    if (!candidates_[k].body) missing.push_back(k);
   std::vector<std::unique_ptr<Body>> built(missing.size());
   const auto n = static_cast<std::ptrdiff_t>(missing.size());
   // Meshing and factorising are independent per particle; each result goes to its own slot.
 #pragma omp parallel for schedule(dynamic, 1)
   for (std::ptrdiff_t k = 0; k < n; ++k) {
     try {
-      built[k] = std::make_unique<Body>(p.local(missing[k]), config_.model);
+      built[k] = std::make_unique<Body>(p.local(candidates_[missing[k]].index), config_.model);
     } catch (const std::exception&) {
       built[k].reset();  // a sliver CGAL cannot mesh well: left whole, counted below
     }
   }
   for (std::size_t k = 0; k < missing.size(); ++k) {
-    const std::int64_t id = p.id[missing[k]];
+    Candidate& c = candidates_[missing[k]];
+    Record& r = record(c.id);
     if (built[k]) {
-      bodies_[slot_of_missing[k]] = built[k].get();
-      known_[missing[k]] = {id, built[k].get()};
-      models_.emplace(id, std::move(built[k]));
+      c.body = built[k].get();
+      r.body = std::move(built[k]);
     } else {
-      unmeshable_.emplace(id, 1);
+      r.unmeshable = true;
       ++n_mesh_failures_;
       ++last_.mesh_failures;
     }
   }
-}
-
-std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
-  last_ = CheckStats{};
-  // 1. Contact loads of every candidate, in its body frame; FE models for the newcomers.
-  gather(world);
-  build_missing_models(world);
-  // 2. Every candidate analysed (screened), in parallel.
-  evaluate();
-  // 3. The cuts of the particles that break, in index order; vetoes counted.
-  std::vector<dem::Split> splits;
-  std::vector<BreakEvent> events = cut(world, axial_strain, splits);
-  // 4. The topology change, after the loop that found it.
-  apply(world, splits, events);
-  return events;
 }
 
 void Crusher::evaluate() {
@@ -197,25 +178,24 @@ void Crusher::evaluate() {
     // Memory hints (no effect on any result): the next body's screen data asked for now arrives while
     // this one is checked, and the fields of the body after it, which that request reads (addresses
     // only: the model is not written in this loop, and the reference is not read).
-    if (screening_ && (k + 1) % kChunk != 0 && k + 1 < n && bodies_[k + 1])
-      screen::prefetch(bodies_[k + 1]->model, bodies_[k + 1]->bounds, bodies_[k + 1]->reference);
-    if (screening_ && k + 2 < n && bodies_[k + 2])
-      screen::prefetch_fields(bodies_[k + 2]->model, bodies_[k + 2]->bounds, bodies_[k + 2]->reference);
-    decisions_[k] =
-        evaluate(static_cast<std::size_t>(k), scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
+    const Body* next = k + 1 < n ? candidates_[k + 1].body : nullptr;
+    const Body* after = k + 2 < n ? candidates_[k + 2].body : nullptr;
+    if (screening_ && (k + 1) % kChunk != 0 && next)
+      screen::prefetch(next->model, next->bounds, next->reference);
+    if (screening_ && after) screen::prefetch_fields(after->model, after->bounds, after->reference);
+    decisions_[k] = evaluate(candidates_[k], scratch_[static_cast<std::size_t>(omp_get_thread_num())]);
   }
 }
 
-screen::Outcome Crusher::evaluate(std::size_t k, screen::Scratch& scratch) {
-  Body* body = bodies_[k];
-  if (!body) return {};
-  const auto loads = loads_of(candidates_[k]);
+screen::Outcome Crusher::evaluate(const Candidate& c, screen::Scratch& scratch) {
+  if (!c.body) return {};
+  const auto loads = loads_of(c);
   if (screening_)
-    return screen::analyse(body->model, body->bounds, loads, config_.params, scratch, body->reference);
-  return {breakage::analyse(body->model, loads, config_.params, scratch.analysis), 0};
+    return screen::analyse(c.body->model, c.body->bounds, loads, config_.params, scratch, c.body->reference);
+  return {breakage::analyse(c.body->model, loads, config_.params, scratch.analysis), 0};
 }
 
-std::vector<BreakEvent> Crusher::cut(dem::World& world, double axial_strain,
+std::vector<BreakEvent> Crusher::cut(const dem::World& world, double axial_strain,
                                      std::vector<dem::Split>& splits) {
   const dem::Particles& p = world.particles();
   std::vector<BreakEvent> events;
@@ -236,8 +216,9 @@ std::vector<BreakEvent> Crusher::cut(dem::World& world, double axial_strain,
       // A vetoed particle stays whole and is analysed again at the next check (unless no cut could ever
       // split it: never_splits, in gather); it is counted once.
       ++last_.vetoed;
-      if (vetoed_ids_.insert(p.id[i]).second) ++n_vetoed_;
-      known_[i] = {};  // the next gather asks whether any cut could split it
+      Record& r = record(candidates_[k].id);
+      if (!r.vetoed) ++n_vetoed_;
+      r.vetoed = true;
       continue;
     }
     events.push_back(break_event(world, i, axial_strain, d, point, dir, *cut));
@@ -254,10 +235,8 @@ void Crusher::apply(dem::World& world, std::span<const dem::Split> splits, std::
   for (std::size_t k = 0; k < ids.size(); ++k) {
     events[k].child_a_id = ids[k].a;
     events[k].child_b_id = ids[k].b;
-    models_.erase(ids[k].parent);
-    vetoed_ids_.erase(ids[k].parent);
-    never_splits_.erase(ids[k].parent);
+    record(ids[k].parent) = Record{};  // the parent is gone: its model, veto and verdict with it
   }
 }
 
-}  // namespace talus::protocols
+}  // namespace talus::coupling

@@ -1,23 +1,33 @@
 #pragma once
-// Breakage inside the DEM: every loaded particle analysed by its cached FE model under its current
-// contact forces; particles that meet the criterion are split along their breakage line after the
-// evaluation pass (METHOD.md sections 5-9).
+// The DEM-FE coupling (METHOD.md sections 5-9): at each check every loaded particle of the DEM world is
+// analysed by its own FE model under its current contact forces, and the particles that meet the
+// criterion are split along their breakage line. A check is one sequence:
+//   1. gather    each candidate's contacts (World::contacts_of: the free particles with at least
+//                min_contacts contacts, less those that cannot be meshed or can never split) as loads in
+//                its body frame, in the order of the World's contact lists;
+//   2. model     an FE model (with the screen's bounds) for each candidate that has none yet, in parallel;
+//   3. evaluate  every candidate's decision, in parallel: the breakage screen in front of the analysis
+//                (screen::analyse), or the analysis alone (breakage::analyse). Each decision depends only
+//                on its own particle and its own history, so the result does not depend on the threads;
+//   4. cut       the particles that break cut along their line, in index order, each cut checked against
+//                the comminution limit and the vertex cap (a vetoed particle stays whole);
+//   5. apply     the splits, as one topology change after the loop that found them
+//                (World::apply_splits), and the parents' records dropped.
+// Everything kept between checks (FE models, screen references, vetoes) is keyed by the particles'
+// stable ids.
 #include <cstdint>
 #include <memory>
 #include <span>
-#include <string>
-#include <unordered_map>
-#include <unordered_set>
 #include <vector>
 
 #include "breakage/analyse.hpp"
+#include "coupling/config.hpp"
+#include "coupling/state.hpp"
 #include "dem/world.hpp"
 #include "fem/body_model.hpp"
-#include "protocols/case.hpp"
-#include "protocols/state.hpp"
 #include "screen/screen.hpp"
 
-namespace talus::protocols {
+namespace talus::coupling {
 
 // One breakage event, as breaks.csv reports it (world coordinates, SI).
 struct BreakEvent {
@@ -52,8 +62,7 @@ class Crusher {
  public:
   explicit Crusher(const BreakageConfig& config);
 
-  // Analyses every free particle with at least `min_contacts` contacts and splits those that break.
-  // The analysis runs in parallel; its result does not depend on the thread count.
+  // One check of the world (the sequence above): returns the breakage events of the splits applied.
   std::vector<BreakEvent> check(dem::World& world, double axial_strain);
 
   const CheckStats& last() const { return last_; }
@@ -74,7 +83,7 @@ class Crusher {
   std::int64_t n_mesh_failures() const { return n_mesh_failures_; }
   // Vetoed particles seen so far that no cut can split (no longer analysed).
   std::int64_t n_unsplittable() const { return n_unsplittable_; }
-  std::size_t n_models() const { return models_.size(); }
+  std::size_t n_models() const;
   // The bookkeeping a checkpoint keeps, and its restoration.
   CrusherState save() const;
   void load(const CrusherState& s);
@@ -89,45 +98,43 @@ class Crusher {
     fem::BodyModel model;
     screen::Reference reference;
   };
+  // What the coupling keeps of one particle between checks.
+  struct Record {
+    std::unique_ptr<Body> body;  // its FE model (null: not built yet, or released)
+    bool unmeshable = false;     // could not be meshed: left whole, never analysed again
+    bool vetoed = false;         // a split of it was vetoed
+    // For a vetoed particle: whether no cut can split it (a function of its shape alone, so a resumed
+    // run finds the same verdicts again); -1 not yet asked.
+    int never_splits = -1;
+  };
   struct Candidate {
-    std::uint32_t index;
+    std::uint32_t index;  // the particle's index in the world (of this check)
+    std::int64_t id;
     std::uint32_t begin;  // its loads: loads_[begin, begin + count), body frame
     std::uint32_t count;
+    Body* body;  // null: no model
   };
+
   void gather(const dem::World& world);
-  bool never_splits(const dem::Particles& p, std::uint32_t i);
+  bool never_splits(const dem::Particles& p, std::uint32_t i, Record& r);
   void build_missing_models(const dem::World& world);
   void evaluate();
-  screen::Outcome evaluate(std::size_t k, screen::Scratch& scratch);
-  std::vector<BreakEvent> cut(dem::World& world, double axial_strain, std::vector<dem::Split>& splits);
+  screen::Outcome evaluate(const Candidate& c, screen::Scratch& scratch);
+  std::vector<BreakEvent> cut(const dem::World& world, double axial_strain, std::vector<dem::Split>& splits);
   void apply(dem::World& world, std::span<const dem::Split> splits, std::vector<BreakEvent>& events);
   std::span<const breakage::ContactLoad> loads_of(const Candidate& c) const {
     return {loads_.data() + c.begin, c.count};
   }
+  Record& record(std::int64_t id);
 
   BreakageConfig config_;
-  std::unordered_map<std::int64_t, std::unique_ptr<Body>> models_;  // by particle id
-  std::unordered_map<std::int64_t, int> unmeshable_;                // ids that failed to mesh
-  std::unordered_set<std::int64_t> vetoed_ids_;
-  // Vetoed ids: whether no cut can split the particle (a function of its shape alone, so a resumed run
-  // finds the same verdicts again).
-  std::unordered_map<std::int64_t, bool> never_splits_;
+  // Per particle id: ids are stable, never reused, and below World::next_id(), so a table indexed by
+  // them costs one slot per particle ever made and no hashing.
+  std::vector<Record> records_;
   std::vector<screen::Scratch> scratch_;  // one per thread
-  // The last check's contact loads by particle (kept between checks so their storage is reused).
-  std::vector<std::uint32_t> start_;
-  std::vector<std::uint32_t> fill_;
-  std::vector<breakage::ContactLoad> loads_;
-  std::vector<Vec2> to_body_;  // per particle (cos theta, -sin theta): the rotation into its body frame
+  // The last check's candidates, their loads and decisions (kept so their storage is reused).
   std::vector<Candidate> candidates_;
-  std::vector<Body*> bodies_;  // per candidate (null: no model)
-  // Per particle index, the particle last given its model there: while the index still holds that id,
-  // the particle has the model, is not unmeshable, and was not vetoed since (a veto clears the entry),
-  // so gather and build_missing_models need none of their hash look-ups for it. Ids are never reused.
-  struct Known {
-    std::int64_t id = -1;
-    Body* body = nullptr;
-  };
-  std::vector<Known> known_;
+  std::vector<breakage::ContactLoad> loads_;
   std::vector<screen::Outcome> decisions_;
   CheckStats last_;
   bool screening_ = true;
@@ -140,4 +147,4 @@ class Crusher {
   std::int64_t n_screened_level_[screen::kLevels] = {};
 };
 
-}  // namespace talus::protocols
+}  // namespace talus::coupling

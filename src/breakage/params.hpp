@@ -1,0 +1,25 @@
+#pragma once
+// The breakage criterion's parameters (METHOD.md sections 5-7): the rock, how a body is supported, and
+// the decision's criterion and thresholds. Plain data, free of Eigen, so that case descriptions can hold
+// them.
+#include "breakage/hoek_brown.hpp"
+
+namespace talus::breakage {
+
+enum class Support {
+  kPaper,        // reference: the two weakest contacts pinned (two contacts: pin + roller), others loads
+  kEquilibrium,  // every contact a load, the net force and moment balanced by the body's inertia
+};
+enum class Criterion { kRat, kInd, kBoth };
+
+struct BreakageParams {
+  HoekBrown rock;
+  Support support = Support::kPaper;
+  Criterion criterion = Criterion::kRat;
+  double rat_f = 0.4;          // critical Rat
+  double ind_f = 1.0;          // critical Ind (METHOD.md gives no default; 1.0 is this code's choice)
+  bool count_by_area = false;  // Rat and Ind by element area instead of element count
+  FrictionStress friction_stress = FrictionStress::kElement;
+};
+
+}  // namespace talus::breakage

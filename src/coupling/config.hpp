@@ -1,0 +1,21 @@
+#pragma once
+// The breakage configuration of a DEM run (METHOD.md sections 5-9): the criterion, the particles' FE
+// model and the rules of the split. Plain data, free of Eigen, so that case descriptions can hold it.
+#include <cstdint>
+
+#include "breakage/params.hpp"
+#include "fem/options.hpp"
+
+namespace talus::coupling {
+
+struct BreakageConfig {
+  bool enabled = false;
+  breakage::BreakageParams params;    // rock strength, support mode, criterion and thresholds
+  fem::BodyModelOptions model;        // elements per particle, plane strain/stress, E, nu
+  std::int64_t check_every = 1;       // steps between checks (the reference checks every step)
+  double min_fragment_size = 0.0005;  // comminution limit: smallest min Feret width of a fragment, m
+  int max_vertices = 24;              // a fragment with more vertices vetoes the split
+  int min_contacts = 2;               // particles with fewer contacts are not analysed
+};
+
+}  // namespace talus::coupling
