@@ -38,48 +38,14 @@ std::string grading_csv(const analysis::GradingCurve& g) {
 
 std::string encode_observer_state(const ObserverState& s) {
   io::BinaryWriter w;
-  w.put(s.history_bytes);
-  w.put(s.breaks_bytes);
-  w.put_vector(s.vtk_times);
-  w.put_string(s.stage);
-  w.put(s.axial_rate);
-  w.put(s.inertial_number);
-  w.put(s.has_reference);
-  w.put(s.reference);
-  w.put_vector(s.sieves_m);
-  w.put_vector(s.initial_grading.sieve_size_m);
-  w.put_vector(s.initial_grading.percent_passing);
-  w.put(s.peak);
-  w.put(s.strain);
-  w.put(s.last_row);
-  w.put(s.n_events);
-  w.put(s.last_vtk);
-  w.put(s.solid_area_initial);
-  w.put(s.wall_time_s);
+  w.put_fields(s);
   return w.bytes();
 }
 
 ObserverState decode_observer_state(const std::string& bytes) {
   io::BinaryReader r(bytes.data(), bytes.size(), "checkpoint (observer)");
   ObserverState s;
-  s.history_bytes = r.get<std::uint64_t>();
-  s.breaks_bytes = r.get<std::uint64_t>();
-  s.vtk_times = r.get_vector<double>();
-  s.stage = r.get_string();
-  s.axial_rate = r.get<double>();
-  s.inertial_number = r.get<double>();
-  s.has_reference = r.get<bool>();
-  s.reference = r.get<analysis::SampleReference>();
-  s.sieves_m = r.get_vector<double>();
-  s.initial_grading.sieve_size_m = r.get_vector<double>();
-  s.initial_grading.percent_passing = r.get_vector<double>();
-  s.peak = r.get<PeakFigures>();
-  s.strain = r.get<double>();
-  s.last_row = r.get<std::int64_t>();
-  s.n_events = r.get<std::int64_t>();
-  s.last_vtk = r.get<std::int64_t>();
-  s.solid_area_initial = r.get<double>();
-  s.wall_time_s = r.get<double>();
+  r.get_fields(s);
   return s;
 }
 

@@ -7,6 +7,7 @@
 
 #include "analysis/breakage_factors.hpp"
 #include "analysis/sample.hpp"
+#include "core/fields.hpp"
 #include "io/history_writer.hpp"
 #include "io/vtk_writer.hpp"
 #include "protocols/case.hpp"
@@ -24,6 +25,18 @@ struct PeakFigures {
   double inertial_number = -1;
   double axial_rate = 0;
 };
+
+// Every field once, with its name, in the order checkpoints store them (io/binary.hpp).
+template <MaybeConst<PeakFigures> S, class F>
+void fields(S& s, F&& f) {
+  f("sin_phi_max", s.sin_phi_max);
+  f("axial_strain_at_phi_max", s.axial_strain_at_phi_max);
+  f("q_max", s.q_max);
+  f("breakage_percent", s.breakage_percent);
+  f("marsal_bg", s.marsal_bg);
+  f("inertial_number", s.inertial_number);
+  f("axial_rate", s.axial_rate);
+}
 
 // What a checkpoint keeps of the observer, so that a resumed run writes the same files.
 struct ObserverState {
@@ -45,6 +58,28 @@ struct ObserverState {
   double solid_area_initial = 0;
   double wall_time_s = 0;  // of the run before it was interrupted
 };
+
+// Every field once, with its name, in the order checkpoints store them (io/binary.hpp).
+template <MaybeConst<ObserverState> S, class F>
+void fields(S& s, F&& f) {
+  f("history_bytes", s.history_bytes);
+  f("breaks_bytes", s.breaks_bytes);
+  f("vtk_times", s.vtk_times);
+  f("stage", s.stage);
+  f("axial_rate", s.axial_rate);
+  f("inertial_number", s.inertial_number);
+  f("has_reference", s.has_reference);
+  f("reference", s.reference);
+  f("sieves_m", s.sieves_m);
+  f("initial_grading", s.initial_grading);
+  f("peak", s.peak);
+  f("strain", s.strain);
+  f("last_row", s.last_row);
+  f("n_events", s.n_events);
+  f("last_vtk", s.last_vtk);
+  f("solid_area_initial", s.solid_area_initial);
+  f("wall_time_s", s.wall_time_s);
+}
 std::string encode_observer_state(const ObserverState& s);
 ObserverState decode_observer_state(const std::string& bytes);
 

@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "core/fields.hpp"
 #include "dem/particles.hpp"
 
 namespace talus::analysis {
@@ -64,6 +65,13 @@ struct GradingCurve {
   std::vector<double> sieve_size_m;
   std::vector<double> percent_passing;
 };
+
+// Every field once, with its name (a checkpoint keeps the initial curve; io/binary.hpp).
+template <MaybeConst<GradingCurve> S, class F>
+void fields(S& s, F&& f) {
+  f("sieve_size_m", s.sieve_size_m);
+  f("percent_passing", s.percent_passing);
+}
 
 GradingCurve grading_curve(const SieveResult& r);
 

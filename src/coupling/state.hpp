@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/fields.hpp"
+
 namespace talus::coupling {
 
 struct CrusherState {
@@ -14,5 +16,14 @@ struct CrusherState {
   std::vector<std::int64_t> vetoed_ids;                      // ascending
   std::vector<std::pair<std::int64_t, int>> unmeshable_ids;  // (id, failures), ascending by id
 };
+
+// Every field once, with its name, in the order checkpoints store them (io/binary.hpp).
+template <MaybeConst<CrusherState> S, class F>
+void fields(S& s, F&& f) {
+  f("n_vetoed", s.n_vetoed);
+  f("n_mesh_failures", s.n_mesh_failures);
+  f("vetoed_ids", s.vetoed_ids);
+  f("unmeshable_ids", s.unmeshable_ids);
+}
 
 }  // namespace talus::coupling

@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "core/fields.hpp"
 #include "core/vec2.hpp"
 #include "geometry/polygon.hpp"
 
@@ -53,6 +54,31 @@ struct Particles {
     return {w.begin(), w.end()};
   }
 };
+
+// Every field once, with its name, in the order checkpoints store them (io/binary.hpp).
+template <MaybeConst<Particles> S, class F>
+void fields(S& s, F&& f) {
+  f("id", s.id);
+  f("parent_id", s.parent_id);
+  f("generation", s.generation);
+  f("origin_id", s.origin_id);
+  f("motion", s.motion);
+  f("position", s.position);
+  f("angle", s.angle);
+  f("velocity", s.velocity);
+  f("omega", s.omega);
+  f("force", s.force);
+  f("torque", s.torque);
+  f("mass", s.mass);
+  f("inertia", s.inertia);
+  f("area", s.area);
+  f("size", s.size);
+  f("radius", s.radius);
+  f("offset", s.offset);
+  f("count", s.count);
+  f("local_vertices", s.local_vertices);
+  f("world_vertices", s.world_vertices);
+}
 
 struct NewParticle {
   Polygon shape_world;  // counter-clockwise, world coordinates

@@ -4,6 +4,7 @@
 #include <span>
 #include <vector>
 
+#include "core/fields.hpp"
 #include "dem/broad_phase.hpp"
 #include "dem/contact.hpp"
 #include "dem/params.hpp"
@@ -91,6 +92,18 @@ struct WorldRestart {
   std::vector<Contact> contacts;
   std::vector<WallContact> wall_contacts;
 };
+
+// Every field once, with its name, in the order checkpoints store them (io/binary.hpp).
+template <MaybeConst<WorldRestart> S, class F>
+void fields(S& s, F&& f) {
+  f("time", s.time);
+  f("step", s.step);
+  f("next_id", s.next_id);
+  f("dt", s.dt);
+  f("field", s.field);
+  f("contacts", s.contacts);
+  f("wall_contacts", s.wall_contacts);
+}
 
 class World {
  public:

@@ -2,15 +2,42 @@
 // A little binary encoding for checkpoints: values of trivially copyable types as their bytes (this
 // machine's layout: a checkpoint is read back by the same build), vectors and strings with their length.
 // The reader checks every length against what is left and throws RunError on a short or corrupt buffer.
+//
+// A state struct lists its fields once, in a fields(s, f) overload next to it that calls f(name, member)
+// for each member in order (for a const or a mutable s); put_fields and get_fields write and read any such
+// struct member by member through that list: nested lists recursively, strings and vectors with their
+// length, a vector of pairs as the vector of the firsts and then the vector of the seconds, anything else
+// as its bytes.
+#include <concepts>
 #include <cstdint>
 #include <cstring>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "core/error.hpp"
 
 namespace talus::io {
+
+// A type with a field list (found by argument-dependent lookup).
+template <class T>
+concept HasFields = requires(T& t) {
+  fields(t, [](const char*, auto&) {});
+};
+
+template <class T>
+struct IsVector : std::false_type {};
+template <class T>
+struct IsVector<std::vector<T>> : std::true_type {};
+template <class T>
+struct IsPair : std::false_type {};
+template <class A, class B>
+struct IsPair<std::pair<A, B>> : std::true_type {};
+template <class T>
+struct IsVectorOfPairs : std::false_type {};
+template <class A, class B>
+struct IsVectorOfPairs<std::vector<std::pair<A, B>>> : std::true_type {};
 
 class BinaryWriter {
  public:
@@ -29,6 +56,25 @@ class BinaryWriter {
   void put_string(const std::string& s) {
     put<std::uint64_t>(s.size());
     buf_.append(s);
+  }
+  // Any value, a struct through its field list (see above).
+  template <class T>
+  void put_fields(const T& v) {
+    if constexpr (HasFields<const T>) {
+      fields(v, [this](const char*, const auto& m) { put_fields(m); });
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      put_string(v);
+    } else if constexpr (IsVectorOfPairs<T>::value) {
+      std::vector<typename T::value_type::first_type> firsts;
+      std::vector<typename T::value_type::second_type> seconds;
+      for (const auto& [a, b] : v) firsts.push_back(a), seconds.push_back(b);
+      put_vector(firsts);
+      put_vector(seconds);
+    } else if constexpr (IsVector<T>::value) {
+      put_vector(v);
+    } else {
+      put(v);
+    }
   }
   const std::string& bytes() const { return buf_; }
 
@@ -65,6 +111,25 @@ class BinaryReader {
     std::string s(p_, n);
     advance(n);
     return s;
+  }
+  // Any value, a struct through its field list (see above).
+  template <class T>
+  void get_fields(T& v) {
+    if constexpr (HasFields<T>) {
+      fields(v, [this](const char*, auto& m) { get_fields(m); });
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      v = get_string();
+    } else if constexpr (IsVectorOfPairs<T>::value) {
+      const auto firsts = get_vector<typename T::value_type::first_type>();
+      const auto seconds = get_vector<typename T::value_type::second_type>();
+      if (firsts.size() != seconds.size()) fail();
+      v.clear();
+      for (std::size_t k = 0; k < firsts.size(); ++k) v.emplace_back(firsts[k], seconds[k]);
+    } else if constexpr (IsVector<T>::value) {
+      v = get_vector<typename T::value_type>();
+    } else {
+      v = get<T>();
+    }
   }
   bool done() const { return left_ == 0; }
 

@@ -21,120 +21,6 @@ std::uint64_t fnv1a(const std::string& s) {
   return h;
 }
 
-void put_particles(BinaryWriter& w, const dem::Particles& p) {
-  w.put_vector(p.id);
-  w.put_vector(p.parent_id);
-  w.put_vector(p.generation);
-  w.put_vector(p.origin_id);
-  w.put_vector(p.motion);
-  w.put_vector(p.position);
-  w.put_vector(p.angle);
-  w.put_vector(p.velocity);
-  w.put_vector(p.omega);
-  w.put_vector(p.force);
-  w.put_vector(p.torque);
-  w.put_vector(p.mass);
-  w.put_vector(p.inertia);
-  w.put_vector(p.area);
-  w.put_vector(p.size);
-  w.put_vector(p.radius);
-  w.put_vector(p.offset);
-  w.put_vector(p.count);
-  w.put_vector(p.local_vertices);
-  w.put_vector(p.world_vertices);
-}
-
-dem::Particles get_particles(BinaryReader& r) {
-  dem::Particles p;
-  p.id = r.get_vector<std::int64_t>();
-  p.parent_id = r.get_vector<std::int64_t>();
-  p.generation = r.get_vector<int>();
-  p.origin_id = r.get_vector<std::int64_t>();
-  p.motion = r.get_vector<dem::Motion>();
-  p.position = r.get_vector<Vec2>();
-  p.angle = r.get_vector<double>();
-  p.velocity = r.get_vector<Vec2>();
-  p.omega = r.get_vector<double>();
-  p.force = r.get_vector<Vec2>();
-  p.torque = r.get_vector<double>();
-  p.mass = r.get_vector<double>();
-  p.inertia = r.get_vector<double>();
-  p.area = r.get_vector<double>();
-  p.size = r.get_vector<double>();
-  p.radius = r.get_vector<double>();
-  p.offset = r.get_vector<std::uint32_t>();
-  p.count = r.get_vector<std::uint32_t>();
-  p.local_vertices = r.get_vector<Vec2>();
-  p.world_vertices = r.get_vector<Vec2>();
-  return p;
-}
-
-void put_protocol(BinaryWriter& w, const protocols::ProtocolState& s) {
-  w.put(s.stage);
-  w.put(s.stage_steps);
-  w.put(s.compaction.started);
-  w.put(s.compaction.servo);
-  w.put_vector(s.compaction.smooth);
-  w.put(s.compaction.steps);
-  w.put(s.compaction.converged);
-  w.put(s.peak_kinetic_energy);
-  w.put(s.held);
-  w.put(s.learned_x);
-  w.put(s.learned_y);
-  w.put(s.h0);
-  w.put(s.shear_rate);
-  w.put(s.inertial_number);
-  w.put(s.max_rate);
-  w.put(s.axial_strain);
-  w.put(s.relaxation_converged);
-  w.put(s.confining_converged);
-  w.put(s.breakage_on);
-  w.put(s.n_break_events);
-  w.put(s.crusher.n_vetoed);
-  w.put(s.crusher.n_mesh_failures);
-  w.put_vector(s.crusher.vetoed_ids);
-  std::vector<std::int64_t> ids;
-  std::vector<int> failures;
-  for (const auto& [id, n] : s.crusher.unmeshable_ids) {
-    ids.push_back(id);
-    failures.push_back(n);
-  }
-  w.put_vector(ids);
-  w.put_vector(failures);
-}
-
-protocols::ProtocolState get_protocol(BinaryReader& r) {
-  protocols::ProtocolState s;
-  s.stage = r.get<int>();
-  s.stage_steps = r.get<std::int64_t>();
-  s.compaction.started = r.get<bool>();
-  s.compaction.servo = r.get<bool>();
-  s.compaction.smooth = r.get_vector<double>();
-  s.compaction.steps = r.get<std::int64_t>();
-  s.compaction.converged = r.get<bool>();
-  s.peak_kinetic_energy = r.get<double>();
-  s.held = r.get<std::int64_t>();
-  s.learned_x = r.get<double>();
-  s.learned_y = r.get<double>();
-  s.h0 = r.get<double>();
-  s.shear_rate = r.get<double>();
-  s.inertial_number = r.get<double>();
-  s.max_rate = r.get<double>();
-  s.axial_strain = r.get<double>();
-  s.relaxation_converged = r.get<bool>();
-  s.confining_converged = r.get<bool>();
-  s.breakage_on = r.get<bool>();
-  s.n_break_events = r.get<std::int64_t>();
-  s.crusher.n_vetoed = r.get<std::int64_t>();
-  s.crusher.n_mesh_failures = r.get<std::int64_t>();
-  s.crusher.vetoed_ids = r.get_vector<std::int64_t>();
-  const auto ids = r.get_vector<std::int64_t>();
-  const auto failures = r.get_vector<int>();
-  if (ids.size() != failures.size()) throw RunError("checkpoint: corrupt breakage bookkeeping");
-  for (std::size_t k = 0; k < ids.size(); ++k) s.crusher.unmeshable_ids.emplace_back(ids[k], failures[k]);
-  return s;
-}
-
 }  // namespace
 
 Checkpoint make_checkpoint(const dem::World& w, const protocols::ProtocolState& st, std::string observer) {
@@ -143,18 +29,7 @@ Checkpoint make_checkpoint(const dem::World& w, const protocols::ProtocolState& 
 
 std::string encode_checkpoint(const Checkpoint& c) {
   BinaryWriter w;
-  w.put(c.params);
-  put_particles(w, c.particles);
-  w.put_vector(c.walls);
-  w.put(c.restart.time);
-  w.put(c.restart.step);
-  w.put(c.restart.next_id);
-  w.put(c.restart.dt);
-  w.put(c.restart.field);
-  w.put_vector(c.restart.contacts);
-  w.put_vector(c.restart.wall_contacts);
-  put_protocol(w, c.protocol);
-  w.put_string(c.observer);
+  w.put_fields(c);
   BinaryWriter file;
   for (char m : kMagic) file.put(m);
   file.put(kVersion);
@@ -174,18 +49,7 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& what) 
     throw RunError(what + ": checksum mismatch (the file is corrupt)");
   BinaryReader r(payload.data(), payload.size(), what);
   Checkpoint c;
-  c.params = r.get<dem::DemParams>();
-  c.particles = get_particles(r);
-  c.walls = r.get_vector<dem::Wall>();
-  c.restart.time = r.get<double>();
-  c.restart.step = r.get<std::int64_t>();
-  c.restart.next_id = r.get<std::int64_t>();
-  c.restart.dt = r.get<double>();
-  c.restart.field = r.get<dem::AffineField>();
-  c.restart.contacts = r.get_vector<dem::Contact>();
-  c.restart.wall_contacts = r.get_vector<dem::WallContact>();
-  c.protocol = get_protocol(r);
-  c.observer = r.get_string();
+  r.get_fields(c);
   if (!r.done()) throw RunError(what + ": trailing data (the file is corrupt)");
   return c;
 }

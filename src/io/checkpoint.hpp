@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/fields.hpp"
 #include "dem/world.hpp"
 #include "protocols/state.hpp"
 
@@ -24,6 +25,17 @@ struct Checkpoint {
   protocols::ProtocolState protocol;
   std::string observer;  // the observer's state, encoded by its owner
 };
+
+// Every field once, with its name, in the order a checkpoint file stores them (format version 1).
+template <MaybeConst<Checkpoint> S, class F>
+void fields(S& s, F&& f) {
+  f("params", s.params);
+  f("particles", s.particles);
+  f("walls", s.walls);
+  f("restart", s.restart);
+  f("protocol", s.protocol);
+  f("observer", s.observer);
+}
 
 // The checkpoint of a World at the end of a step.
 Checkpoint make_checkpoint(const dem::World& w, const protocols::ProtocolState& st, std::string observer);

@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "breakage/analyse.hpp"
-#include "fem/body_model.hpp"
+#include "breakage/params.hpp"
+#include "fem/options.hpp"
 #include "geometry/polygon.hpp"
 
 namespace talus::io {

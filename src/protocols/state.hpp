@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/fields.hpp"
 #include "coupling/state.hpp"
 
 namespace talus::protocols {
@@ -16,6 +17,16 @@ struct CompactionState {
   std::int64_t steps = 0;
   bool converged = false;  // reached the target (rather than max_steps)
 };
+
+// Every field once, with its name, in the order checkpoints store them (io/binary.hpp).
+template <MaybeConst<CompactionState> S, class F>
+void fields(S& s, F&& f) {
+  f("started", s.started);
+  f("servo", s.servo);
+  f("smooth", s.smooth);
+  f("steps", s.steps);
+  f("converged", s.converged);
+}
 
 struct ProtocolState {
   int stage = 0;                 // the protocol's stage index (see each protocol)
@@ -38,5 +49,27 @@ struct ProtocolState {
   std::int64_t n_break_events = 0;
   coupling::CrusherState crusher;
 };
+
+// Every field once, with its name, in the order checkpoints store them (io/binary.hpp).
+template <MaybeConst<ProtocolState> S, class F>
+void fields(S& s, F&& f) {
+  f("stage", s.stage);
+  f("stage_steps", s.stage_steps);
+  f("compaction", s.compaction);
+  f("peak_kinetic_energy", s.peak_kinetic_energy);
+  f("held", s.held);
+  f("learned_x", s.learned_x);
+  f("learned_y", s.learned_y);
+  f("h0", s.h0);
+  f("shear_rate", s.shear_rate);
+  f("inertial_number", s.inertial_number);
+  f("max_rate", s.max_rate);
+  f("axial_strain", s.axial_strain);
+  f("relaxation_converged", s.relaxation_converged);
+  f("confining_converged", s.confining_converged);
+  f("breakage_on", s.breakage_on);
+  f("n_break_events", s.n_break_events);
+  f("crusher", s.crusher);
+}
 
 }  // namespace talus::protocols
