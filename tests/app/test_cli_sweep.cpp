@@ -27,8 +27,9 @@ namespace {
 
 const fs::path kRoot = talus_test::scratch_path("talus_cli_sweep");
 
-// Under a second a case: a loose 24-particle sample, short stages, 1 % axial strain; a checkpoint every
-// 2000 steps, so a killed sweep has something to resume.
+// A few tenths of a second a case: a loose 24-particle sample, preparation stages cut at 5000 steps each
+// (the sweep's machinery, not the sample, is under test), 1 % axial strain, about 8000 steps in all, with
+// breaks at 8 MPa; a checkpoint every 2000 steps, so a killed sweep has something to resume.
 const char* const kBase = R"(name = "tiny"
 [sample]
 n_particles = 24
@@ -38,7 +39,7 @@ kind = "biaxial"
 confining_pressure = "1 MPa"
 axial_strain_max = 0.01
 inertial_number = 0.01
-stage_max_steps = 20000
+stage_max_steps = 5000
 [breakage]
 check_every = 5
 [output]

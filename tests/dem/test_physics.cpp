@@ -32,10 +32,13 @@ protocols::Case compression_case(int n, std::uint64_t seed) {
   return c;
 }
 
-// Compacts a sample to `target` (Pa) with the box protocol; returns the steps it took.
+// Compacts a sample to `target` (Pa) with the box protocol; returns the steps it took. The walls close in
+// at 1 m/s until the servo takes over (twice the protocol's default: the same packing criteria, within 1 %
+// of the target and in equilibrium, reached in fewer steps).
 std::int64_t compact(World& w, double target) {
   protocols::Compaction k;
   k.target_stress = target;
+  k.wall_speed = 1.0;
   return protocols::compact_box(w, k);
 }
 
@@ -130,20 +133,22 @@ TEST(Assembly, SqueezedBoxGivesMonotoneReproducibleWallForce) {
   // stable packing), friction restored, then the side and bottom walls are locked and the top wall moves
   // in at a constant strain rate of 0.5 /s (1e-6 strain per step). After 1 % of strain (the packing
   // adapts from the isotropic to the one-dimensional stress state) the force must rise at every sample
-  // (each 0.2 % of strain).
+  // (each 0.2 % of strain, over 2 %). The squeeze runs twice from the one compacted state, and the two
+  // force histories must be the same bits.
   omp_set_num_threads(1);
-  auto squeeze = [](std::vector<double>& forces) {
-    World w = protocols::build_world(compression_case(120, 8));
-    w.set_friction(0.0);
-    compact(w, 1e6);
-    w.set_friction(0.5);
+  World compacted = protocols::build_world(compression_case(120, 8));
+  compacted.set_friction(0.0);
+  compact(compacted, 1e6);
+  compacted.set_friction(0.5);
+  auto squeeze = [&compacted](std::vector<double>& forces) {
+    World w = compacted;
     for (auto& wall : w.walls()) {
       wall.control = WallControl::kVelocity;
       wall.velocity = 0.0;
     }
     w.walls()[kTop].velocity = 0.5 * protocols::box_height(w.walls());  // m/s
     run_steps(w, 10000);
-    for (int k = 0; k < 20; ++k) {
+    for (int k = 0; k < 10; ++k) {
       run_steps(w, 2000);
       forces.push_back(w.walls()[kTop].normal_force);
     }

@@ -20,10 +20,10 @@ using namespace talus::protocols;
 namespace {
 
 // examples/crush_box.toml in small: 60 particles compacted without friction to 1 MPa, then squeezed
-// one-dimensionally to 6 % strain.
+// one-dimensionally to 6 % strain at twice the example's rate (4 /s: 16 breaks, in half the steps).
 Case crush_case() {
   return io::load_case(TALUS_EXAMPLES "/crush_box.toml",
-                       {"sample.n_particles=60", "test.axial_strain_max=0.06"})
+                       {"sample.n_particles=60", "test.axial_strain_max=0.06", "test.strain_rate=4"})
       .value;
 }
 
@@ -73,7 +73,7 @@ TEST(Crusher, CrushedBoxKeepsItsBookkeeping) {
   const CrushRun& r = run_once(1);
   const Case c = crush_case();
   ASSERT_TRUE(r.outcome.completed);
-  ASSERT_GT(r.events.size(), 3U) << "nothing broke";
+  ASSERT_GT(r.events.size(), 10U) << "too few breaks: the test would prove little";
   EXPECT_EQ(r.outcome.n_break_events, static_cast<std::int64_t>(r.events.size()));
   const dem::Particles& p = r.final_state;
   double area = 0.0;
