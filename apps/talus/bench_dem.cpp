@@ -10,8 +10,8 @@
 #include <fmt/format.h>
 
 #include "bench.hpp"
+#include "coupling/crusher.hpp"
 #include "protocols/box.hpp"
-#include "protocols/crusher.hpp"
 #include "protocols/run.hpp"
 
 namespace talus::app {
@@ -370,14 +370,14 @@ namespace {
 // the chunks.
 struct Stepped {
   dem::World world;
-  protocols::Crusher* crusher = nullptr;  // none: DEM only
+  coupling::Crusher* crusher = nullptr;  // none: DEM only
   double wall_s = 0.0;
   double cpu_s = 0.0;
   std::int64_t events = 0;
   std::int64_t analysed = 0;  // in the timed steps
   std::int64_t screened = 0;
   // by each level of the screen (statics: budget, per element; solved forces: budget, per element)
-  std::int64_t screened_level[breakage::kScreenLevels] = {};
+  std::int64_t screened_level[screen::kLevels] = {};
 };
 
 // One untimed step of `s` (the other samples' chunks have evicted its data from the caches, which a run
@@ -387,9 +387,8 @@ double chunk(Stepped& s, int steps) {
   if (s.crusher) s.events += static_cast<std::int64_t>(s.crusher->check(s.world, 0.0).size());
   const std::int64_t analysed0 = s.crusher ? s.crusher->n_analysed() : 0;
   const std::int64_t screened0 = s.crusher ? s.crusher->n_screened() : 0;
-  std::int64_t level0[breakage::kScreenLevels] = {};
-  for (int l = 0; l < breakage::kScreenLevels && s.crusher; ++l)
-    level0[l] = s.crusher->n_screened_at_level(l + 1);
+  std::int64_t level0[screen::kLevels] = {};
+  for (int l = 0; l < screen::kLevels && s.crusher; ++l) level0[l] = s.crusher->n_screened_at_level(l + 1);
   const auto t0 = std::chrono::steady_clock::now();
   const double c0 = process_cpu_s();
   for (int k = 0; k < steps; ++k) {
@@ -402,7 +401,7 @@ double chunk(Stepped& s, int steps) {
   if (s.crusher) {
     s.analysed += s.crusher->n_analysed() - analysed0;
     s.screened += s.crusher->n_screened() - screened0;
-    for (int l = 0; l < breakage::kScreenLevels; ++l)
+    for (int l = 0; l < screen::kLevels; ++l)
       s.screened_level[l] += s.crusher->n_screened_at_level(l + 1) - level0[l];
   }
   return wall;
@@ -414,12 +413,12 @@ nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int step
   omp_set_num_threads(threads);
   Preparation prep;
   dem::World world = dense_sample(n_particles, 2e6, &prep);
-  protocols::BreakageConfig b;
+  coupling::BreakageConfig b;
   b.enabled = true;
   b.model.elastic.thickness = world.params().thickness;
   // Two crushers with their own FE models, built here (not timed): one screening as a run does, one
   // analysing every check in full (the screen off).
-  protocols::Crusher screened(b), full(b);
+  coupling::Crusher screened(b), full(b);
   screened.check(world, 0.0);
   full.set_screening(false);
   dem::World primed = world;

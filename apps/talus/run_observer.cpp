@@ -41,82 +41,14 @@ std::string grading_csv(const analysis::GradingCurve& g) {
 
 std::string encode_observer_state(const ObserverState& s) {
   io::BinaryWriter w;
-  w.put(s.history_bytes);
-  w.put(s.breaks_bytes);
-  w.put<std::uint64_t>(s.snapshots.size());
-  for (const io::SnapshotRecord& v : s.snapshots) {
-    w.put(v.step);
-    w.put(v.time_s);
-    w.put_string(v.info.stage);
-    w.put(v.info.loading);
-    w.put(v.info.axial_strain);
-  }
-  w.put_string(s.stage);
-  w.put(s.axial_rate);
-  w.put(s.inertial_number);
-  w.put(s.has_reference);
-  w.put(s.reference);
-  w.put_vector(s.sieves_m);
-  w.put_vector(s.initial_grading.sieve_size_m);
-  w.put_vector(s.initial_grading.percent_passing);
-  w.put(s.peak);
-  w.put_vector(s.quasi_static.target_gaps);
-  w.put_vector(s.quasi_static.boundary_gaps);
-  w.put(s.quasi_static.inertial_number_max);
-  w.put(s.quasi_static.inertial_number_sum);
-  w.put(s.quasi_static.rows);
-  w.put(s.strain);
-  w.put(s.last_row);
-  w.put(s.n_events);
-  w.put(s.last_vtk);
-  w.put(s.solid_area_initial);
-  w.put(s.wall_time_s);
-  w.put(s.has_motion_reference);
-  w.put_vector(s.motion_reference.id);
-  w.put_vector(s.motion_reference.centroid);
-  w.put_vector(s.motion_reference.angle);
+  w.put_fields(s);
   return w.bytes();
 }
 
 ObserverState decode_observer_state(const std::string& bytes) {
   io::BinaryReader r(bytes.data(), bytes.size(), "checkpoint (observer)");
   ObserverState s;
-  s.history_bytes = r.get<std::uint64_t>();
-  s.breaks_bytes = r.get<std::uint64_t>();
-  const auto n_snapshots = r.get<std::uint64_t>();
-  for (std::uint64_t k = 0; k < n_snapshots; ++k) {
-    io::SnapshotRecord v;
-    v.step = r.get<std::int64_t>();
-    v.time_s = r.get<double>();
-    v.info.stage = r.get_string();
-    v.info.loading = r.get<bool>();
-    v.info.axial_strain = r.get<double>();
-    s.snapshots.push_back(v);
-  }
-  s.stage = r.get_string();
-  s.axial_rate = r.get<double>();
-  s.inertial_number = r.get<double>();
-  s.has_reference = r.get<bool>();
-  s.reference = r.get<analysis::SampleReference>();
-  s.sieves_m = r.get_vector<double>();
-  s.initial_grading.sieve_size_m = r.get_vector<double>();
-  s.initial_grading.percent_passing = r.get_vector<double>();
-  s.peak = r.get<PeakFigures>();
-  s.quasi_static.target_gaps = r.get_vector<double>();
-  s.quasi_static.boundary_gaps = r.get_vector<double>();
-  s.quasi_static.inertial_number_max = r.get<double>();
-  s.quasi_static.inertial_number_sum = r.get<double>();
-  s.quasi_static.rows = r.get<std::int64_t>();
-  s.strain = r.get<double>();
-  s.last_row = r.get<std::int64_t>();
-  s.n_events = r.get<std::int64_t>();
-  s.last_vtk = r.get<std::int64_t>();
-  s.solid_area_initial = r.get<double>();
-  s.wall_time_s = r.get<double>();
-  s.has_motion_reference = r.get<bool>();
-  s.motion_reference.id = r.get_vector<std::int64_t>();
-  s.motion_reference.centroid = r.get_vector<Vec2>();
-  s.motion_reference.angle = r.get_vector<double>();
+  r.get_fields(s);
   return s;
 }
 

@@ -7,6 +7,7 @@
 #include "analysis/breakage_factors.hpp"
 #include "analysis/particle_motion.hpp"
 #include "analysis/sample.hpp"
+#include "core/fields.hpp"
 #include "io/history_writer.hpp"
 #include "io/vtk_writer.hpp"
 #include "progress_meter.hpp"
@@ -41,6 +42,31 @@ struct QuasiStaticRecord {
   std::int64_t rows = 0;
 };
 
+// Every field once, with its name, in the order checkpoints store them (io/binary.hpp).
+template <MaybeConst<PeakFigures> S, class F>
+void fields(S& s, F&& f) {
+  f("sin_phi_max", s.sin_phi_max);
+  f("axial_strain_at_phi_max", s.axial_strain_at_phi_max);
+  f("q_max", s.q_max);
+  f("breakage_percent", s.breakage_percent);
+  f("marsal_bg", s.marsal_bg);
+  f("inertial_number", s.inertial_number);
+  f("axial_rate", s.axial_rate);
+  f("sin_phi_max_internal", s.sin_phi_max_internal);
+  f("sin_phi_max_boundary", s.sin_phi_max_boundary);
+  f("void_ratio_start", s.void_ratio_start);
+  f("specific_volume_start", s.specific_volume_start);
+}
+
+template <MaybeConst<QuasiStaticRecord> S, class F>
+void fields(S& s, F&& f) {
+  f("target_gaps", s.target_gaps);
+  f("boundary_gaps", s.boundary_gaps);
+  f("inertial_number_max", s.inertial_number_max);
+  f("inertial_number_sum", s.inertial_number_sum);
+  f("rows", s.rows);
+}
+
 // What a checkpoint keeps of the observer, so that a resumed run writes the same files.
 struct ObserverState {
   std::uint64_t history_bytes = 0;  // lengths of the unfinished history.csv and breaks.csv
@@ -64,6 +90,31 @@ struct ObserverState {
   bool has_motion_reference = false;  // the particles' reference of the loading stage (snapshot fields)
   analysis::MotionReference motion_reference;
 };
+
+// Every field once, with its name, in the order checkpoints store them (io/binary.hpp).
+template <MaybeConst<ObserverState> S, class F>
+void fields(S& s, F&& f) {
+  f("history_bytes", s.history_bytes);
+  f("breaks_bytes", s.breaks_bytes);
+  f("snapshots", s.snapshots);
+  f("stage", s.stage);
+  f("axial_rate", s.axial_rate);
+  f("inertial_number", s.inertial_number);
+  f("has_reference", s.has_reference);
+  f("reference", s.reference);
+  f("sieves_m", s.sieves_m);
+  f("initial_grading", s.initial_grading);
+  f("peak", s.peak);
+  f("quasi_static", s.quasi_static);
+  f("strain", s.strain);
+  f("last_row", s.last_row);
+  f("n_events", s.n_events);
+  f("last_vtk", s.last_vtk);
+  f("solid_area_initial", s.solid_area_initial);
+  f("wall_time_s", s.wall_time_s);
+  f("has_motion_reference", s.has_motion_reference);
+  f("motion_reference", s.motion_reference);
+}
 std::string encode_observer_state(const ObserverState& s);
 ObserverState decode_observer_state(const std::string& bytes);
 

@@ -7,6 +7,7 @@
 // and rotation.
 #include <cstdint>
 #include <vector>
+#include "core/fields.hpp"
 
 #include "core/vec2.hpp"
 #include "dem/particles.hpp"
@@ -19,6 +20,12 @@ struct MotionReference {
   std::vector<Vec2> centroid;  // m: where the displacement is measured from
   std::vector<double> angle;   // rad: what the rotation is measured from
 };
+template <MaybeConst<MotionReference> S, class F>
+void fields(S& s, F&& f) {
+  f("id", s.id);
+  f("centroid", s.centroid);
+  f("angle", s.angle);
+}
 
 // Per particle index of the Particles it was computed for.
 struct ParticleMotion {

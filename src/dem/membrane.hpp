@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/fields.hpp"
 #include "core/hash.hpp"
 #include "core/vec2.hpp"
 #include "dem/walls.hpp"
@@ -34,6 +35,30 @@ struct Membrane {
   int bottom_wall = 0;   // the platens, indices into World::walls()
   int top_wall = 1;
 };
+
+// Every field once, with its name, in the order checkpoints store them (io/binary.hpp).
+template <MaybeConst<Membrane> S, class F>
+void fields(S& s, F&& f) {
+  f("position", s.position);
+  f("velocity", s.velocity);
+  f("force", s.force);
+  f("rest_length", s.rest_length);
+  f("n_right", s.n_right);
+  f("pressure", s.pressure);
+  f("modulus", s.modulus);
+  f("damping", s.damping);
+  f("node_mass", s.node_mass);
+  f("bottom_wall", s.bottom_wall);
+  f("top_wall", s.top_wall);
+}
+
+// Whether a membrane read back from a file is whole: one velocity, force and rest length per node, and both
+// chains of at least two nodes.
+inline bool is_consistent(const Membrane& m) {
+  const std::size_t n = m.position.size();
+  return m.velocity.size() == n && m.force.size() == n && m.rest_length.size() == n && m.n_right >= 2 &&
+         m.n_right + 2 <= n;
+}
 
 // Where and how a membrane is laid: two straight chains at x_left and x_right from y_bottom to y_top, each
 // cut into the fewest equal segments no longer than segment_length.

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "analysis/particle_motion.hpp"
+#include "core/fields.hpp"
 #include "dem/world.hpp"
 
 namespace talus::io {
@@ -29,6 +30,19 @@ struct SnapshotRecord {
   double time_s = 0;
   SnapshotInfo info;
 };
+
+template <MaybeConst<SnapshotInfo> S, class F>
+void fields(S& s, F&& f) {
+  f("stage", s.stage);
+  f("loading", s.loading);
+  f("axial_strain", s.axial_strain);
+}
+template <MaybeConst<SnapshotRecord> S, class F>
+void fields(S& s, F&& f) {
+  f("step", s.step);
+  f("time_s", s.time_s);
+  f("info", s.info);
+}
 
 class VtkSeries {
  public:

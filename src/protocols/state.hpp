@@ -2,19 +2,12 @@
 // Everything a protocol carries from one step to the next besides the DEM world: with it and the world
 // saved at the end of a step, a run continues exactly where it stopped (checkpoint and resume).
 #include <cstdint>
-#include <utility>
 #include <vector>
 
-namespace talus::protocols {
+#include "core/fields.hpp"
+#include "coupling/state.hpp"
 
-// The breakage bookkeeping of a Crusher that outlives a check (its FE models are a cache: rebuilt from
-// the particles' shapes, they come out the same).
-struct CrusherState {
-  std::int64_t n_vetoed = 0;
-  std::int64_t n_mesh_failures = 0;
-  std::vector<std::int64_t> vetoed_ids;                      // ascending
-  std::vector<std::pair<std::int64_t, int>> unmeshable_ids;  // (id, failures), ascending by id
-};
+namespace talus::protocols {
 
 // compact_box's own state.
 struct CompactionState {
@@ -24,6 +17,16 @@ struct CompactionState {
   std::int64_t steps = 0;
   bool converged = false;  // reached the target (rather than max_steps)
 };
+
+// Every field once, with its name, in the order checkpoints store them (io/binary.hpp).
+template <MaybeConst<CompactionState> S, class F>
+void fields(S& s, F&& f) {
+  f("started", s.started);
+  f("servo", s.servo);
+  f("smooth", s.smooth);
+  f("steps", s.steps);
+  f("converged", s.converged);
+}
 
 struct ProtocolState {
   int stage = 0;                 // the protocol's stage index (see each protocol)
@@ -44,7 +47,29 @@ struct ProtocolState {
   // The Stepper.
   bool breakage_on = true;
   std::int64_t n_break_events = 0;
-  CrusherState crusher;
+  coupling::CrusherState crusher;
 };
+
+// Every field once, with its name, in the order checkpoints store them (io/binary.hpp).
+template <MaybeConst<ProtocolState> S, class F>
+void fields(S& s, F&& f) {
+  f("stage", s.stage);
+  f("stage_steps", s.stage_steps);
+  f("compaction", s.compaction);
+  f("peak_kinetic_energy", s.peak_kinetic_energy);
+  f("held", s.held);
+  f("learned_x", s.learned_x);
+  f("learned_y", s.learned_y);
+  f("h0", s.h0);
+  f("shear_rate", s.shear_rate);
+  f("inertial_number", s.inertial_number);
+  f("max_rate", s.max_rate);
+  f("axial_strain", s.axial_strain);
+  f("relaxation_converged", s.relaxation_converged);
+  f("confining_converged", s.confining_converged);
+  f("breakage_on", s.breakage_on);
+  f("n_break_events", s.n_break_events);
+  f("crusher", s.crusher);
+}
 
 }  // namespace talus::protocols

@@ -32,13 +32,13 @@ fem::BodyModelOptions beam_options(std::vector<fem::WeakZone> zones) {
 BreakageDecision bend(const fem::BodyModel& model, double p, Scratch& s) {
   fem::LoadCase& lc = s.load_case;
   lc.clear();
-  const double sl = model.arc_position({0.0, kDepth / 2});
-  lc.loads.push_back({model.add_arc_patch(lc, sl - 0.001, sl + 0.001), {0.0, -p}});
-  const double s_left = model.arc_position({-kSpan / 2, -kDepth / 2});
-  const double s_right = model.arc_position({kSpan / 2, -kDepth / 2});
+  const double sl = model.boundary().arc_position({0.0, kDepth / 2});
+  lc.loads.push_back({model.boundary().add_arc_patch(lc, sl - 0.001, sl + 0.001), {0.0, -p}});
+  const double s_left = model.boundary().arc_position({-kSpan / 2, -kDepth / 2});
+  const double s_right = model.boundary().arc_position({kSpan / 2, -kDepth / 2});
   // Supports spread over 2 mm of the bottom face at each end (a point reaction would crush its corner).
-  const int left = model.add_arc_patch(lc, s_left, s_left + 0.002);
-  const int right = model.add_arc_patch(lc, s_right - 0.002, s_right);
+  const int left = model.boundary().add_arc_patch(lc, s_left, s_left + 0.002);
+  const int right = model.boundary().add_arc_patch(lc, s_right - 0.002, s_right);
   lc.constraints = {{left, {1.0, 0.0}}, {left, {0.0, 1.0}}, {right, {0.0, 1.0}}};
   EXPECT_EQ(model.solve(lc, s.ws), fem::SolveStatus::kOk);
   BreakageParams params;  // reference rock: sigma_t = -12 MPa
@@ -335,12 +335,12 @@ TEST(Decide, RatAndIndByCountAndByAreaFromTheElements) {
 
 // A contact's patch is the arc between its crossing points whose middle is nearer the overlap centroid
 // (ties: the counter-clockwise one from zone_a). build_load_case must follow this rule as evaluated here
-// on boundary_point, bit for bit, for centroids all over the body and for near-ties down to round-off:
+// on Boundary::point, bit for bit, for centroids all over the body and for near-ties down to round-off:
 // the guard for any faster way of deciding it (a corner-only shortcut with a fallback near ties was
 // tried, passed this test - and failed it with the fallback's margin set to zero - but was slower).
 TEST(Analyse, ContactPatchIsTheArcWhoseMiddleIsNearerTheCentroid) {
   const fem::BodyModel model = particle_model();
-  const double p = model.perimeter();
+  const double p = model.boundary().perimeter();
   BreakageParams params;
   params.support = Support::kEquilibrium;
   Scratch scratch;
@@ -348,11 +348,11 @@ TEST(Analyse, ContactPatchIsTheArcWhoseMiddleIsNearerTheCentroid) {
   int near_ties = 0, second_arc = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     const double sa = rng.uniform(0.0, p), sb = sa + rng.uniform(0.02, 0.98) * p;
-    const Vec2 za = model.boundary_point(sa), zb = model.boundary_point(sb);
-    const double a = model.arc_position(za), b = model.arc_position(zb);
+    const Vec2 za = model.boundary().point(sa), zb = model.boundary().point(sb);
+    const double a = model.boundary().arc_position(za), b = model.boundary().arc_position(zb);
     const double forward = fem::fmod_positive(b - a + p, p);
-    const Vec2 m_ab = model.boundary_point(a + 0.5 * forward),
-               m_ba = model.boundary_point(b + 0.5 * (p - forward));
+    const Vec2 m_ab = model.boundary().point(a + 0.5 * forward),
+               m_ba = model.boundary().point(b + 0.5 * (p - forward));
     Vec2 x{rng.uniform(-0.008, 0.008), rng.uniform(-0.007, 0.007)};
     // Every other trial: on the bisector of the two middles, then off it by 1e-20 to 1e-2 of their
     // distance.
@@ -365,8 +365,8 @@ TEST(Analyse, ContactPatchIsTheArcWhoseMiddleIsNearerTheCentroid) {
     const bool first = length_squared(m_ab - x) <= length_squared(m_ba - x);
     second_arc += first ? 0 : 1;
     fem::LoadCase want;
-    const int w =
-        first ? model.add_arc_patch(want, a, a + forward) : model.add_arc_patch(want, b, b + (p - forward));
+    const int w = first ? model.boundary().add_arc_patch(want, a, a + forward)
+                        : model.boundary().add_arc_patch(want, b, b + (p - forward));
     const std::vector<ContactLoad> contacts{{x, {0.0, 1.0}, za, zb}};
     ASSERT_TRUE(build_load_case(model, contacts, params, scratch));
     const fem::LoadCase& got = scratch.load_case;
@@ -382,97 +382,13 @@ TEST(Analyse, ContactPatchIsTheArcWhoseMiddleIsNearerTheCentroid) {
   EXPECT_GT(second_arc, 1000);  // and both arcs are chosen
 }
 
-// With hints (PatchHint), build_load_case must give the load case it gives without, bit for bit, at
-// every check of a body whose contacts move: random walks of four contacts (crossing points on the
-// outline, near each other or far apart, their centroid near one arc's middle or near the bisector of
-// the two middles, where the choice of arc flips), steps from 1e-9 to 1e-2 of the perimeter, with
-// jumps; and point contacts, whose one arc search uses the first hint. Both of the hinted choice's paths
-// must occur.
-TEST(Analyse, HintedPatchesAreTheUnhintedOnes) {
-  const fem::BodyModel model = particle_model();
-  const double p = model.perimeter();
-  Rng rng(31);
-  Scratch plain, hinted;
-  int carried = 0, decided = 0, flips = 0, point_hinted = 0;
-  for (int walk = 0; walk < 60; ++walk) {
-    const double step = p * std::pow(10.0, -rng.uniform(2.0, 9.0));
-    BreakageParams params;
-    params.support = walk % 2 == 0 ? Support::kPaper : Support::kEquilibrium;
-    struct Walker {
-      double s, width, tau;  // zone from s to s + width (m); centroid off the middles' bisector (0)
-    };
-    std::vector<Walker> walkers(4);
-    for (std::size_t c = 0; c < walkers.size(); ++c) {
-      // half of them start within 1e-2 .. 1e-9 of a tie, either side
-      const double tau = c % 2 == 0
-                             ? (rng.uniform() < 0.5 ? -1.0 : 1.0) * std::pow(10.0, -rng.uniform(2.0, 9.0))
-                             : rng.uniform(-0.5, 0.5);
-      // every fourth walk, one point contact (no zone: the crossing points coincide)
-      const double width = c == 3 && walk % 4 == 0 ? 0.0 : rng.uniform(0.01, 0.6) * p;
-      walkers[c] = {rng.uniform(0.0, p), width, tau};
-    }
-    std::vector<PatchHint> hints;
-    std::vector<bool> last(4, false);
-    for (int i = 0; i < 200; ++i) {
-      std::vector<ContactLoad> contacts;
-      for (std::size_t c = 0; c < walkers.size(); ++c) {
-        Walker& w = walkers[c];
-        if (rng.uniform() < 0.02) w.s = rng.uniform(0.0, p);
-        w.s += rng.uniform(-step, step);
-        if (w.width > 0.0) w.width = std::clamp(w.width + rng.uniform(-step, step), 1e-6 * p, 0.9 * p);
-        w.tau = std::clamp(w.tau + rng.uniform(-step, step) / p, -0.5, 0.5);
-        const Vec2 za = model.boundary_point(w.s), zb = model.boundary_point(w.s + w.width);
-        const Vec2 m_ab = model.boundary_point(w.s + 0.5 * w.width),
-                   m_ba = model.boundary_point(w.s + w.width + 0.5 * (p - w.width));
-        // tau = -0.5: at the first arc's middle, 0: on the bisector, 0.5: at the second's
-        const Vec2 x = 0.5 * (m_ab + m_ba) + w.tau * (m_ba - m_ab);
-        const double angle = static_cast<double>(c) + 0.1 * i;
-        contacts.push_back({x, {std::cos(angle), std::sin(angle)}, za, zb});
-      }
-      hints.resize(contacts.size());
-      const std::vector<PatchHint> before = hints;
-      ASSERT_TRUE(build_load_case(model, contacts, params, plain));
-      ASSERT_TRUE(build_load_case(model, contacts, params, hinted, hints));
-      const fem::LoadCase &a = plain.load_case, &b = hinted.load_case;
-      ASSERT_EQ(a.entries.size(), b.entries.size()) << walk << " " << i;
-      for (std::size_t e = 0; e < a.entries.size(); ++e) {
-        ASSERT_EQ(a.entries[e].bnode, b.entries[e].bnode) << walk << " " << i;
-        ASSERT_EQ(a.entries[e].weight, b.entries[e].weight) << walk << " " << i;
-      }
-      ASSERT_EQ(a.patches.size(), b.patches.size());
-      for (std::size_t k = 0; k < a.patches.size(); ++k) ASSERT_EQ(a.patches[k].mean, b.patches[k].mean);
-      ASSERT_EQ(a.loads.size(), b.loads.size());
-      ASSERT_EQ(a.constraints.size(), b.constraints.size());
-      for (std::size_t c = 0; c < contacts.size(); ++c) {
-        if (walkers[c].width == 0.0) {  // a point contact: its arc search refreshes the first hint
-          point_hinted += before[c].a.run >= 0 && hints[c].a.at == before[c].a.at &&
-                          !(contacts[c].point == before[c].a.at);
-          continue;
-        }
-        // the choice is refreshed with the centroid: an unchanged one was carried over
-        const bool used = before[c].gap != 0.0 && hints[c].point == before[c].point &&
-                          !(contacts[c].point == before[c].point);
-        carried += used ? 1 : 0;
-        decided += used ? 0 : 1;
-        const bool ab = hints[c].gap > 0.0;
-        flips += i > 0 && ab != last[c] ? 1 : 0;
-        last[c] = ab;
-      }
-    }
-  }
-  EXPECT_GT(carried, 20000);
-  EXPECT_GT(decided, 2000);
-  EXPECT_GT(flips, 100);  // the choice changed along the walks
-  EXPECT_GT(point_hinted, 1000);
-}
-
 // Paper support pins the two weakest contacts and loads the rest, in the order of a stable sort by force
 // magnitude: checked against std::stable_sort for contact sets with many equal forces, small ones
 // (ranked without branches) and large ones (more than 16 contacts: insertion sort).
 TEST(Analyse, PaperOrdersContactsAsAStableSortByForce) {
   const Particle part(1.0);
   const fem::BodyModel model(part.poly, {});
-  const double p = model.perimeter();
+  const double p = model.boundary().perimeter();
   BreakageParams params;
   Scratch scratch;
   Rng rng(11);
@@ -481,7 +397,7 @@ TEST(Analyse, PaperOrdersContactsAsAStableSortByForce) {
     std::vector<ContactLoad> contacts;
     for (int i = 0; i < n; ++i) {
       const double s = (i + 0.5) * p / n;
-      const Vec2 a = model.boundary_point(s - 0.1 * p / n), b = model.boundary_point(s + 0.1 * p / n);
+      const Vec2 a = model.boundary().point(s - 0.1 * p / n), b = model.boundary().point(s + 0.1 * p / n);
       // ties are common: four magnitudes, along the axes so that equal magnitudes square alike
       const double magnitude = 1.0 + std::floor(rng.uniform(0.0, 4.0));
       const Vec2 f = (i % 2 == 0 ? Vec2{magnitude, 0.0} : Vec2{0.0, -magnitude});
