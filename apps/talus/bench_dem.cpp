@@ -317,13 +317,12 @@ nlohmann::ordered_json scaling_record(const std::vector<dem::World>& worlds,
 nlohmann::ordered_json run_dem_scaling_bench(int threads, int rounds) {
   // Dense samples of 500, 2000 and 5000 particles prepared as dem-dense-N (not timed), then rounds of
   // chunks of equal work (150,000 particle-steps each): every sample on one thread, then the largest on
-  // `threads` threads (at least 2). A round takes about 1 s, so a shared machine that changes speed
-  // from run to run (this VM gave 1.3-2.1 M particle-steps/s for the same dem-dense-500 within minutes)
-  // slows all chunks of a round alike, and their ratios are the measurement. Two more chunks time the
-  // 500-particle sample among copies of itself and among other samples (Among500): on this VM the
-  // second is ~30 % slower than the first, with the same data in the caches, because a processor
-  // replays the branch outcomes of a small sample that repeats its step, and of four different samples
-  // it cannot. The 5000-particle sample has no such advantage; "among others" is the fair 500 rate.
+  // `threads` threads (at least 2). A round takes about 1 s, so a shared machine whose speed changes from
+  // run to run slows all chunks of a round alike, and their ratios are the measurement. Two more chunks
+  // time the 500-particle sample among copies of itself and among other samples (Among500): the second is
+  // slower, with the same data in the caches, because a processor replays the branch outcomes of a small
+  // sample that repeats its step, and of four different samples it cannot. The 5000-particle sample has
+  // no such advantage; "among others" is the fair 500 rate.
   const int parallel = std::max(threads, 2);
   rounds = std::max(rounds, 1);
   const auto& sizes = kScalingSizes;
@@ -425,8 +424,8 @@ nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int step
   full.check(primed, 0.0);
   const std::size_t models = screened.n_models();
   // The same steps from the same state without checks and with screened checks, in alternating chunks
-  // of steps / rounds (each after one untimed step): a change of the machine's speed (this VM's speed swings
-  // by 1.5x within seconds) then hits both alike, and the per-round ratios show how much it moved them.
+  // of steps / rounds (each after one untimed step): a change of the machine's speed then hits both alike,
+  // and the per-round ratios show how much it moved them.
   // Together they fit the L3 cache, as in a run (the screen reads a few kB of each model). The full
   // analyses, which stream whole models (~0.25 MB each) and would evict the screen's data, run after,
   // in one go.

@@ -10,40 +10,6 @@
 
 namespace talus::breakage {
 
-bool is_point_contact(const fem::BodyModel& model, const ContactLoad& c) {
-  const double p = model.boundary().perimeter();
-  return length_squared(c.zone_b - c.zone_a) <= 1e-24 * p * p;
-}
-
-PatchCandidates patch_candidates(const fem::BodyModel& model, double sa, double sb) {
-  const double p = model.boundary().perimeter();
-  const double forward = fem::fmod_positive(sb - sa + p, p);  // arc from a to b, counter-clockwise
-  return {sa, sb, forward, sa + 0.5 * forward, sb + 0.5 * (p - forward)};
-}
-
-PatchArc chosen_arc(const fem::BodyModel& model, const PatchCandidates& k, bool ab) {
-  const double p = model.boundary().perimeter();
-  return {fem::pick(ab, k.sa, k.sb), fem::pick(ab, k.sa + k.forward, k.sb + (p - k.forward))};
-}
-
-PatchArc patch_arc(const fem::BodyModel& model, const ContactLoad& c) {
-  if (is_point_contact(model, c)) {
-    const double s = model.boundary().arc_position(c.point);
-    return {s, s};
-  }
-  const PatchCandidates k = patch_candidates(model, model.boundary().arc_position(c.zone_a),
-                                             model.boundary().arc_position(c.zone_b));
-  const double d_ab = length_squared(model.boundary().point(k.m_ab) - c.point);
-  const double d_ba = length_squared(model.boundary().point(k.m_ba) - c.point);
-  return chosen_arc(model, k, d_ab <= d_ba);
-}
-
-void patch_arcs(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                std::vector<PatchArc>& arcs) {
-  arcs.resize(contacts.size());
-  for (std::size_t i = 0; i < contacts.size(); ++i) arcs[i] = patch_arc(model, contacts[i]);
-}
-
 namespace {
 
 // Adds the patch of contact i over its arc.

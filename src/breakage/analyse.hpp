@@ -1,6 +1,6 @@
 #pragma once
 // Breakage analysis of one body (METHOD.md sections 5-8): contact loads -> FE stresses -> Hoek-Brown
-// safety factors -> plastic elements, Rat, Ind, breakage line -> decision. This is the DEM's entry point:
+// safety factors -> plastic elements, Rat, Ind, breakage line -> decision. The analysis of one body:
 //
 //   talus::fem::BodyModel model(polygon_in_body_frame, options);   // once per particle (cache it)
 //   talus::breakage::Scratch scratch;                               // one per thread
@@ -16,30 +16,17 @@
 #include "breakage/hoek_brown.hpp"
 #include "breakage/line_fit.hpp"
 #include "breakage/params.hpp"
+#include "breakage/patch_arc.hpp"
 #include "core/vec2.hpp"
 #include "fem/body_model.hpp"
 
 namespace talus::breakage {
-
-// One contact on the body, in the body's own frame (the frame its polygon was given in).
-struct ContactLoad {
-  Vec2 point;   // where the force acts (the overlap centroid), m
-  Vec2 force;   // force on this body, N
-  Vec2 zone_a;  // the two points where the boundaries cross, bounding the contact zone, m
-  Vec2 zone_b;  //   (equal for a point contact: the force is then applied at the boundary point nearest
-                //   `point`)
-};
 
 // Per-element results of the last analysis (compression positive), kept in the Scratch.
 struct ElementState {
   std::vector<double> sigma1, sigma3;  // Pa
   std::vector<FailureMode> mode;
   std::vector<double> sf;  // safety factor (+inf when unstressed)
-};
-
-// The arc of the boundary a contact's load is spread over (patch_arc()).
-struct PatchArc {
-  double s0 = 0.0, s1 = 0.0;  // arc positions, m: s0 in [0, perimeter), s0 <= s1 <= s0 + perimeter
 };
 
 struct Scratch {
@@ -64,27 +51,6 @@ struct FirstPlastic {
 };
 
 enum class LineSource { kNone, kFit, kSingleElement };
-
-// The arc of the boundary a contact's load is spread over (fem::BodyModel::add_arc_patch(lc, s0, s1)):
-// between the two crossing points, the arc whose middle is nearer the overlap centroid (the first when
-// both are as near); a point contact's is the boundary point nearest its force's point (s0 == s1).
-PatchArc patch_arc(const fem::BodyModel& model, const ContactLoad& c);
-// patch_arc() of every contact, in contact order.
-void patch_arcs(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
-                std::vector<PatchArc>& arcs);
-
-// patch_arc()'s pieces, for a faster placement that must give the same arcs bit for bit. A point contact
-// is one whose crossing points are closer than 1e-12 of the perimeter.
-bool is_point_contact(const fem::BodyModel& model, const ContactLoad& c);
-// The two arcs between crossing points at arc positions sa and sb (m): counter-clockwise from a to b
-// (length `forward`) and from b to a, with their middles at arc positions m_ab and m_ba.
-struct PatchCandidates {
-  double sa = 0.0, sb = 0.0, forward = 0.0;  // m
-  double m_ab = 0.0, m_ba = 0.0;             // m
-};
-PatchCandidates patch_candidates(const fem::BodyModel& model, double sa, double sb);
-// The arc from a to b (ab) or the one from b to a, picked without a branch (either is as likely).
-PatchArc chosen_arc(const fem::BodyModel& model, const PatchCandidates& k, bool ab);
 
 // Whether some contact force is not zero (NaN counts as not zero): build_load_case's test for a body
 // with loads.

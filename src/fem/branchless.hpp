@@ -1,7 +1,7 @@
 #pragma once
 // Branch-free forms of small decisions that the patch placement takes for every corner and every
 // contact, where which way they go changes from call to call, so that a branch on them is often
-// mispredicted (callgrind's branch simulator: ~5 per arc_position call before; docs/performance.md).
+// mispredicted.
 // Each gives bit for bit the value of the plain C++ it replaces, NaN and signed zeros included, so
 // results do not change.
 #include <algorithm>

@@ -10,12 +10,12 @@ namespace {
 using breakage::ContactLoad;
 using breakage::PatchArc;
 
-// Relative room for the rounding of a sum of a few dozen products (contacts.hpp, "Rounding").
+// Relative room for the rounding of a sum of a few dozen products (docs/screen.md, "Level 1").
 constexpr double kRound = 1e-12;
 
 // |v| as sqrt(x^2 + y^2), a few times cheaper than std::hypot (length()): within two ulps of it while
 // the squares neither overflow nor underflow, which forces between 1e-150 and 1e150 N do not; a smaller
-// change is far inside the strength margin of the slacks (screen.hpp, point 6).
+// change is far inside the strength margin of the slacks (docs/screen.md, point 6).
 double norm(Vec2 v) {
   return std::sqrt(length_squared(v));
 }
@@ -39,7 +39,7 @@ bool slot_range(const fem::BodyModel& model, PatchArc a, double& lo, double& hi,
   return nb >= 4 && hi - lo < 0.5 * p && count <= nb;
 }
 
-// What the pins' exact patches give (points 4, 5), from their weights over their slots' ranges: per pin
+// What the pins' exact patches give (docs/screen.md, "Level 1", points 4 and 5), from their weights over their slots' ranges: per pin
 // sum_k w_k u_T,k, sum_k w_k u_f,k and sum_k w_k top_k, and of the tie T^ = spread(P_1, e) -
 // spread(P_2, e): T^ . T_r and sum_p sum_k w_pk^2, which is |T^|^2 when the pins share no node and more
 // when they do (the weights are >= 0), so a bound on |dT| either way.
@@ -79,7 +79,7 @@ bool weakest_two_are(std::span<const ContactLoad> contacts, int pin1, int pin2) 
 }
 
 // One slot's change, spread(P, g) - spread(P^r, g_r), over its range (`cur`: the current patch's weights
-// over the same nodes): sum_k |.|_k top_k (point 5) and its Euclidean norm (for |df|, point 4).
+// over the same nodes): sum_k |.|_k top_k (point 5 of level 1) and its Euclidean norm (for |df|, point 4).
 struct SlotChange {
   double top_weighted = 0.0;  // Pa
   double norm = 0.0;          // N
@@ -134,7 +134,7 @@ bool range_weights(const fem::BodyModel& model, PatchArc a, const ContactReferen
   return inside;
 }
 
-// The loads' sums (points 3-5): their total force and moment about the origin from their patch means,
+// The loads' sums (level 1, points 3-5): their total force and moment about the origin from their patch means,
 // sum_l F_l . U_l (and its magnitude), the bound's terms sum_l sum_k |d_l,k| top_k, sum_l |d_l|, and
 // their stress scale sum_l |F_l| W_l.
 struct LoadSums {

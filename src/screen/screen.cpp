@@ -31,7 +31,7 @@ void prefetch_boundary(const fem::Boundary& b) {
   prefetch_range(b.nodes().data(), b.nodes().size_bytes());
 }
 
-// Rounding margins of point 6 (screen.hpp): relative to the stress scale of the loads, and to sigma_c.
+// Rounding margins (docs/screen.md, point 6): relative to the stress scale of the loads, and to sigma_c.
 constexpr double kRelativeMargin = 1e-4;
 constexpr double kStrengthMargin = 1e-6;
 
@@ -167,7 +167,7 @@ double possible_area(int n, const float* __restrict slack, const double* __restr
   return a;
 }
 
-// Point 5 of screen.hpp with per-element bounds: true when fewer elements than a break needs (or less
+// Point 5 (docs/screen.md) with per-element bounds: true when fewer elements than a break needs (or less
 // area) have a slack, less the margin, below B_e = sum_k change_k b_ek, the sum over the given nodes and
 // their bounds on |f^_k - f_r,k| (summed in double from the 16-bit columns: the rounding, a relative
 // ~1e-15, is far inside the margin).
@@ -187,7 +187,7 @@ bool too_few_possible(const fem::BodyModel& model, const Bounds& bounds, const B
 }
 
 // Points 1-6 of docs/screen.md: true when the current loads (the load case) provably leave fewer plastic
-// elements than a break needs. 0 also when the reference is due for renewal (screen.hpp). Levels, cheapest
+// elements than a break needs. 0 also when the reference is due for renewal (docs/screen.md, "Renewal"). Levels, cheapest
 // first (after the contact level, level 1, which needs no load case): with two pins, the statics level's
 // bounds (statics.hpp), first their B_max against the budget slack (level 2: every element whose
 // slack covers B_max stays elastic, and the others are too few), then B_e of every element (level 3);

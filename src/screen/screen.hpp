@@ -1,60 +1,10 @@
 #pragma once
 // The breakage screen: a proof, cheaper than the analysis, that a body cannot break under its current
-// loads. The DEM checks every loaded particle at every step, but a particle's loads change little from
-// one step to the next and most particles are far from breaking; the screen compares the current loads
-// with those of the particle's last full analysis (its reference) and skips the analysis when no change
-// that small can make enough elements plastic. A skipped particle gets exactly the decision the full
-// analysis would give (no break), so results do not change.
-//
-// Why it is a proof (hats: the current state; no hats: the reference; |.| on a tensor: spectral norm).
-// 1. Linearity. Loads, support reactions and (with equilibrium support) the d'Alembert body force are in
-//    equilibrium, so the element stresses are those of the boundary nodal forces f_k alone when every
-//    unit force is balanced by the body's inertia (inertia relief: the balancing body force of the sum is
-//    the sum of the balancing body forces, and it is zero for a self-equilibrated set). So
-//    sigma^_e - sigma_e = sum_k S_ek (f^_k - f_k), where S_ek (3 x 2) is the stress at element e per unit
-//    force at boundary node k, and |sigma^_e - sigma_e| <= B_e = sum_k |f^_k - f_k| b_ek, with b_ek >=
-//    max_{|u|=1} |S_ek u| cached with the body model (screen::Bounds). Whatever pins `paper`
-//    chooses, this holds: the supports only decide the reactions, and the reactions are part of f.
-// 2. Eigenvalues are 1-Lipschitz in the spectral norm (Weyl): |sigma^_e - sigma_e| <= B implies
-//    sigma1^ <= sigma1 + B and sigma3^ >= sigma3 - B (compression positive).
-// 3. Monotonicity of the criterion (a = 0.5). An element is not plastic iff sigma3 >= sigma_t and, when
-//    sigma1 > 0 and sigma3 > sigma_t, sigma1 <= max(sigma1f(sigma3), 0). Call a point (s1c, s3c) safe if
-//    s3c >= sigma_t and (s1c <= 0 or s1c <= sigma1f(s3c)). Then every stress with sigma1' <= s1c and
-//    sigma3' >= s3c is not plastic: sigma3' >= sigma_t, and if sigma1' > 0 then s1c > 0, so sigma1' <=
-//    s1c <= sigma1f(s3c) <= sigma1f(sigma3'), sigma1f being increasing on [sigma_t, inf). So if the corner
-//    (sigma1 + B, sigma3 - B) is safe, no stress within B of sigma_e is plastic.
-// 4. The slack of an element: the largest B for which that corner is safe. Tension: B <= sigma3 -
-//    sigma_t. Shear: sigma1 + B <= 0, or D + 2B <= sigma_c sqrt(s + m_b (sigma3 - B) / sigma_c) with
-//    D = sigma1 - sigma3 >= 0. Both sides of the latter are >= 0 (the bracket is, by the tension bound),
-//    so square it: 4B^2 + (4D + m_b sigma_c) B + D^2 - s sigma_c^2 - m_b sigma_c sigma3 <= 0, which holds
-//    on [0, B*] with B* the larger root (the quadratic is convex; B* < 0 when the element already fails
-//    in shear). slack = min(sigma3 - sigma_t, max(B*, -sigma1)), with sigma_c and sigma_t scaled by the
-//    element's strength factor.
-// 5. Counting. If fewer elements than the criterion needs have slack_e < B_e, fewer are plastic now, so
-//    Rat < Rat_F (count: fewer than the smallest n with n / n_e >= Rat_F; area: their area below
-//    Rat_F A). With "ind" a break needs a plastic element, so the screen skips only when no element can
-//    be plastic; "both" needs Rat, as "rat".
-// 6. Rounding. The analysis computes stresses from single-precision influence data (~1e-6 of the load's
-//    stress scale sum_k |f_k| max_e b_ek), the screen estimates the current reactions by another route
-//    (equal to round-off), and the criterion is evaluated in floating point; every B_e is increased by a
-//    margin of 1e-4 of the stress scales of both states plus 1e-6 sigma_c (tested: the stress error stays
-//    below 1e-5 of the scale).
-// Five levels keep it cheap. For a body held by two pins, the contact level (contacts.hpp) bounds
-// B_max = sum_k |f^_k - f_k| max_e b_ek, which bounds every B_e, per contact slot without building the
-// load case; when it is below the reference's budget slack only elements of smaller slack can turn
-// plastic, and they are too few (level 1). Otherwise the load case is built and the statics level
-// (statics.hpp) bounds the change of every node's force without solving for the reactions: its
-// B_max against the budget slack (level 2), then B_e of every element summed at once over the nodes the
-// loads and pins touch (level 3). Without two pins, or when none settles it, the reactions are solved and
-// the same two tests run on the solved forces (levels 4 and 5).
-// Renewal. Whether a check is screened or analysed in full changes no decision, so when to renew the
-// reference (analyse in full, and keep that analysis) is a matter of speed alone. A reference that the
-// cheap levels no longer serve is renewed instead of being screened from at the costlier ones: when the
-// current pins are not the reference's (the contact and statics levels do not apply: every later check
-// would need a support solve until the reference changes) once it has served kRenewOtherPins checks, and
-// when neither budget test of levels 1 and 2 settles a check once it has served kRenewPastBudget (both for
-// bodies on two pins; the others have no cheap level to return to). The ages bound the cost of a body
-// whose weakest contacts keep trading places: at most one full analysis per that many screened checks.
+// loads. It compares them with those of the body's last full analysis (its reference) and skips the
+// analysis when no change that small can make enough elements plastic: a skipped body gets exactly the
+// decision the full analysis would give (no break), and a body it cannot settle is analysed in full, bit
+// for bit as breakage::analyse(). The proof, its five levels, the renewal of references and the hints:
+// docs/screen.md.
 #include <span>
 #include <vector>
 
@@ -139,8 +89,8 @@ struct Outcome {
 // force that balances them is implied by the inertia-relief bounds). False where neither applies.
 bool estimate_boundary_forces(const fem::BodyModel& model, const fem::LoadCase& lc, fem::Workspace& ws);
 
-// The largest spectral-norm change of an element's stress that cannot make it plastic (point 4 above;
-// Hoek-Brown with a = 0.5), Pa. Negative when the element is plastic.
+// The largest spectral-norm change of an element's stress that cannot make it plastic (docs/screen.md,
+// point 4; Hoek-Brown with a = 0.5), Pa. Negative when the element is plastic.
 double element_slack(const breakage::ElementStrength& k, double sigma1, double sigma3);
 
 // Whether the screen can work for a body with these bounds and these parameters: the bounds were built

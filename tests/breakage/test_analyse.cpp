@@ -336,8 +336,7 @@ TEST(Decide, RatAndIndByCountAndByAreaFromTheElements) {
 // A contact's patch is the arc between its crossing points whose middle is nearer the overlap centroid
 // (ties: the counter-clockwise one from zone_a). build_load_case must follow this rule as evaluated here
 // on Boundary::point, bit for bit, for centroids all over the body and for near-ties down to round-off:
-// the guard for any faster way of deciding it (a corner-only shortcut with a fallback near ties was
-// tried, passed this test - and failed it with the fallback's margin set to zero - but was slower).
+// the guard for any faster way of deciding it (the patch hints are one, screen/patch_hint.hpp).
 TEST(Analyse, ContactPatchIsTheArcWhoseMiddleIsNearerTheCentroid) {
   const fem::BodyModel model = particle_model();
   const double p = model.boundary().perimeter();

@@ -80,9 +80,9 @@ TEST(Mesh, WeakZoneIsAnElementSet) {
   EXPECT_NEAR(zone_area, 0.008 * 0.01, 1e-15);
 }
 
-// A zone that holds a body vertex: the clip reconstructs that vertex a few ulps off, and before the
-// outline snapped it the two points made an outline edge of 4e-19 m, on which CGAL's refinement stopped
-// with an assertion (Refine_edges.h, "n == zone.fh") in the builds that check them.
+// A zone that holds a body vertex: the clip reconstructs that vertex a few ulps off, and unless the
+// outline snaps it the two points make an outline edge of 4e-19 m, on which CGAL's refinement stops with
+// an assertion (Refine_edges.h, "n == zone.fh") in the builds that check them.
 TEST(Mesh, ZoneOverABodyVertexMeshesCleanly) {
   const Polygon body{{0.0048885769219821195, 0.00083690685683220274},
                      {0.003066164950545043, 0.0031489510912164715},

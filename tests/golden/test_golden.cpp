@@ -26,7 +26,7 @@
 // GoldenDrift.DISABLED_OneUlpPerturbation runs every case next to a copy whose first particle starts 1 ulp
 // further right, and next to one whose kn is 1 ulp larger, and prints the largest differences every 50
 // steps in the units above. Over the cases, both perturbations and the sampled steps (every 50th and the
-// last) of each run, on 2026-12-13:
+// last) of each run:
 //   positions 9.6e-14, angles 1.8e-13 rad, velocities 4.4e-10, omega 3.1e-10, totals 5.1e-11,
 // all counts equal: every tolerance is at least 229 times the drift (the local-damping cases set the
 // worst figures; the per-case table is in docs/validation.md). Run it with

@@ -315,10 +315,8 @@ void check_run(const BiaxialRun& r, Boundary boundary) {
   // up to about 3 %, contact rearrangements last some hundreds of steps), measured at 0.7-0.9 % for
   // 200-step means (0.7-1.3 %). 2 % leaves room for that noise without admitting a servo that lags or
   // drifts: the proportional servo alone (servo_integral = 0) lags behind the dilation of this sample by
-  // 4.2-4.3 %. Known limit (see the disabled test below): the servo's default cap, 3 x the axial rate,
-  // is the lateral rate of a dilatancy angle of 30 degrees, which these dense samples exceed in bursts;
-  // the servo then sits at its cap and the lateral stress rises above the target, beyond 2 % for other
-  // seeds.
+  // more than 4 %. The servo's rate is capped (servo_max_rate: 10 x the shear rate by default), and a
+  // sample that dilates faster than the cap lets the lateral stress rise above the target (seed 6).
   double worst_window = 0.0;
   double worst_step = 0.0;
   int windows = 0;
@@ -427,10 +425,9 @@ TEST(BiaxialRun, Walls) {
   check_run(run(Boundary::kWalls), Boundary::kWalls);
 }
 
-// Seed 6 dilates in bursts: with a servo cap of 3 x the shear rate the servo sat at its cap and the
-// 200-step mean lateral stress rose 8.5-9 % (ring) and 2.6-4.9 % (walls) above the confining pressure.
-// With the cap at 10 x, gain 0.3 and integral 0.1 (the defaults since) it stays within 1.4 % (ring, during
-// a collapse of the axial stress) and 0.3 % (walls).
+// Seed 6 dilates in bursts, faster than a servo capped at 3 x the shear rate can follow (its 200-step mean
+// lateral stress then rises 8-9 % above the confining pressure with the ring, 3-5 % with walls): with
+// the default cap (10 x), gain (0.3) and integral (0.1) the servo keeps pace, within the 2 % of check_run.
 TEST(BiaxialRun, LateralServoKeepsPaceWithDilationSeed6) {
   check_run(run(Boundary::kParticles, 6), Boundary::kParticles);
   check_run(run(Boundary::kWalls, 6), Boundary::kWalls);

@@ -210,14 +210,12 @@ TEST(Screen, HoldsForTheEdgeSmoothedRecovery) {
     o.edge_smoothing = true;
     o.stress_recovery =
         body % 2 == 0 ? fem::StressRecovery::kEdgeMean : fem::StressRecovery::kEdgeAreaWeighted;
-    // The zone at a random offset. (Centred, it once held body 5's vertex, which the mesher then
-    // duplicated a few ulps off: fixed in fem/mesh.cpp, tested by Mesh.ZoneOverABodyVertexMeshesCleanly.)
+    // The zone at a random offset (a zone over a body vertex is Mesh.ZoneOverABodyVertexMeshesCleanly's).
     if (body % 4 == 1)
       o.mesh.zones.push_back({rectangle(0.003, 0.02, {rng.uniform(-0.002, 0.002), 0.0}), 0.25});
   });
   if (HasFatalFailure()) return;
   EXPECT_GT(tally.breaks, 50) << "too few breaks: the test would prove little";
-  // 975 of 3600 here (2026-12-14).
   EXPECT_GT(tally.screened, tally.checks / 8) << "the screen hardly ever works";
   std::printf("screened %ld of %ld checks\n", tally.screened, tally.checks);
 }

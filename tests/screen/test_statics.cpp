@@ -86,7 +86,6 @@ TEST(ScreenStatics, BoundCoversTheSolvedForcesAndStaysClose) {
     }
   }
   EXPECT_GT(applied, 300) << "the statics level hardly applied: the test would prove little";
-  // 97 of 120 here (2026-12-14).
   EXPECT_GT(tight, 7 * early / 10) << "the bound is far looser than the solved change";
   std::printf("applied %d times; in the first ten steps %d times, within 1.5x of the solved change %d\n",
               applied, early, tight);
