@@ -106,9 +106,10 @@ def test_load_sweep_cases_aggregates_and_runs(study):
     rows = csv_rows(os.path.join(study, "sweep.csv"))
     assert list(s.cases["case"]) == [r["case"] for r in rows]
     assert s.keys == ["sample.n_particles", "test.axial_strain_max", "output.vtk_every",
-                      "test.confining_pressure", "sample.seed"]
-    assert list(s.aggregates["configuration"]) == ["confining_pressure=1MPa", "confining_pressure=2MPa"]
-    assert list(s.cases["configuration"]) == ["confining_pressure=1MPa"] * 3 + ["confining_pressure=2MPa"] * 3
+                      "test.confining_pressure", "breakage.enabled", "sample.seed"]
+    configs = ["confining_pressure={}MPa_enabled={}".format(p, b) for p in (1, 2) for b in ("true", "false")]
+    assert list(s.aggregates["configuration"]) == configs
+    assert list(s.cases["configuration"]) == [c for c in configs for _ in range(3)]
     assert sorted(s.runs) == sorted(r["case"] for r in rows)
     assert s.runs[rows[0]["case"]].summary["seed"] == 1
     # The aggregates against the cases, computed here: mean, sd and t(0.975, 2) = sqrt(2 .95² / (1 - .95²)).

@@ -135,27 +135,32 @@ def test_force_chains_scaled_to_each_picture(run):
     assert "normal force: width ∝ force, scaled to each picture's largest" in legend
 
 
-def test_shear_gif_is_large_with_many_frames(run, tmp_path):
-    from PIL import Image
-
-    n = assembly.animation(run, str(tmp_path / "shear.gif"))
-    # Every snapshot of the shear stage (strain_at is NaN outside it), and those nearest its ends.
-    in_shear = [s for s in run.snapshots if np.isfinite(assembly.strain_at(run.history, s.time_s))]
-    assert len(in_shear) <= n <= len(in_shear) + 2
-    assert n > 12
-    with Image.open(tmp_path / "shear.gif") as im:
-        assert im.size[0] >= 800 and im.size[1] >= 800
-        assert im.n_frames == n
-
-
-def test_talus_plot_draws_every_figure_into_a_folder_with_awkward_characters(demo, tmp_path):
-    # `talus plot` finds the package itself (no PYTHONPATH given) and passes the path unquoted.
-    copy = tmp_path / "it's a run"
+@pytest.fixture(scope="module")
+def plotted(demo, tmp_path_factory):
+    """`talus plot` of a copy of the demo in a folder with awkward characters (drawn once: the GIF alone
+    takes most of the time): the program finds the package itself (no PYTHONPATH given) and passes the
+    path unquoted."""
+    copy = tmp_path_factory.mktemp("plotted") / "it's a run"
     shutil.copytree(demo, copy)
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "TALUS_PYTHON_DIR")}
     r = subprocess.run([TALUS, "plot", str(copy)], capture_output=True, text=True, env=env)
     assert r.returncode == 0, r.stderr
-    names = sorted(os.listdir(copy / "figures"))
+    return copy
+
+
+def test_shear_gif_is_large_with_many_frames(run, plotted):
+    from PIL import Image
+
+    # Every snapshot of the shear stage (strain_at is NaN outside it), and those nearest its ends.
+    in_shear = [s for s in run.snapshots if np.isfinite(assembly.strain_at(run.history, s.time_s))]
+    with Image.open(plotted / "figures" / "shear.gif") as im:
+        assert im.size[0] >= 800 and im.size[1] >= 800
+        assert len(in_shear) <= im.n_frames <= len(in_shear) + 2
+        assert im.n_frames > 12
+
+
+def test_talus_plot_draws_every_figure_into_a_folder_with_awkward_characters(plotted):
+    names = sorted(os.listdir(plotted / "figures"))
     assert names == sorted(["energy.png", "biaxial_stress_strain.png", "biaxial_stress_ratio.png",
                             "biaxial_volumetric_breakage.png", "biaxial_paths.png", "grading.png",
                             "assembly_start.png", "assembly_peak.png", "assembly_end.png", "shear.gif",

@@ -6,21 +6,14 @@ import numpy as np
 import pytest
 
 import talus
-from conftest import EXAMPLES, talus as run_talus
 from talus.plot import common, draw_sweep
 from talus.plot import sweep as sw
 
 
 @pytest.fixture(scope="module")
-def study(tmp_path_factory):
-    """Two pressures, with and without breakage, three seeds each: 12 cases of 40 particles (about 6 s)."""
-    d = tmp_path_factory.mktemp("sweep")
-    (d / "s.toml").write_text(
-        'base = "{}"\n[set]\n"sample.n_particles" = 60\n"test.axial_strain_max" = 0.02\n"output.vtk_every" = 0\n'
-        '[vary]\n"test.confining_pressure" = ["1 MPa", "2 MPa"]\n"breakage.enabled" = [true, false]\n'
-        '"sample.seed" = [1, 2, 3]\n'.format(os.path.join(EXAMPLES, "demo.toml")))
-    run_talus("sweep", str(d / "s.toml"), "--out", str(d / "out"), "--jobs", "2", "--quiet")
-    return sw.Study(talus.load_sweep(d / "out"))
+def study(study):
+    """conftest's sweep: two pressures, with and without breakage, three seeds each."""
+    return sw.Study(talus.load_sweep(study))
 
 
 def test_groups_are_named_by_what_varies(study):
