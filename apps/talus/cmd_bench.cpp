@@ -35,6 +35,9 @@ std::vector<Scenario> scenarios() {
       {"biaxial-wb-500",
        "500 particles at 2 MPa: step cost with a breakage check of every particle vs DEM only",
        [](int t) { return talus::app::run_breakage_bench(500, t, 200); }},
+      {"biaxial-nb-500",
+       "a whole 500-particle biaxial test without breakage, at the current and the previous rate and damping",
+       [](int t) { return talus::app::run_biaxial_nb_bench(t); }},
   };
 }
 

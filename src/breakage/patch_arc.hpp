@@ -28,7 +28,8 @@ struct PatchArc {
 // The patch of a contact, for fem::Boundary::add_arc_patch(lc, s0, s1).
 PatchArc patch_arc(const fem::BodyModel& model, const ContactLoad& c);
 // patch_arc() of every contact, in contact order.
-void patch_arcs(const fem::BodyModel& model, std::span<const ContactLoad> contacts, std::vector<PatchArc>& arcs);
+void patch_arcs(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                std::vector<PatchArc>& arcs);
 
 // patch_arc()'s pieces, for a faster placement that must give the same arcs bit for bit (screen/
 // patch_hint.hpp); inline, as every contact of every check goes through them.

@@ -39,10 +39,10 @@ bool slot_range(const fem::BodyModel& model, PatchArc a, double& lo, double& hi,
   return nb >= 4 && hi - lo < 0.5 * p && count <= nb;
 }
 
-// What the pins' exact patches give (docs/screen.md, "Level 1", points 4 and 5), from their weights over their slots' ranges: per pin
-// sum_k w_k u_T,k, sum_k w_k u_f,k and sum_k w_k top_k, and of the tie T^ = spread(P_1, e) -
-// spread(P_2, e): T^ . T_r and sum_p sum_k w_pk^2, which is |T^|^2 when the pins share no node and more
-// when they do (the weights are >= 0), so a bound on |dT| either way.
+// What the pins' exact patches give (docs/screen.md, "Level 1", points 4 and 5), from their weights over
+// their slots' ranges: per pin sum_k w_k u_T,k, sum_k w_k u_f,k and sum_k w_k top_k, and of the tie T^ =
+// spread(P_1, e) - spread(P_2, e): T^ . T_r and sum_p sum_k w_pk^2, which is |T^|^2 when the pins share no
+// node and more when they do (the weights are >= 0), so a bound on |dT| either way.
 struct PinSums {
   Vec2 u[2], uf[2];
   double w_top[2] = {0.0, 0.0};
@@ -134,8 +134,8 @@ bool range_weights(const fem::BodyModel& model, PatchArc a, const ContactReferen
   return inside;
 }
 
-// The loads' sums (level 1, points 3-5): their total force and moment about the origin from their patch means,
-// sum_l F_l . U_l (and its magnitude), the bound's terms sum_l sum_k |d_l,k| top_k, sum_l |d_l|, and
+// The loads' sums (level 1, points 3-5): their total force and moment about the origin from their patch
+// means, sum_l F_l . U_l (and its magnitude), the bound's terms sum_l sum_k |d_l,k| top_k, sum_l |d_l|, and
 // their stress scale sum_l |F_l| W_l.
 struct LoadSums {
   Vec2 total{};

@@ -66,10 +66,10 @@ void remember_contacts(const fem::BodyModel& model, const Bounds& bounds,
                        std::span<const breakage::PatchArc> arcs, const breakage::Scratch& scratch,
                        const std::vector<double>& gb, const PinnedReference& pins, ContactReference& ref);
 
-// The bound of docs/screen.md ("Level 1") for the current contacts and their patch arcs: when the level applies, true with q the bound
-// on sum_k |f^_k - f_r,k| top_k (Pa) and scale a bound on the stress scale of both states (Pa). The pins'
-// patches are tested as solve() would take them (fem::BodyModel::pinned_route_applies), without a load
-// case.
+// The bound of docs/screen.md ("Level 1") for the current contacts and their patch arcs: when the level
+// applies, true with q the bound on sum_k |f^_k - f_r,k| top_k (Pa) and scale a bound on the stress scale of
+// both states (Pa). The pins' patches are tested as solve() would take them
+// (fem::BodyModel::pinned_route_applies), without a load case.
 bool contact_bound(const fem::BodyModel& model, std::span<const breakage::ContactLoad> contacts,
                    std::span<const breakage::PatchArc> arcs, const PinnedReference& pins,
                    const ContactReference& ref, double& q, double& scale);

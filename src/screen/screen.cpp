@@ -187,10 +187,10 @@ bool too_few_possible(const fem::BodyModel& model, const Bounds& bounds, const B
 }
 
 // Points 1-6 of docs/screen.md: true when the current loads (the load case) provably leave fewer plastic
-// elements than a break needs. 0 also when the reference is due for renewal (docs/screen.md, "Renewal"). Levels, cheapest
-// first (after the contact level, level 1, which needs no load case): with two pins, the statics level's
-// bounds (statics.hpp), first their B_max against the budget slack (level 2: every element whose
-// slack covers B_max stays elastic, and the others are too few), then B_e of every element (level 3);
+// elements than a break needs. 0 also when the reference is due for renewal (docs/screen.md, "Renewal").
+// Levels, cheapest first (after the contact level, level 1, which needs no load case): with two pins, the
+// statics level's bounds (statics.hpp), first their B_max against the budget slack (level 2: every element
+// whose slack covers B_max stays elastic, and the others are too few), then B_e of every element (level 3);
 // without them, or when they do not settle it, the same two tests on the solved forces (levels 4 and 5).
 // `solved` says whether scratch.ws then holds solve()'s own boundary forces (supports, no inertia), from
 // which a full analysis can go on. Returns the level that proved it, 0 when none did.

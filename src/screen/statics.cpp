@@ -24,7 +24,8 @@ bool tie_of(const fem::BodyModel& model, const fem::LoadCase& lc, std::vector<do
   return true;
 }
 
-// Loads plus one statically admissible set of pin reactions (docs/screen.md, "Level 2", point 1; particular_reactions).
+// Loads plus one statically admissible set of pin reactions (docs/screen.md, "Level 2", point 1;
+// particular_reactions).
 void loads_and_particular_reactions(const fem::LoadCase& lc, Vec2 e, std::vector<double>& f) {
   Vec2 total{};
   double moment = 0.0;  // about the origin, N m

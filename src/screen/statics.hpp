@@ -68,12 +68,12 @@ bool two_pins(const fem::LoadCase& lc);
 void remember_pins(const fem::BodyModel& model, const fem::LoadCase& lc, const std::vector<double>& gb,
                    PinnedReference& ref);
 
-// The bound of docs/screen.md ("Level 2") for the current load case `lc` (two pins, pinned_route_applies) against the reference
-// forces `f_ref`: per touched node the bound |f~_k - f_r,k| + tau_max |T^_k| on its force change (into
-// ws.nodes and ws.change); b_max = the sum of those bounds times max_e b_ek, which bounds every element's
-// stress change (Pa); and the stress scale of both states sum_k (|f^_k| + |f_r,k|) max_e b_ek (Pa, for
-// the rounding margin). Returns false when the level does not apply (no reference pins, pins too close,
-// the tie's energy not bounded away from 0). Only the nodes that either state touches are visited, in
+// The bound of docs/screen.md ("Level 2") for the current load case `lc` (two pins, pinned_route_applies)
+// against the reference forces `f_ref`: per touched node the bound |f~_k - f_r,k| + tau_max |T^_k| on its
+// force change (into ws.nodes and ws.change); b_max = the sum of those bounds times max_e b_ek, which bounds
+// every element's stress change (Pa); and the stress scale of both states sum_k (|f^_k| + |f_r,k|) max_e b_ek
+// (Pa, for the rounding margin). Returns false when the level does not apply (no reference pins, pins too
+// close, the tie's energy not bounded away from 0). Only the nodes that either state touches are visited, in
 // ascending order (the sums are those of a loop over every node).
 bool tie_bound(const fem::BodyModel& model, const Bounds& bounds, const fem::LoadCase& lc,
                const std::vector<double>& f_ref, const PinnedReference& ref, StaticsScratch& ws,
