@@ -10,7 +10,7 @@
 //               forces load its own finite element model (a mesh of about 200 constant-strain triangles,
 //               built once); the elements are rated by the Hoek-Brown criterion for intact rock, and once
 //               the plastic share Rat reaches its critical value the particle splits in two along the
-//               line fitted through its plastic elements (METHOD.md sections 3 and 5-9). The example
+//               line fitted through its plastic elements (docs/method.md and docs/fem.md). The example
 //               prints the platen force at the break and the two fragments.
 //
 //               It shows the library's API as a DEM run uses it: a dem::World of particles and walls,
@@ -70,7 +70,7 @@ int main(int argc, char* argv[]) {
   // 5. Breakage: the rock (Hoek-Brown: sigma_c = 300 MPa, m_b = 25, s = 1, a = 0.5), the particle's FE
   //    model (200 elements, plane strain, E = 70 GPa, nu = 0.17), the criterion Rat >= 0.4 and the
   //    comminution limit (no fragment narrower than 0.5 mm). With `paper` supports the weaker of the two
-  //    contacts is pinned and the other rolls (METHOD.md section 5).
+  //    contacts is pinned and the other rolls (docs/fem.md).
   coupling::BreakageConfig breakage;
   breakage.enabled = true;
   breakage.model.elastic.thickness = thickness;

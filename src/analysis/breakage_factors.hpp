@@ -1,5 +1,5 @@
 #pragma once
-// Breakage factors of a grading (METHOD.md section 4): Marsal's Bg, Hardin's Br, Einav's Br*, and the
+// Breakage factors of a grading (docs/method.md): Marsal's Bg, Hardin's Br, Einav's Br*, and the
 // breakage percentage. Pure functions on plain data, no I/O.
 //
 // Hardin's and Einav's factors are areas between grading curves on a logarithmic size axis. The curves are
@@ -72,7 +72,7 @@ GradingCurve ultimate_gradation(std::span<const double> sieve_size_m, double d_m
 
 // Originals broken at least once: distinct origin_id of the particles with generation > 0.
 std::int64_t count_broken_originals(std::span<const std::int64_t> origin_id, std::span<const int> generation);
-// Breakage percentage (METHOD.md 4): originals broken at least once / initial count x 100 (0 if
+// Breakage percentage (docs/method.md): originals broken at least once / initial count x 100 (0 if
 // n_initial <= 0). Throws std::invalid_argument if the spans differ in length.
 double breakage_percent(std::span<const std::int64_t> origin_id, std::span<const int> generation,
                         std::int64_t n_initial);

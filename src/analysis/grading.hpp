@@ -1,5 +1,5 @@
 #pragma once
-// Sieving and grading curves (METHOD.md section 4). Pure functions on plain data, no I/O.
+// Sieving and grading curves (docs/method.md). Pure functions on plain data, no I/O.
 //
 // Conventions: sieve openings and grading curves are in ascending order of size (finest first, like
 // dem::GradationPoint). A particle of size d (its min Feret width, the width that fits through a slot) is

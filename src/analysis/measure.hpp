@@ -1,5 +1,5 @@
 #pragma once
-// Measurements of an assembly (METHOD.md section 4) used by the history and the pictures.
+// Measurements of an assembly (docs/method.md) used by the history and the pictures.
 #include <array>
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The assembly stress tensor of Rothenburg (METHOD.md section 4) and the scalars of the assembly state.
+// The assembly stress tensor of Rothenburg (docs/method.md) and the scalars of the assembly state.
 // Pure functions on plain data, with adapters that read a dem::World. No I/O.
 #include <optional>
 #include <span>
@@ -25,7 +25,7 @@ struct BranchForce {
 // sigma_ab = (1 / (A t)) sum_c sym(f_a l_b), compression positive, A the area (m^2) enclosed by the
 // boundary, t the thickness (m).
 // Sign: a compressive contact pushes the head body away from the tail, along the branch, so f . l > 0 and
-// the term is positive (compression positive without a minus sign; METHOD.md writes it the same way, with
+// the term is positive (compression positive without a minus sign; the reference writes it the same way, with
 // f the force of p on q and l = x_q - x_p). Two particles pressed together along x give sxx = F d / (A t).
 // Why the walls enter with l = c - x_i: the mean stress in particle p in equilibrium is
 // -(1/V_p) sum_c sym((c - x_p) (x) f_c) (forces on p, compression positive); summing over all particles,
@@ -64,7 +64,7 @@ inline double specific_volume(double e) {
   return 1.0 + e;
 }
 
-// The stress scalars of METHOD.md 4 / INTERFACE.md history.csv (Pa, compression positive):
+// The stress scalars of docs/method.md / INTERFACE.md history.csv (Pa, compression positive):
 // p = (s1 + 2 s3) / 3, q = s1 - s3, p2d = (s1 + s3) / 2, sin phi = (s1 - s3) / (s1 + s3) (0 if s1 + s3 <= 0).
 struct StressScalars {
   double sigma1 = 0;

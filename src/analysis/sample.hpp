@@ -1,10 +1,10 @@
 #pragma once
-// The outline of a biaxial sample and the stresses measured on it (METHOD.md section 4).
+// The outline of a biaxial sample and the stresses measured on it (docs/method.md).
 //
 // A sample is bounded by four rigid walls (protocols::BoxWall order: left, right, bottom, top), by a ring
 // of kinematic boundary particles (dem::Motion::kKinematic), or by a membrane between two platens
 // (dem/membrane.hpp). The outline of a walled sample is the box; that of a ring is the convex hull of the
-// ring particles' centroids, the area METHOD.md names ("the area enclosed by the boundary particle
+// ring particles' centroids, the area the reference names ("the area enclosed by the boundary particle
 // centroids"); that of a membrane sample is the polygon of the membrane's nodes, closed by the platens.
 // Pure measurement: no I/O, no control.
 #include "analysis/measure.hpp"
@@ -58,7 +58,7 @@ struct SampleReference {
   double area = 0;    // m^2
 };
 
-// What the boundary carries that the interior does not (METHOD.md 10: a boundary must confine without
+// What the boundary carries that the interior does not (docs/method.md: a boundary must confine without
 // forces of its own): the share of sigma_yy's Rothenburg sum that comes from contacts with the boundary
 // (a wall, or a ring member), and the largest such contact force against the 99th percentile of the
 // contact forces between free particles.

@@ -1,5 +1,5 @@
 #pragma once
-// Contact geometry and contact laws (METHOD.md section 3). The normal laws are small functions picked
+// Contact geometry and contact laws (docs/method.md). The normal laws are small functions picked
 // from one table by name; the tangential spring and the damping are separate units.
 #include <cstdint>
 #include <string_view>

@@ -1,5 +1,5 @@
 #pragma once
-// Particle generation and loose placement (METHOD.md section 2).
+// Particle generation and loose placement (docs/method.md).
 #include <cstdint>
 #include <vector>
 

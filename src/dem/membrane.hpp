@@ -1,5 +1,5 @@
 #pragma once
-// A flexible membrane, the lateral boundary of a biaxial sample (METHOD.md sections 3 and 10): two chains of
+// A flexible membrane, the lateral boundary of a biaxial sample (docs/method.md): two chains of
 // point-mass nodes joined by straight segments run along the sample's sides from the bottom platen to the
 // top one. The confining pressure loads every segment on its outer side (p L t along its inward normal, on
 // its current length L); an axial spring of small stiffness per segment (a latex sleeve) keeps the nodes

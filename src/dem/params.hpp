@@ -19,7 +19,7 @@ struct ContactParams {
 // What Cundall's local damping measures a free particle's velocity against: rest (the classical form), or
 // the world's boundary field v = diag(exx, eyy) (x - centre), the affine deformation the boundary imposes,
 // so that the damping resists the particles' fluctuations about the imposed deformation and not the
-// deformation itself (METHOD.md section 10).
+// deformation itself (docs/method.md).
 enum class DampingFrame { kRest, kBoundaryField };
 
 struct DemParams {

@@ -1,6 +1,6 @@
 #pragma once
 // Rigid walls (platens): lines whose solid side is behind the inward normal. A wall either moves with
-// a prescribed normal velocity or is driven by a stress servo (METHOD.md section 3).
+// a prescribed normal velocity or is driven by a stress servo (docs/method.md).
 #include "core/vec2.hpp"
 
 namespace talus::dem {

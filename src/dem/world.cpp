@@ -20,7 +20,7 @@ inline Vec2 point_velocity(const Particles& p, std::size_t i, Vec2 x) {
   return p.velocity[i] + cross(p.omega[i], x - p.position[i]);
 }
 
-// The contact laws of METHOD.md 3 on one contact (particle-particle or wall): normal spring plus viscous
+// The contact laws of docs/method.md on one contact (particle-particle or wall): normal spring plus viscous
 // damping (never attractive), tangential spring capped by Coulomb, total force on the second body.
 template <class C>
 void apply_contact_laws(C& c, NormalLawFn law, const ContactParams& cp, Vec2 ft_old, Vec2 v_rel, double m_eff,

@@ -246,7 +246,7 @@ class World {
   std::int64_t next_id_ = 0;
 };
 
-// Time step of METHOD.md section 3: c * 2 sqrt(m_min / kn) over the free particles.
+// Time step of docs/method.md: c * 2 sqrt(m_min / kn) over the free particles.
 double critical_time_step(const Particles& p, const DemParams& params);
 
 }  // namespace talus::dem

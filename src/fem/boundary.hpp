@@ -1,6 +1,6 @@
 #pragma once
 // The boundary of a body's mesh, parametrised by arc length s in [0, perimeter), counter-clockwise from
-// boundary node 0, and the patches that spread a contact's load over it (METHOD.md section 5: a uniform
+// boundary node 0, and the patches that spread a contact's load over it (docs/fem.md: a uniform
 // traction over the contact zone, as consistent nodal forces).
 #include <span>
 #include <vector>

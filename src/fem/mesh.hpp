@@ -1,5 +1,5 @@
 #pragma once
-// Quality triangulation of a convex body into 3-node triangles (the CST mesh of METHOD.md section 5).
+// Quality triangulation of a convex body into 3-node triangles (the CST mesh of docs/fem.md).
 // Weak zones are inserted as constraints so that their outlines are element edges, and every element
 // records the zone it belongs to. Lengths in m.
 #include <array>

@@ -1,6 +1,6 @@
 #pragma once
 // Stress at the interface: the FE works tension positive; everything user-facing (and the Hoek-Brown
-// criterion) is compression positive with sigma1 >= sigma3 in plane (METHOD.md section 1).
+// criterion) is compression positive with sigma1 >= sigma3 in plane (docs/method.md).
 #include <cmath>
 
 namespace talus::fem {

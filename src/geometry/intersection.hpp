@@ -1,7 +1,7 @@
 #pragma once
 // Overlap of two convex polygons, and of a convex polygon with a half-plane (a rigid wall).
-// This is the narrow phase of the DEM: its result is everything the contact law of METHOD.md
-// section 3 needs (overlap area and centroid, and the two points where the boundaries cross).
+// This is the narrow phase of the DEM: its result is everything the contact law of docs/method.md
+// needs (overlap area and centroid, and the two points where the boundaries cross).
 #include <span>
 
 #include "core/vec2.hpp"

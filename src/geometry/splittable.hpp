@@ -1,6 +1,6 @@
 #pragma once
 // Whether a convex polygon can be cut by a straight line into two parts that both reach a minimum
-// width (the breakage veto's comminution limit, METHOD.md section 9): a certificate, decided once per
+// width (the breakage veto's comminution limit, docs/fem.md): a certificate, decided once per
 // shape, that lets the DEM stop analysing a particle no cut could ever split.
 #include <span>
 

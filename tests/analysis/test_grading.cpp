@@ -1,4 +1,4 @@
-// Sieve series and sieving (METHOD.md 4) against hand calculation.
+// Sieve series and sieving (docs/method.md) against hand calculation.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Hoek-Brown strength, safety factors and modes, friction angle: METHOD.md section 6 worked values.
+// Hoek-Brown strength, safety factors and modes, friction angle: docs/fem.md worked values.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,7 +16,7 @@ const HoekBrown kRef{300e6, 25.0, 1.0, 0.5};
 
 TEST(HoekBrown, WorkedStrengthValues) {
   EXPECT_NEAR(tensile_strength(kRef) / kMPa, -12.0, 1e-12);
-  // METHOD.md: sigma3 = 0 -> 300, 5 -> 362.071, 20 -> 509.898 MPa (printed to 3 decimals)
+  // docs/fem.md: sigma3 = 0 -> 300, 5 -> 362.071, 20 -> 509.898 MPa (printed to 3 decimals)
   EXPECT_NEAR(strength_sigma1(kRef, 0.0) / kMPa, 300.0, 1e-9);
   EXPECT_NEAR(strength_sigma1(kRef, 5 * kMPa) / kMPa, 362.071, 5e-4);
   EXPECT_NEAR(strength_sigma1(kRef, 20 * kMPa) / kMPa, 509.898, 5e-4);

@@ -1,4 +1,4 @@
-// Particle generation and placement (METHOD.md section 2).
+// Particle generation and placement (docs/method.md).
 #include <gtest/gtest.h>
 
 #include "dem/generation.hpp"

@@ -1,4 +1,4 @@
-// Assemblies: deposition under gravity, Newton's third law, wall squeeze and servo (METHOD.md 3).
+// Assemblies: deposition under gravity, Newton's third law, wall squeeze and servo (docs/method.md).
 #include <gtest/gtest.h>
 
 #include <omp.h>

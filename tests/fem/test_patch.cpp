@@ -1,4 +1,4 @@
-// Patch test, elastic displacements and equilibrium of loads and reactions (METHOD.md section 11).
+// Patch test, elastic displacements and equilibrium of loads and reactions (docs/validation.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
