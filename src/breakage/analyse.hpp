@@ -47,7 +47,7 @@ struct Scratch {
   fem::Workspace ws;
   ElementState elements;
   std::vector<Vec2> points;                 // plastic centroids
-  std::vector<double> weights;              // 1 / SF
+  std::vector<double> weights;              // 1 / max(SF, weight_floor)
   std::vector<int> plastic;                 // their element indices
   std::vector<std::uint64_t> plastic_mask;  // bit e: element e is plastic (decide's collection pass)
   std::vector<int> order;                   // the contacts by force (stable_order_by_force)

@@ -53,11 +53,13 @@ int first_smallest(int n, const double* sf) {
   return first;
 }
 
-// The plastic elements (SF < 1) in ascending order, with their centroids and weights 1 / SF: a
+// The plastic elements (SF < 1) in ascending order, with their centroids and weights
+// 1 / max(SF, weight_floor) (METHOD.md section 8): a
 // branch-free pass marks them in a bit mask, and only the marked ones are visited (a branch per element
 // mispredicts at every plastic one, and a branch-free compaction chains every store to the previous
 // comparison).
-void collect_plastic(const fem::BodyModel& model, const double* __restrict sf, Scratch& scratch) {
+void collect_plastic(const fem::BodyModel& model, const double* __restrict sf, double weight_floor,
+                     Scratch& scratch) {
   const int ne = model.n_elements();
   const int nw = (ne + 63) / 64;
   std::vector<std::uint64_t>& mask = scratch.plastic_mask;
@@ -83,7 +85,7 @@ void collect_plastic(const fem::BodyModel& model, const double* __restrict sf, S
     for (std::uint64_t m = bits[w]; m != 0; m &= m - 1) {
       const int e = 64 * w + std::countr_zero(m);
       points[k] = centroids[e];
-      weights[k] = 1.0 / sf[e];
+      weights[k] = 1.0 / std::max(sf[e], weight_floor);
       plastic[k] = e;
       ++k;
     }
@@ -109,7 +111,7 @@ int evaluate_elements(const fem::BodyModel& model, const BreakageParams& params,
                    Power{params.rock.a}, es);
   // Then the smallest SF, then the plastic elements, each in its own pass.
   const int first = first_smallest(ne, es.sf.data());
-  collect_plastic(model, es.sf.data(), scratch);
+  collect_plastic(model, es.sf.data(), params.weight_floor, scratch);
   return first;
 }
 

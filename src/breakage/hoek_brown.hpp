@@ -20,7 +20,7 @@ struct HoekBrown {
 enum class FailureMode { kNone, kTensile, kShear };
 const char* to_string(FailureMode mode);
 
-// Lower bound on every safety factor, so that the line-fit weights 1/SF stay finite.
+// Lower bound on every reported safety factor (the line fit bounds its weights further: weight_floor).
 inline constexpr double kSafetyFloor = 1e-3;
 
 // Tensile strength sigma_t = -s sigma_c / m_b (negative: a tension), Pa.

@@ -19,6 +19,11 @@ struct BreakageParams {
   double rat_f = 0.4;          // critical Rat
   double ind_f = 1.0;          // critical Ind (METHOD.md gives no default; 1.0 is this code's choice)
   bool count_by_area = false;  // Rat and Ind by element area instead of element count
+  // The line fit's weights are 1 / max(SF, weight_floor) (METHOD.md section 8): no plastic element
+  // outweighs another by more than 1 / weight_floor. Elements in the thin band just above the tensile
+  // cut-off have a shear SF near 0 (the reported SF is floored at kSafetyFloor = 1e-3 only), and with
+  // weights 1 / SF a handful of them would decide the line alone. In (0, 1].
+  double weight_floor = 0.1;
   FrictionStress friction_stress = FrictionStress::kElement;
 };
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "coupling/body_loads.hpp"
 #include "geometry/split.hpp"
 #include "geometry/splittable.hpp"
 
@@ -92,8 +93,6 @@ std::vector<BreakEvent> Crusher::check(dem::World& world, double axial_strain) {
 
 void Crusher::gather(const dem::World& world) {
   const dem::Particles& p = world.particles();
-  const auto& contacts = world.contacts();
-  const auto& walls = world.wall_contacts();
   candidates_.clear();
   loads_.clear();
   for (std::uint32_t i = 0; i < p.size_n(); ++i) {
@@ -104,19 +103,8 @@ void Crusher::gather(const dem::World& world) {
     Record& r = record(p.id[i]);
     if (r.unmeshable) continue;
     if (skip_unsplittable_ && r.vetoed && never_splits(p, i, r)) continue;
-    // Its loads in the order of the contact lists (the order build_load_case's stable sort sees), in its
-    // body frame: x_body = R(-theta) (x - x_i).
-    const double c = std::cos(p.angle[i]), s = -std::sin(p.angle[i]);
-    auto local = [&](Vec2 x) { return rotate(x - p.position[i], c, s); };
-    auto add = [&](const dem::ContactGeometry& g, Vec2 force) {
-      loads_.push_back({local(g.point), rotate(force, c, s), local(g.zone_a), local(g.zone_b)});
-    };
     const auto begin = static_cast<std::uint32_t>(loads_.size());
-    for (const std::uint32_t k : view.contacts) {
-      const dem::Contact& ct = contacts[k];
-      add(ct.geom, ct.j == i ? ct.force : -ct.force);  // the force on j; on i its opposite
-    }
-    for (std::uint32_t k = view.wall_begin; k < view.wall_end; ++k) add(walls[k].geom, walls[k].force);
+    append_body_loads(world, i, loads_);
     candidates_.push_back({i, p.id[i], begin, count, r.body.get()});
   }
 }

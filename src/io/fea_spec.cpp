@@ -138,6 +138,7 @@ void read_breakage(TomlView b, FeaSpec& spec) {
   p.rat_f = b.number("rat_f", Dim::kFraction, 0.4, {0.0, 1.0, false, true});
   p.ind_f = b.number("ind_f", Dim::kNone, 1.0, Range::non_negative());
   p.count_by_area = b.boolean("count_by_area", false);
+  p.weight_floor = b.number("weight_floor", Dim::kNone, 0.1, {0.0, 1.0, false, true});
   p.friction_stress = b.choice("friction_sigma3", {"element", "zero"}, "element") == "zero"
                           ? breakage::FrictionStress::kZero
                           : breakage::FrictionStress::kElement;
