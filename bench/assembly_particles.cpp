@@ -100,10 +100,13 @@ void weights(std::vector<Particle>& ps, const breakage::BreakageParams& base) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];
   };
-  auto largest = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); };
-  std::printf("# particles analysed %zu, with a line %d, first plastic element at the SF floor %d\n", ps.size(),
-              lined, at_floor);
-  std::printf("# breaking (the run's criterion) %d, of which with a changed line %d\n", breaking, breaking_moved);
+  auto largest = [](const std::vector<double>& v) {
+    return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+  };
+  std::printf("# particles analysed %zu, with a line %d, first plastic element at the SF floor %d\n",
+              ps.size(), lined, at_floor);
+  std::printf("# breaking (the run's criterion) %d, of which with a changed line %d\n", breaking,
+              breaking_moved);
   std::printf("# lines changed %d; angle change median %.2f deg, largest %.2f deg, above 5 deg %d\n", moved,
               median(angles), largest(angles), turned5);
   for (int k = 0; k < 2; ++k)

@@ -83,7 +83,8 @@ struct Deviation {
   double angle = 0.0, offset = 0.0;
 };
 Deviation deviation(const Line& l) {
-  return {std::asin(std::min(1.0, std::abs(l.direction.x))) * 180.0 / kPi, std::abs(cross(l.direction, -l.point))};
+  return {std::asin(std::min(1.0, std::abs(l.direction.x))) * 180.0 / kPi,
+          std::abs(cross(l.direction, -l.point))};
 }
 
 // The line's deviation at nine loads from the centre's onset of failure to twice it.
@@ -121,7 +122,8 @@ TEST(LineWeights, WithoutTheFloorAFewBandElementsTurnTheLine) {
   // The same loads with weights up to 1000 (the SF floor): at 1200 elements some line leaves the bounds.
   const std::vector<Deviation> dev = deviations(disc(1200), kSafetyFloor);
   double worst_angle = 0.0, worst_offset = 0.0;
-  for (const Deviation& d : dev) worst_angle = std::max(worst_angle, d.angle), worst_offset = std::max(worst_offset, d.offset);
+  for (const Deviation& d : dev)
+    worst_angle = std::max(worst_angle, d.angle), worst_offset = std::max(worst_offset, d.offset);
   EXPECT_GT(worst_angle, 10.0);
   EXPECT_GT(worst_offset, kD / 20);
 }
