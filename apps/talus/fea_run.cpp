@@ -172,8 +172,9 @@ FeaOutcome run_fea(const io::FeaSpec& spec) {
     return out;
   }
   breakage::BreakageParams params = spec.breakage;
-  params.support =
-      spec.support == io::FeaSupport::kPaper ? breakage::Support::kPaper : breakage::Support::kEquilibrium;
+  params.support = spec.support == io::FeaSupport::kPaper         ? breakage::Support::kPaper
+                   : spec.support == io::FeaSupport::kPaperRoller ? breakage::Support::kPaperRoller
+                                                                  : breakage::Support::kEquilibrium;
   const auto contacts = contacts_of(spec, m);
   out.decision = breakage::analyse(m, contacts, params, out.scratch);
   if (!out.decision.analysed) throw InputError({spec.file, 0, "load"}, "the loads leave nothing to analyse");
@@ -225,7 +226,8 @@ nlohmann::ordered_json fea_result_json(const io::FeaSpec& spec, const FeaOutcome
   j["min_sf_element"] = d.first.element >= 0 ? first(d.first) : nlohmann::ordered_json(nullptr);
   j["load_sum_n"] = vec(d.load_sum);
   // What the spec applies, for the figure: each load at the boundary point it acts on, and the given
-  // supports (the `paper` and `equilibrium` supports are chosen by the analysis from the loads).
+  // supports (the `paper`, `paper-roller` and `equilibrium` supports are chosen by the analysis from the
+  // loads).
   j["loads"] = nlohmann::ordered_json::array();
   for (const io::FeaLoad& l : spec.loads)
     j["loads"].push_back({{"at", vec(out.model->boundary().point(out.model->boundary().arc_position(l.at)))},

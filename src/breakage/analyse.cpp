@@ -99,6 +99,22 @@ void stable_order_by_force(std::span<const ContactLoad> contacts, std::vector<in
 
 namespace {
 
+// Two contacts, with either paper support: the weaker pinned, the other a roller.
+void build_pin_and_contact_roller(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                                  std::span<const PatchArc> arcs, const std::vector<int>& order,
+                                  fem::LoadCase& lc) {
+  const ContactLoad& roller = contacts[order[1]];
+  const int pp = contact_patch(model, arcs, order[0], lc);
+  lc.constraints.push_back({pp, {1.0, 0.0}});
+  lc.constraints.push_back({pp, {0.0, 1.0}});
+  // The roller is free along the contact normal, where its normal force is applied, and held along the
+  // tangent; its tangential force is replaced by the reaction.
+  const Vec2 t = contact_tangent(model, roller);
+  const int pr = contact_patch(model, arcs, order[1], lc);
+  lc.loads.push_back({pr, roller.force - dot(roller.force, t) * t});
+  lc.constraints.push_back({pr, t});
+}
+
 void build_paper(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
                  std::span<const PatchArc> arcs, std::vector<int>& order, fem::LoadCase& lc) {
   lc.clear();
@@ -106,16 +122,7 @@ void build_paper(const fem::BodyModel& model, std::span<const ContactLoad> conta
   // The weakest contacts are pinned: pinning the strongest would delete the body's main load path.
   stable_order_by_force(contacts, order);
   if (n == 2) {
-    const ContactLoad& roller = contacts[order[1]];
-    const int pp = contact_patch(model, arcs, order[0], lc);
-    lc.constraints.push_back({pp, {1.0, 0.0}});
-    lc.constraints.push_back({pp, {0.0, 1.0}});
-    // The roller is free along the contact normal, where its normal force is applied, and held along the
-    // tangent; its tangential force is replaced by the reaction.
-    const Vec2 t = contact_tangent(model, roller);
-    const int pr = contact_patch(model, arcs, order[1], lc);
-    lc.loads.push_back({pr, roller.force - dot(roller.force, t) * t});
-    lc.constraints.push_back({pr, t});
+    build_pin_and_contact_roller(model, contacts, arcs, order, lc);
     return;
   }
   for (int k = 0; k < n; ++k) {
@@ -127,6 +134,31 @@ void build_paper(const fem::BodyModel& model, std::span<const ContactLoad> conta
       lc.loads.push_back({pa, contacts[order[k]].force});
     }
   }
+}
+
+// The same two contacts as `paper`: the weakest pinned in both directions, the second weakest on a
+// roller free along the line from the pin's patch mean to its own and held across it, so that the three
+// reactions follow from statics alone (moments about the pin give the roller's, the net force the pin's).
+// Pins at one place leave no line: the roller is then held along x, which leaves the rotation about the
+// pin free, and the solve reports the mechanism (and falls back to equilibrium).
+void build_paper_roller(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
+                        std::span<const PatchArc> arcs, std::vector<int>& order, fem::LoadCase& lc) {
+  lc.clear();
+  const int n = static_cast<int>(contacts.size());
+  stable_order_by_force(contacts, order);
+  if (n == 2) {
+    build_pin_and_contact_roller(model, contacts, arcs, order, lc);
+    return;
+  }
+  const int pp = contact_patch(model, arcs, order[0], lc);
+  const int pr = contact_patch(model, arcs, order[1], lc);
+  const Vec2 joining = lc.patches[pr].mean - lc.patches[pp].mean;
+  const Vec2 across = length_squared(joining) > 0.0 ? perp(normalized(joining)) : Vec2{1.0, 0.0};
+  lc.constraints.push_back({pp, {1.0, 0.0}});
+  lc.constraints.push_back({pp, {0.0, 1.0}});
+  lc.constraints.push_back({pr, across});
+  for (int k = 2; k < n; ++k)
+    lc.loads.push_back({contact_patch(model, arcs, order[k], lc), contacts[order[k]].force});
 }
 
 }  // namespace
@@ -149,18 +181,25 @@ bool has_load(std::span<const ContactLoad> contacts) {
 }
 
 bool loads_to_analyse(std::span<const ContactLoad> contacts, const BreakageParams& params) {
-  // Nothing to analyse when every force is zero (NaN forces go on), or with paper supports and fewer than
-  // two contacts to pin.
-  return has_load(contacts) && (params.support != Support::kPaper || contacts.size() >= 2);
+  // Nothing to analyse when every force is zero (NaN forces go on), or with paper supports (either) and
+  // fewer than two contacts to hold.
+  return has_load(contacts) && (params.support == Support::kEquilibrium || contacts.size() >= 2);
 }
 
 bool build_load_case(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
                      std::span<const PatchArc> arcs, const BreakageParams& params, Scratch& scratch) {
   if (!loads_to_analyse(contacts, params)) return false;
-  if (params.support == Support::kPaper)
-    build_paper(model, contacts, arcs, scratch.order, scratch.load_case);
-  else
-    build_equilibrium(model, contacts, arcs, scratch.load_case);
+  switch (params.support) {
+    case Support::kPaper:
+      build_paper(model, contacts, arcs, scratch.order, scratch.load_case);
+      break;
+    case Support::kPaperRoller:
+      build_paper_roller(model, contacts, arcs, scratch.order, scratch.load_case);
+      break;
+    case Support::kEquilibrium:
+      build_equilibrium(model, contacts, arcs, scratch.load_case);
+      break;
+  }
   return true;
 }
 
@@ -174,8 +213,8 @@ bool build_load_case(const fem::BodyModel& model, std::span<const ContactLoad> c
 BreakageDecision solve_and_decide(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
                                   const BreakageParams& params, Scratch& scratch) {
   fem::SolveStatus status = model.solve(scratch.load_case, scratch.ws);
-  const bool fallback = params.support == Support::kPaper && status != fem::SolveStatus::kOk;
-  if (fallback) {  // e.g. both pinned contacts at the same place
+  const bool fallback = params.support != Support::kEquilibrium && status != fem::SolveStatus::kOk;
+  if (fallback) {  // e.g. both held contacts at the same place
     patch_arcs(model, contacts, scratch.arcs);
     build_equilibrium(model, contacts, scratch.arcs, scratch.load_case);
     status = model.solve(scratch.load_case, scratch.ws);

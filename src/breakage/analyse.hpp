@@ -91,13 +91,13 @@ PatchArc chosen_arc(const fem::BodyModel& model, const PatchCandidates& k, bool 
 bool has_load(std::span<const ContactLoad> contacts);
 
 // The contacts' order in a stable sort by the squared force (ties keep the contact order): `paper`
-// pins the first two.
+// pins the first two, `paper-roller` pins the first and rolls the second.
 void stable_order_by_force(std::span<const ContactLoad> contacts, std::vector<int>& order);
 
 struct BreakageDecision {
-  bool analysed = false;  // false: no loads, or fewer than two contacts with `paper` support
+  bool analysed = false;  // false: no loads, or fewer than two contacts with `paper` or `paper-roller`
   bool breaks = false;
-  bool support_fallback = false;  // paper supports were singular: analysed with equilibrium instead
+  bool support_fallback = false;  // paper(-roller) supports were singular: analysed with equilibrium
   int n_elements = 0;
   int n_plastic = 0;  // elements with SF < 1
   int n_crossed = 0;  // elements the breakage line passes through
@@ -114,11 +114,12 @@ BreakageDecision analyse(const fem::BodyModel& model, std::span<const ContactLoa
                          const BreakageParams& params, Scratch& scratch);
 
 // The two halves of analyse(). build_load_case() puts the contacts' loads and supports into
-// scratch.load_case (paper: the two weakest contacts pinned, or pin + roller; equilibrium: all loads and
-// the body's inertia), each contact's load over its patch arc (patch_arcs, or `arcs` when given: one per
+// scratch.load_case (paper: the two weakest contacts pinned, or pin + roller; paper-roller: the weakest
+// pinned, the second weakest on a roller along the line joining them; equilibrium: all loads and the
+// body's inertia), each contact's load over its patch arc (patch_arcs, or `arcs` when given: one per
 // contact, as patch_arc() places them), and returns false when there is nothing to analyse
-// (loads_to_analyse). solve_and_decide() solves that load case - paper falls back to equilibrium when its
-// supports are singular - and decides.
+// (loads_to_analyse). solve_and_decide() solves that load case - either paper support falls back to
+// equilibrium when its supports are singular - and decides.
 bool loads_to_analyse(std::span<const ContactLoad> contacts, const BreakageParams& params);
 bool build_load_case(const fem::BodyModel& model, std::span<const ContactLoad> contacts,
                      const BreakageParams& params, Scratch& scratch);

@@ -8,6 +8,7 @@ namespace talus::breakage {
 
 enum class Support {
   kPaper,        // reference: the two weakest contacts pinned (two contacts: pin + roller), others loads
+  kPaperRoller,  // the same two: the weakest pinned, the other on a roller along the line joining them
   kEquilibrium,  // every contact a load, the net force and moment balanced by the body's inertia
 };
 enum class Criterion { kRat, kInd, kBoth };

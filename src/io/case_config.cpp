@@ -147,7 +147,7 @@ void read_breakage_tables(TomlView& root, coupling::BreakageConfig& b, double th
                               ? fem::Plane::kStress
                               : fem::Plane::kStrain;
   read_formulation(fem, b.model);
-  const std::string support = fem.choice("support", {"paper", "equilibrium"}, "paper");
+  const std::string support = fem.choice("support", {"paper", "paper-roller", "equilibrium"}, "paper");
   fem.finish();
   b.model.stress_influence = true;  // every particle is checked every step: cache its influence data
   TomlView t = root.table("breakage");
@@ -163,7 +163,9 @@ void read_breakage_tables(TomlView& root, coupling::BreakageConfig& b, double th
     b.stages[k] = std::find(stages.begin(), stages.end(), names[k]) != stages.end();
   read_breakage(t, rock);
   b.params = rock.breakage;
-  b.params.support = support == "paper" ? breakage::Support::kPaper : breakage::Support::kEquilibrium;
+  b.params.support = support == "paper"          ? breakage::Support::kPaper
+                     : support == "paper-roller" ? breakage::Support::kPaperRoller
+                                                 : breakage::Support::kEquilibrium;
 }
 
 // A biaxial sample bounded by a ring of its own particles needs enough particles inside the ring. After

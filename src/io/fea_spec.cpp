@@ -17,6 +17,8 @@ const char* to_string(FeaSupport s) {
       return "equilibrium";
     case FeaSupport::kPaper:
       return "paper";
+    case FeaSupport::kPaperRoller:
+      return "paper-roller";
     case FeaSupport::kGiven:
       break;
   }
@@ -83,10 +85,11 @@ void read_fem(TomlView fem, FeaSpec& spec) {
   m.elastic.plane = fem.choice("plane", {"strain", "stress"}, "strain") == "stress" ? fem::Plane::kStress
                                                                                     : fem::Plane::kStrain;
   read_formulation(fem, m);
-  const std::string sup = fem.choice("support", {"given", "equilibrium", "paper"}, "given");
-  spec.support = sup == "paper"         ? FeaSupport::kPaper
-                 : sup == "equilibrium" ? FeaSupport::kEquilibrium
-                                        : FeaSupport::kGiven;
+  const std::string sup = fem.choice("support", {"given", "equilibrium", "paper", "paper-roller"}, "given");
+  spec.support = sup == "paper"          ? FeaSupport::kPaper
+                 : sup == "paper-roller" ? FeaSupport::kPaperRoller
+                 : sup == "equilibrium"  ? FeaSupport::kEquilibrium
+                                         : FeaSupport::kGiven;
   fem.finish();
 }
 
@@ -193,9 +196,13 @@ FeaSpec read_spec(TomlDocument doc) {
   if (spec.loads.empty()) root.fail("load", "no [[load]] given", "at least one [[load]] table");
   if (spec.support == FeaSupport::kGiven && spec.fixes.empty())
     root.fail("support", "fem.support = \"given\" but no [[support]] given",
-              "[[support]] tables, or fem.support = \"equilibrium\" | \"paper\"");
-  if (spec.support == FeaSupport::kPaper && spec.loads.size() < 2)
-    root.fail("load", "fem.support = \"paper\" needs at least two loads (contacts)", "two or more [[load]]");
+              "[[support]] tables, or fem.support = \"equilibrium\" | \"paper\" | \"paper-roller\"");
+  if ((spec.support == FeaSupport::kPaper || spec.support == FeaSupport::kPaperRoller) &&
+      spec.loads.size() < 2)
+    root.fail(
+        "load",
+        fmt::format("fem.support = \"{}\" needs at least two loads (contacts)", to_string(spec.support)),
+        "two or more [[load]]");
   root.finish();
   return spec;
 }

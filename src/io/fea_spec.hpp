@@ -10,7 +10,7 @@
 
 namespace talus::io {
 
-enum class FeaSupport { kGiven, kEquilibrium, kPaper };
+enum class FeaSupport { kGiven, kEquilibrium, kPaper, kPaperRoller };
 const char* to_string(FeaSupport s);
 
 struct FeaLoad {

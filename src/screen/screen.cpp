@@ -252,6 +252,8 @@ void remember(const fem::BodyModel& model, const Bounds& bounds, std::span<const
     return;
   }
   remember_pins(model, a.load_case, ref.gb, ref.pins);
+  // The contact level is for `paper`'s two pins (contacts.hpp); a paper-roller reference has no pins
+  // (two_pins), so it is screened from its solved forces only.
   if (params.support == breakage::Support::kPaper && !d.support_fallback)
     remember_contacts(model, bounds, contacts, scratch.arcs, a, ref.gb, ref.pins, ref.contacts);
 }

@@ -13,8 +13,9 @@
 //    the sum of the balancing body forces, and it is zero for a self-equilibrated set). So
 //    sigma^_e - sigma_e = sum_k S_ek (f^_k - f_k), where S_ek (3 x 2) is the stress at element e per unit
 //    force at boundary node k, and |sigma^_e - sigma_e| <= B_e = sum_k |f^_k - f_k| b_ek, with b_ek >=
-//    max_{|u|=1} |S_ek u| cached with the body model (screen::Bounds). Whatever pins `paper`
-//    chooses, this holds: the supports only decide the reactions, and the reactions are part of f.
+//    max_{|u|=1} |S_ek u| cached with the body model (screen::Bounds). Whatever the supports (the pins
+//    `paper` chooses, `paper-roller`'s pin and roller), this holds: the supports only decide the
+//    reactions, and the reactions are part of f.
 // 2. Eigenvalues are 1-Lipschitz in the spectral norm (Weyl): |sigma^_e - sigma_e| <= B implies
 //    sigma1^ <= sigma1 + B and sigma3^ >= sigma3 - B (compression positive).
 // 3. Monotonicity of the criterion (a = 0.5). An element is not plastic iff sigma3 >= sigma_t and, when
@@ -46,7 +47,8 @@
 // (statics.hpp) bounds the change of every node's force without solving for the reactions: its
 // B_max against the budget slack (level 2), then B_e of every element summed at once over the nodes the
 // loads and pins touch (level 3). Without two pins, or when none settles it, the reactions are solved and
-// the same two tests run on the solved forces (levels 4 and 5).
+// the same two tests run on the solved forces (levels 4 and 5): the only levels for `paper-roller`, for
+// paper's pin and roller on two contacts, and (with the loads alone) for `equilibrium`.
 // Renewal. Whether a check is screened or analysed in full changes no decision, so when to renew the
 // reference (analyse in full, and keep that analysis) is a matter of speed alone. A reference that the
 // cheap levels no longer serve is renewed instead of being screened from at the costlier ones: when the

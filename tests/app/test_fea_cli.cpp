@@ -12,6 +12,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <utility>
 #include "scratch.hpp"
 
 namespace fs = std::filesystem;
@@ -90,6 +91,25 @@ TEST(FeaCli, EveryExampleRunsAndItsOutputsParse) {
     EXPECT_EQ(std::stoi(m[1]), ne + (j["line"].is_null() ? 0 : 1));
   }
   EXPECT_GE(n, 10);
+}
+
+TEST(FeaCli, TheParticleUnderItsThreeSupports) {
+  // examples/fea/particle_*.toml: one particle and one set of contact forces under paper (two pins),
+  // paper-roller (a pin and a roller) and equilibrium supports. Rat as measured (METHOD.md section 5
+  // quotes 0.516, about 0.59 and 0.339).
+  const std::pair<const char*, double> cases[] = {
+      {"particle_paper", 0.516}, {"particle_paper_roller", 0.594}, {"particle_equilibrium", 0.339}};
+  for (const auto& [name, rat] : cases) {
+    const fs::path out = scratch(std::string("supports_") + name);
+    ASSERT_EQ(talus("fea " + std::string(TALUS_EXAMPLES) + "/fea/" + name + ".toml --out " + out.string() +
+                        " --quiet",
+                    out.string() + ".log"),
+              0)
+        << slurp(out.string() + ".log");
+    const auto j = nlohmann::json::parse(slurp(out / "result.json"));
+    EXPECT_NEAR(j["rat"].get<double>(), rat, 5e-4) << name;
+    EXPECT_FALSE(j["support_fallback"].get<bool>()) << name;
+  }
 }
 
 TEST(FeaCli, BeamBreaksAtMidSpanAndWeakZoneMovesTheLine) {

@@ -151,6 +151,23 @@ TEST(Crusher, ScreeningChangesNoDecision) {
   EXPECT_GT(screened.n_screened(), screened.n_analysed() / 2);
 }
 
+TEST(Crusher, ScreeningChangesNoDecisionWithThePaperRollerSupport) {
+  // The same lockstep with a pin and a roller: the screen settles checks from the solved forces only
+  // (levels 4 and 5), and the worlds stay bit-identical.
+  dem::World a = three_hexagons(), b = three_hexagons();
+  BreakageConfig config = reference_breakage();
+  config.params.support = breakage::Support::kPaperRoller;
+  Crusher screened(config), exact(config);
+  exact.set_screening(false);
+  const std::size_t events =
+      run_lockstep(a, b, screened, exact, 100000, [](int, std::size_t n) { return n >= 3; });
+  EXPECT_GE(events, 2U) << "too few breaks: the test would prove little";
+  EXPECT_EQ(a.state_hash(), b.state_hash());
+  EXPECT_EQ(screened.n_analysed(), exact.n_analysed());
+  EXPECT_GT(screened.n_screened(), 0);
+  for (int level = 1; level <= 3; ++level) EXPECT_EQ(screened.n_screened_at_level(level), 0) << level;
+}
+
 TEST(Crusher, UnsplittableParticlesAreNotAnalysedAgain) {
   // The same squeeze with a comminution limit so coarse that most splits are vetoed, in lockstep with
   // and without the skip of vetoed particles that no cut can split: the worlds and the events must stay

@@ -1,6 +1,8 @@
 // Case config loading: defaults, units, overrides, the resolved echo, and clear errors.
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include "io/case_config.hpp"
 #include "io/fea_spec.hpp"
 
@@ -97,6 +99,25 @@ TEST(CaseConfig, MissingFileIsAnInputError) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/case.toml: file not found"), std::string::npos);
   }
+}
+
+TEST(CaseConfig, SupportAndWeightFloorReachTheParameters) {
+  const LoadedCase plain = load_case_text("name = \"x\"\n", "case.toml", {});
+  EXPECT_EQ(plain.value.breakage.params.support, breakage::Support::kPaper);
+  EXPECT_EQ(plain.value.breakage.params.weight_floor, 0.1);
+  for (const auto& [name, support] : {std::pair{"paper", breakage::Support::kPaper},
+                                      std::pair{"paper-roller", breakage::Support::kPaperRoller},
+                                      std::pair{"equilibrium", breakage::Support::kEquilibrium}}) {
+    const LoadedCase c = load_case_text(
+        "[fem]\nsupport = \"" + std::string(name) + "\"\n[breakage]\nweight_floor = 0.25\n", "case.toml", {});
+    EXPECT_EQ(c.value.breakage.params.support, support) << name;
+    EXPECT_EQ(c.value.breakage.params.weight_floor, 0.25);
+  }
+  EXPECT_NE(
+      error_of("[fem]\nsupport = \"roller\"\n")
+          .find("fem.support: unknown value 'roller' (expected one of paper, paper-roller, equilibrium)"),
+      std::string::npos)
+      << error_of("[fem]\nsupport = \"roller\"\n");
 }
 
 TEST(CaseConfig, ElementFormulationKeysReachTheModel) {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 
 #include "core/rng.hpp"
 #include "fem/stress.hpp"
@@ -129,10 +130,11 @@ struct ScreenTally {
   // solved forces against the budget slack, solved forces per element
   long level[screen::kLevels] = {};
 };
+// `support`, when given, replaces the support that `body` selects.
 void screen_history(const fem::BodyModel& model, const screen::Bounds& bounds, int body, Rng& rng,
-                    ScreenTally& t) {
+                    ScreenTally& t, std::optional<Support> support) {
   BreakageParams params;
-  params.support = body % 3 == 2 ? Support::kEquilibrium : Support::kPaper;
+  params.support = support ? *support : body % 3 == 2 ? Support::kEquilibrium : Support::kPaper;
   params.criterion = body % 5 == 3 ? Criterion::kInd : body % 5 == 4 ? Criterion::kBoth : Criterion::kRat;
   params.count_by_area = body % 2 == 1;
   params.rat_f = body % 6 == 0 ? 0.1 : 0.4;
@@ -165,7 +167,8 @@ void screen_history(const fem::BodyModel& model, const screen::Bounds& bounds, i
 
 // screen_history over n random bodies, with the model options that `options(body, rng)` gives.
 template <class Options>
-ScreenTally screen_histories(std::uint64_t seed, int n, Options options) {
+ScreenTally screen_histories(std::uint64_t seed, int n, Options options,
+                             std::optional<Support> support = std::nullopt) {
   Rng rng(seed);
   ScreenTally tally;
   for (int body = 0; body < n; ++body) {
@@ -175,7 +178,7 @@ ScreenTally screen_histories(std::uint64_t seed, int n, Options options) {
     options(body, rng, o);
     screen::Bounds bounds;
     const fem::BodyModel model(random_body(rng), o, screen::Bounds::into(bounds));
-    screen_history(model, bounds, body, rng, tally);
+    screen_history(model, bounds, body, rng, tally, support);
     if (::testing::Test::HasFatalFailure()) break;
   }
   return tally;
@@ -220,6 +223,25 @@ TEST(Screen, HoldsForTheEdgeSmoothedRecovery) {
   // 975 of 3600 here (2026-12-14).
   EXPECT_GT(tally.screened, tally.checks / 8) << "the screen hardly ever works";
   std::printf("screened %ld of %ld checks\n", tally.screened, tally.checks);
+}
+
+// paper-roller: a pin and a roller hold the body, as paper's two-contact rule does, so the screen proves
+// skips only from the solved forces (levels 4 and 5, whose bounds hold whatever the supports); the
+// contact and statics levels are for two pins alone.
+TEST(Screen, HoldsForThePaperRollerSupport) {
+  const ScreenTally tally = screen_histories(
+      37, 12,
+      [](int body, Rng&, fem::BodyModelOptions& o) {
+        if (body % 4 == 1) o.mesh.zones.push_back({rectangle(0.003, 0.02), 0.25});
+      },
+      Support::kPaperRoller);
+  if (HasFatalFailure()) return;
+  EXPECT_GT(tally.breaks, 50) << "too few breaks: the test would prove little";
+  EXPECT_GT(tally.screened, tally.checks / 8) << "the screen hardly ever works";
+  EXPECT_EQ(tally.level[0] + tally.level[1] + tally.level[2], 0);
+  std::printf(
+      "paper-roller: screened %ld of %ld checks (solved forces: %ld by the budget slack, %ld per element)\n",
+      tally.screened, tally.checks, tally.level[3], tally.level[4]);
 }
 
 TEST(Screen, OnlyForTheSquareRootCriterion) {
