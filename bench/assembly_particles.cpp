@@ -117,17 +117,55 @@ void weights(std::vector<Particle>& ps, const breakage::BreakageParams& base) {
               median(floor_angles), largest(floor_angles));
 }
 
+// Rat under each support: per particle, then the mean, how many reach Rat_F (the run's, 0.4 by default)
+// and how many fell back to equilibrium (singular supports).
+void supports(std::vector<Particle>& ps, const breakage::BreakageParams& base) {
+  const breakage::Support kinds[] = {breakage::Support::kPaper, breakage::Support::kPaperRoller,
+                                     breakage::Support::kEquilibrium};
+  const char* names[] = {"paper", "paper-roller", "equilibrium"};
+  std::printf("id,contacts,elements,rat_paper,rat_paper_roller,rat_equilibrium\n");
+  double sum[3] = {};
+  int breaking[3] = {}, fallback[3] = {}, n = 0;
+  for (Particle& p : ps) {
+    double rat[3] = {};
+    bool analysed = true;
+    for (int k = 0; k < 3; ++k) {
+      breakage::BreakageParams params = base;
+      params.support = kinds[k];
+      breakage::Scratch s;
+      const breakage::BreakageDecision d = breakage::analyse(p.model, p.loads, params, s);
+      analysed = analysed && d.analysed;
+      rat[k] = d.rat;
+      breaking[k] += d.rat >= base.rat_f;
+      fallback[k] += d.support_fallback;
+    }
+    if (!analysed) continue;
+    ++n;
+    for (int k = 0; k < 3; ++k) sum[k] += rat[k];
+    std::printf("%lld,%zu,%d,%.4f,%.4f,%.4f\n", static_cast<long long>(p.id), p.loads.size(),
+                p.model.n_elements(), rat[0], rat[1], rat[2]);
+  }
+  std::printf("# particles analysed %d (Rat_F %.3g)\n", n, base.rat_f);
+  for (int k = 0; k < 3; ++k)
+    std::printf("# %s: mean Rat %.3f, Rat >= Rat_F %d, support fallbacks %d\n", names[k],
+                n ? sum[k] / n : 0.0, breaking[k], fallback[k]);
+}
+
 }  // namespace
 
 int main(int argc, char* argv[]) {
-  if (argc != 3 || std::string(argv[2]) != "weights") {
-    std::fprintf(stderr, "usage: assembly_particles RUN_DIR weights\n");
+  const std::string mode = argc == 3 ? argv[2] : "";
+  if (mode != "weights" && mode != "supports") {
+    std::fprintf(stderr, "usage: assembly_particles RUN_DIR weights|supports\n");
     return 2;
   }
   try {
     coupling::BreakageConfig config;
     std::vector<Particle> ps = gather(argv[1], config);
-    weights(ps, config.params);
+    if (mode == "weights")
+      weights(ps, config.params);
+    else
+      supports(ps, config.params);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "assembly_particles: %s\n", e.what());
     return 2;
