@@ -214,7 +214,9 @@ TEST(Analyse, ResultsIndependentOfThreadCount) {
       for (int i = 0; i < n; ++i) {
         Particle p(5e3 + 500.0 * i);
         BreakageParams params;
-        params.support = i % 2 ? Support::kPaper : Support::kEquilibrium;
+        params.support = i % 3 == 0   ? Support::kPaper
+                         : i % 3 == 1 ? Support::kPaperRoller
+                                      : Support::kEquilibrium;
         const BreakageDecision d = analyse(model, p.contacts, params, s);
         out[i] = d.rat + d.first.sf + (d.line ? d.line->b : 0.0);
       }
