@@ -70,6 +70,27 @@ void add_quasi_static(const QuasiStaticRecord& q, nlohmann::ordered_json& s) {
                       std::abs(mean(q.target_gaps)) <= kMaxGap && std::abs(mean(q.boundary_gaps)) <= kMaxGap;
 }
 
+// The distribution of the fragments' lifetimes (steps from birth to their own break): count, min, the
+// nearest-rank median and 90th percentile (the smallest value at least that share of lifetimes reach),
+// max (null without any), and how many broke within kQuickBreak steps of birth (the fragments that
+// break on the load they inherited, METHOD.md 9).
+constexpr std::int64_t kQuickBreak = 10;
+void add_fragment_lifetimes(std::vector<std::int64_t> t, nlohmann::ordered_json& s) {
+  std::sort(t.begin(), t.end());
+  auto rank = [&](double q) -> nlohmann::ordered_json {
+    if (t.empty()) return nullptr;
+    const auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(t.size())));
+    return t[std::clamp<std::size_t>(k, 1, t.size()) - 1];
+  };
+  s["fragment_lifetime_count"] = t.size();
+  s["fragment_lifetime_min_steps"] = rank(0.0);
+  s["fragment_lifetime_median_steps"] = rank(0.5);
+  s["fragment_lifetime_p90_steps"] = rank(0.9);
+  s["fragment_lifetime_max_steps"] = rank(1.0);
+  s["fragment_breaks_within_10_steps"] =
+      std::count_if(t.begin(), t.end(), [](std::int64_t v) { return v <= kQuickBreak; });
+}
+
 // summary.json (INTERFACE.md): the figures of the run.
 nlohmann::ordered_json summary(const protocols::Case& c, const protocols::RunOutcome& outcome,
                                const CaseObserver& obs, const dem::World& world) {
@@ -114,6 +135,7 @@ nlohmann::ordered_json summary(const protocols::Case& c, const protocols::RunOut
   s["n_particles_final"] = world.particles().size_n();
   s["n_break_events"] = outcome.n_break_events;
   s["n_vetoed_splits"] = outcome.n_vetoed_splits;
+  add_fragment_lifetimes(obs.fragment_lifetimes(), s);
   s["n_unmeshable_particles"] = outcome.n_mesh_failures;
   s["solid_area_initial_m2"] = obs.solid_area_initial();
   double solid_area_final = 0.0;

@@ -85,6 +85,7 @@ CaseObserver::CaseObserver(const protocols::Case& c, const std::filesystem::path
     strain_ = r.strain;
     last_row_ = r.last_row;
     n_events_ = r.n_events;
+    fragment_lifetimes_ = r.fragment_lifetimes;
     last_vtk_ = r.last_vtk;
     solid_area_initial_ = r.solid_area_initial;
   } else {
@@ -117,6 +118,7 @@ void CaseObserver::on_checkpoint(const dem::World& w, const protocols::ProtocolS
   s.strain = strain_;
   s.last_row = last_row_;
   s.n_events = n_events_;
+  s.fragment_lifetimes = fragment_lifetimes_;
   s.last_vtk = last_vtk_;
   s.solid_area_initial = solid_area_initial_;
   s.wall_time_s = wall_time_s();
@@ -279,6 +281,7 @@ void CaseObserver::on_breaks(const dem::World& w, const std::vector<protocols::B
         << format_double(e.line_direction.x) << ',' << format_double(e.line_direction.y) << ','
         << format_double(e.area_parent) << ',' << format_double(e.area_a) << ',' << format_double(e.area_b)
         << ',' << e.generation << '\n';
+    if (e.generation > 0) fragment_lifetimes_.push_back(e.step - e.parent_birth_step);
   }
   n_events_ += static_cast<std::int64_t>(events.size());
 }

@@ -84,6 +84,7 @@ struct ObserverState {
   double strain = 0;
   std::int64_t last_row = -1;
   std::int64_t n_events = 0;
+  std::vector<std::int64_t> fragment_lifetimes;
   std::int64_t last_vtk = -1;
   double solid_area_initial = 0;
   double wall_time_s = 0;             // of the run before it was interrupted
@@ -109,6 +110,7 @@ void fields(S& s, F&& f) {
   f("strain", s.strain);
   f("last_row", s.last_row);
   f("n_events", s.n_events);
+  f("fragment_lifetimes", s.fragment_lifetimes);
   f("last_vtk", s.last_vtk);
   f("solid_area_initial", s.solid_area_initial);
   f("wall_time_s", s.wall_time_s);
@@ -127,6 +129,8 @@ class CaseObserver : public protocols::Observer {
   void on_step(const dem::World& w, const protocols::StepInfo& info) override;
   void on_breaks(const dem::World& w, const std::vector<protocols::BreakEvent>& events) override;
   std::int64_t n_break_events() const { return n_events_; }
+  // Steps from birth to break of every fragment that broke again, in the order of the events.
+  const std::vector<std::int64_t>& fragment_lifetimes() const { return fragment_lifetimes_; }
   bool stop_requested() override;
   // Writes the final history row, snapshot and grading curve and commits history.csv and breaks.csv.
   void finish(const dem::World& w);
@@ -165,6 +169,7 @@ class CaseObserver : public protocols::Observer {
   double strain_ = 0;
   std::int64_t last_row_ = -1;
   std::int64_t n_events_ = 0;
+  std::vector<std::int64_t> fragment_lifetimes_;
   std::int64_t last_vtk_ = -1;
   ProgressMeter meter_;
 };

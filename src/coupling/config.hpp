@@ -9,6 +9,9 @@
 
 namespace talus::coupling {
 
+// fragment_settle_steps' value for "one contact period of the fragment" (the default).
+inline constexpr std::int64_t kSettleOneContactPeriod = -1;
+
 struct BreakageConfig {
   bool enabled = false;
   breakage::BreakageParams params;    // rock strength, support mode, criterion and thresholds
@@ -17,6 +20,11 @@ struct BreakageConfig {
   double min_fragment_size = 0.0005;  // comminution limit: smallest min Feret width of a fragment, m
   int max_vertices = 24;              // a fragment with more vertices vetoes the split
   int min_contacts = 2;               // particles with fewer contacts are not analysed
+  // Steps a fragment is integrated after its birth before it is first analysed (METHOD.md 9): it inherits
+  // its parent's overlaps, so the load that broke the parent needs time to be carried away. >= 0: that many
+  // steps (0 and 1: from the next check on); kSettleOneContactPeriod: one contact period of the fragment
+  // (contact_period_steps, crusher.hpp).
+  std::int64_t fragment_settle_steps = kSettleOneContactPeriod;
   // The biaxial stages the check runs in, by index (compaction, relaxation, confining, shear): the
   // reference checks "in each time step of the DEM analysis".
   std::array<bool, 4> stages = {false, false, true, true};

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "geometry/split.hpp"
@@ -31,6 +32,7 @@ BreakEvent break_event(const dem::World& world, std::uint32_t i, double axial_st
   e.axial_strain = axial_strain;
   e.parent_id = p.id[i];
   e.generation = p.generation[i];
+  e.parent_birth_step = p.birth_step[i];
   e.parent_angle = p.angle[i];
   e.rat = d.rat;
   e.ind = d.ind;
@@ -46,7 +48,28 @@ BreakEvent break_event(const dem::World& world, std::uint32_t i, double axial_st
 
 }  // namespace
 
+std::int64_t contact_period_steps(double mass, double kn, double dt) {
+  return static_cast<std::int64_t>(std::ceil(std::numbers::pi * std::sqrt(mass / kn) / dt));
+}
+
 Crusher::Crusher(const BreakageConfig& config) : config_(config) {}
+
+bool Crusher::settled(const dem::World& world, std::uint32_t i) const {
+  const dem::Particles& p = world.particles();
+  if (p.generation[i] == 0) return true;
+  // With the current time step: it changes only when a split makes a lighter particle (and not at all
+  // while mass scaling floors the masses), and a resumed run restores it, so the verdict is the same.
+  const std::int64_t wait = config_.fragment_settle_steps >= 0
+                                ? config_.fragment_settle_steps
+                                : contact_period_steps(p.mass[i], world.params().contact.kn, world.dt());
+  return world.step_count() - p.birth_step[i] >= wait;
+}
+
+std::vector<std::int64_t> Crusher::candidate_ids() const {
+  std::vector<std::int64_t> ids;
+  for (const Candidate& c : candidates_) ids.push_back(c.id);
+  return ids;
+}
 
 Crusher::Record& Crusher::record(std::int64_t id) {
   const auto slot = static_cast<std::size_t>(id);
@@ -101,6 +124,10 @@ void Crusher::gather(const dem::World& world) {
     const dem::ParticleContacts view = world.contacts_of(i);
     const auto count = static_cast<std::uint32_t>(view.contacts.size() + (view.wall_end - view.wall_begin));
     if (static_cast<int>(count) < config_.min_contacts) continue;
+    if (!settled(world, i)) {
+      ++last_.settling;
+      continue;
+    }
     Record& r = record(p.id[i]);
     if (r.unmeshable) continue;
     if (skip_unsplittable_ && r.vetoed && never_splits(p, i, r)) continue;

@@ -3,8 +3,9 @@
 // analysed by its own FE model under its current contact forces, and the particles that meet the
 // criterion are split along their breakage line. A check is one sequence:
 //   1. gather    each candidate's contacts (World::contacts_of: the free particles with at least
-//                min_contacts contacts, less those that cannot be meshed or can never split) as loads in
-//                its body frame, in the order of the World's contact lists;
+//                min_contacts contacts, less those that cannot be meshed or can never split, and the
+//                fragments still settling) as loads in its body frame, in the order of the World's
+//                contact lists;
 //   2. model     an FE model (with the screen's bounds) for each candidate that has none yet, in parallel;
 //   3. evaluate  every candidate's decision, in parallel: the breakage screen in front of the analysis
 //                (screen::analyse), or the analysis alone (breakage::analyse). Each decision depends only
@@ -36,7 +37,8 @@ struct BreakEvent {
   std::int64_t parent_id = 0;
   std::int64_t child_a_id = 0;
   std::int64_t child_b_id = 0;
-  int generation = 0;         // of the parent
+  int generation = 0;                  // of the parent
+  std::int64_t parent_birth_step = 0;  // the step the parent was made at (0: an original)
   double parent_angle = 0.0;  // rad: the parent's angle when it broke (its fragments start at angle 0)
   double rat = 0;
   double ind = 0;
@@ -57,7 +59,14 @@ struct CheckStats {
   int breaking = 0;       // that met the criterion
   int vetoed = 0;         // whose split was vetoed (comminution limit, sliver, vertex cap, no cut)
   int mesh_failures = 0;  // that could not be meshed (counted, left whole)
+  int settling = 0;       // fragments with enough contacts left out because they are still settling
 };
+
+// One contact period of a mass m (kg, as the DEM integrates it: mass scaling included) on the normal
+// contact spring kn (N/m), pi sqrt(m / kn), in steps of dt (s), rounded up: the half period of the
+// oscillation m x'' = -kn x, the time a contact takes to load and unload. It is the expression behind the
+// DEM's time step (dt = c 2 sqrt(m_min / kn), dem/world.cpp), with the same kn for either normal law.
+std::int64_t contact_period_steps(double mass, double kn, double dt);
 
 class Crusher {
  public:
@@ -85,6 +94,11 @@ class Crusher {
   // Vetoed particles seen so far that no cut can split (no longer analysed).
   std::int64_t n_unsplittable() const { return n_unsplittable_; }
   std::size_t n_models() const;
+  // The ids of the last check's candidates (the particles gathered for analysis), in index order.
+  std::vector<std::int64_t> candidate_ids() const;
+  // Whether particle i may be analysed at the world's current step: an original always, a fragment once
+  // it has been integrated for fragment_settle_steps steps since its birth.
+  bool settled(const dem::World& world, std::uint32_t i) const;
   // The bookkeeping a checkpoint keeps, and its restoration.
   CrusherState save() const;
   void load(const CrusherState& s);

@@ -13,6 +13,7 @@ void append_particle(Particles& p, const NewParticle& np, double density, double
   p.parent_id.push_back(np.parent_id);
   p.origin_id.push_back(np.origin_id >= 0 ? np.origin_id : np.id);
   p.generation.push_back(np.generation);
+  p.birth_step.push_back(np.birth_step);
   p.motion.push_back(np.motion);
   p.position.push_back(c);
   p.angle.push_back(0.0);
@@ -63,6 +64,7 @@ void remove_particles(Particles& p, const std::vector<std::uint8_t>& remove) {
   compact(p.parent_id, remove);
   compact(p.origin_id, remove);
   compact(p.generation, remove);
+  compact(p.birth_step, remove);
   compact(p.motion, remove);
   compact(p.position, remove);
   compact(p.angle, remove);

@@ -36,6 +36,9 @@ struct Particles {
   std::vector<std::int64_t> parent_id;  // -1 for original particles
   std::vector<int> generation;          // 0 for originals, parent's + 1 for fragments
   std::vector<std::int64_t> origin_id;  // id of the generation-0 ancestor
+  // The World's step count when the particle was made (0 for the sample's particles): a fragment is born
+  // at the end of the step whose breakage check split its parent.
+  std::vector<std::int64_t> birth_step;
   std::vector<Motion> motion;
   // kinematics (SI)
   std::vector<Vec2> position;  // centroid, m
@@ -74,6 +77,7 @@ void fields(S& s, F&& f) {
   f("parent_id", s.parent_id);
   f("generation", s.generation);
   f("origin_id", s.origin_id);
+  f("birth_step", s.birth_step);
   f("motion", s.motion);
   f("position", s.position);
   f("angle", s.angle);
@@ -99,6 +103,7 @@ struct NewParticle {
   std::int64_t parent_id = -1;
   std::int64_t origin_id = -1;  // -1: itself
   int generation = 0;
+  std::int64_t birth_step = 0;
   Vec2 velocity;
   double omega = 0.0;
   Motion motion = Motion::kFree;

@@ -460,6 +460,7 @@ std::vector<SplitIds> World::apply_splits(std::span<const Split> splits) {
       np.parent_id = p_.id[i];
       np.origin_id = p_.origin_id[i];
       np.generation = p_.generation[i] + 1;
+      np.birth_step = step_;
       np.motion = p_.motion[i];
       // Rigid-body velocity of the parent at the fragment's centroid: sum m_k v_k = m v exactly, and the
       // spin about the fragments' own centroids plus their orbital motion give back the parent's I w.

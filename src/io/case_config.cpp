@@ -156,6 +156,8 @@ void read_breakage_tables(TomlView& root, coupling::BreakageConfig& b, double th
   b.min_fragment_size = t.number("min_fragment_size", Dim::kLength, 0.0005, Range::positive());
   b.max_vertices = static_cast<int>(t.integer("max_vertices", 24, 4, 64));
   b.min_contacts = static_cast<int>(t.integer("min_contacts", 2, 2, 100));
+  b.fragment_settle_steps =
+      t.integer_or_auto("fragment_settle_steps", 0).value_or(coupling::kSettleOneContactPeriod);
   const std::vector<std::string> names = {"compaction", "relaxation", "confining", "shear"};
   const std::vector<std::string> stages =
       t.choices("stages", {"compaction", "relaxation", "confining", "shear"}, {"confining", "shear"});

@@ -11,7 +11,9 @@ namespace talus::io {
 namespace {
 
 constexpr char kMagic[8] = {'T', 'A', 'L', 'U', 'S', 'C', 'K', 'P'};
-constexpr std::uint32_t kVersion = 5;  // 2-4: ring anchors, motion references, the membrane; 5: field lists
+// 2-4: ring anchors, motion references, the membrane; 5: field lists; 6: particles' birth steps, the
+// observer's fragment lifetimes
+constexpr std::uint32_t kVersion = 6;
 
 std::uint64_t fnv1a(const std::string& s) {
   std::uint64_t h = 1469598103934665603ULL;

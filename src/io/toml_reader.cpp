@@ -186,6 +186,17 @@ long TomlView::integer(std::string_view key, std::optional<long> def, long min, 
   return v;
 }
 
+std::optional<long> TomlView::integer_or_auto(std::string_view key, long min, long max) {
+  const toml::node* n = get(key);
+  const std::string expected = "\"auto\" or an integer >= " + std::to_string(min);
+  if (n && (n->is_integer() || n->is_floating_point())) return integer(key, std::nullopt, min, max);
+  if (n && !n->is_string()) fail(key, "found " + describe_type(n), expected);
+  if (n && *n->value_exact<std::string>() != "auto")
+    fail(key, "unknown value '" + *n->value_exact<std::string>() + "'", expected);
+  if (record_) table_at(doc_->resolved(), prefix_).insert_or_assign(std::string(key), std::string("auto"));
+  return std::nullopt;
+}
+
 bool TomlView::boolean(std::string_view key, std::optional<bool> def) {
   const toml::node* n = get(key);
   bool v = false;

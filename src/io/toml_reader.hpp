@@ -40,6 +40,9 @@ class TomlView {
   double number(std::string_view key, Dim dim, std::optional<double> def = std::nullopt, Range range = {});
   long integer(std::string_view key, std::optional<long> def = std::nullopt,
                long min = std::numeric_limits<long>::min(), long max = std::numeric_limits<long>::max());
+  // An integer in [min, max], or "auto" (also when absent): nullopt, recorded as "auto".
+  std::optional<long> integer_or_auto(std::string_view key, long min,
+                                      long max = std::numeric_limits<long>::max());
   bool boolean(std::string_view key, std::optional<bool> def = std::nullopt);
   std::string string(std::string_view key, std::optional<std::string> def = std::nullopt);
   std::string choice(std::string_view key, std::initializer_list<std::string_view> allowed,

@@ -170,3 +170,110 @@ TEST(Crusher, UnsplittableParticlesAreNotAnalysedAgain) {
   EXPECT_GE(skipping.n_unsplittable(), 1) << "no unsplittable particle: the test would prove little";
   EXPECT_LT(skipping.n_analysed(), exact.n_analysed());
 }
+
+namespace {
+
+// Squeezes the three hexagons under `config` until the first split, then follows its two fragments for
+// `follow` more steps, checking every step: for each fragment the first step (after its birth) at which
+// it was one of the check's candidates, and whether it had enough contacts to be one while it was held
+// back (so that the hold, not a lack of contacts, kept it out). `wait`: the steps of the hold the test
+// expects, kSettleOneContactPeriod for the fragment's contact period at the current time step (which
+// falls when a later split makes a lighter particle).
+struct FirstAnalysis {
+  std::int64_t birth = -1;
+  std::int64_t first[2] = {-1, -1};  // step of the first analysis of each fragment (-1: none)
+  bool held_with_contacts[2] = {false, false};
+  std::int64_t wait[2] = {0, 0};  // the hold expected at that step
+};
+
+FirstAnalysis follow_first_fragments(const BreakageConfig& config, std::int64_t wait, int follow) {
+  omp_set_num_threads(1);
+  dem::World w = three_hexagons();
+  Crusher crusher(config);
+  FirstAnalysis out;
+  std::int64_t child[2] = {-1, -1};
+  for (int s = 0; s < 100000 && out.birth < 0; ++s) {
+    w.step();
+    const std::vector<BreakEvent> events = crusher.check(w, 0.0);
+    if (events.empty()) continue;
+    out.birth = w.step_count();
+    child[0] = events[0].child_a_id;
+    child[1] = events[0].child_b_id;
+  }
+  if (out.birth < 0) return out;
+  auto index_of = [&](std::int64_t id) {
+    const auto& ids = w.particles().id;
+    return static_cast<std::uint32_t>(std::lower_bound(ids.begin(), ids.end(), id) - ids.begin());
+  };
+  for (int s = 0; s < follow; ++s) {
+    w.step();
+    // The fragments' contacts as the check sees them (before it splits anything), and their holds.
+    int contacts[2] = {0, 0};
+    for (int k = 0; k < 2; ++k) {
+      const auto& ids = w.particles().id;
+      if (!std::binary_search(ids.begin(), ids.end(), child[k])) continue;
+      const std::uint32_t i = index_of(child[k]);
+      const dem::ParticleContacts v = w.contacts_of(i);
+      contacts[k] = static_cast<int>(v.contacts.size() + (v.wall_end - v.wall_begin));
+      if (out.first[k] < 0)
+        out.wait[k] =
+            wait >= 0 ? wait : contact_period_steps(w.particles().mass[i], w.params().contact.kn, w.dt());
+    }
+    crusher.check(w, 0.0);
+    const std::vector<std::int64_t> cand = crusher.candidate_ids();
+    for (int k = 0; k < 2; ++k) {
+      if (out.first[k] >= 0) continue;
+      if (std::find(cand.begin(), cand.end(), child[k]) != cand.end()) {
+        out.first[k] = w.step_count();
+      } else if (contacts[k] >= config.min_contacts && w.step_count() - out.birth < out.wait[k]) {
+        out.held_with_contacts[k] = true;
+      } else {
+        EXPECT_LT(contacts[k], config.min_contacts)
+            << "fragment " << k << " left out at step " << w.step_count();
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Crusher, FragmentsAreFirstAnalysedAfterTheirSettlingSteps) {
+  // An explicit hold of 9 steps: neither fragment is a candidate before the 9th step after its birth
+  // although it has contacts enough, and each is one at the first step from then on with contacts enough.
+  BreakageConfig b = reference_breakage();
+  b.fragment_settle_steps = 9;
+  const FirstAnalysis f = follow_first_fragments(b, 9, 40);
+  ASSERT_GE(f.birth, 0) << "nothing broke";
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_TRUE(f.held_with_contacts[k]) << "fragment " << k << ": the test would prove little";
+    EXPECT_EQ(f.first[k], f.birth + 9) << "fragment " << k;
+  }
+}
+
+TEST(Crusher, FragmentsAreAnalysedAtTheNextStepWithNoSettling) {
+  BreakageConfig b = reference_breakage();
+  b.fragment_settle_steps = 0;
+  const FirstAnalysis f = follow_first_fragments(b, 0, 5);
+  ASSERT_GE(f.birth, 0) << "nothing broke";
+  EXPECT_EQ(f.first[0], f.birth + 1);
+  EXPECT_EQ(f.first[1], f.birth + 1);
+}
+
+TEST(Crusher, TheDefaultSettlingIsOneContactPeriodOfTheFragment) {
+  // pi sqrt(m / kn) in steps, by hand for one mass: with m = kn (dt / (2 c))^2, the lightest mass of a
+  // mass-scaled world, it is pi / (2 c) steps whatever kn and dt: 15.7..., so 16 at c = 0.1.
+  EXPECT_EQ(contact_period_steps(2e7 * 1e-10, 2e7, 1e-5 * 2.0 * 0.1), 16);
+  EXPECT_EQ(contact_period_steps(4.0, 1.0, std::numbers::pi), 2);  // pi sqrt(4) / pi
+  // The three hexagons (no mass scaling): each fragment waits its own period at the current time step,
+  // pi / (2 c) = 16 steps for the lightest particle, more for a heavier one.
+  const BreakageConfig b = reference_breakage();
+  ASSERT_EQ(b.fragment_settle_steps, kSettleOneContactPeriod);
+  const FirstAnalysis f = follow_first_fragments(b, kSettleOneContactPeriod, 100);
+  ASSERT_GE(f.birth, 0) << "nothing broke";
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_GT(f.wait[k], 1) << "fragment " << k;
+    EXPECT_TRUE(f.held_with_contacts[k]) << "fragment " << k;
+    EXPECT_EQ(f.first[k], f.birth + f.wait[k]) << "fragment " << k;
+  }
+}

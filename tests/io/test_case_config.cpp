@@ -138,3 +138,21 @@ TEST(FeaSpec, ElementFormulationKeysReachTheModel) {
         << e.what();
   }
 }
+
+TEST(CaseConfig, FragmentSettleStepsIsAutoOrACount) {
+  // Absent or "auto": one contact period of each fragment, echoed as "auto"; an integer: that many steps.
+  const LoadedCase absent = load_case_text("name = \"x\"\n", "case.toml", {});
+  EXPECT_EQ(absent.value.breakage.fragment_settle_steps, coupling::kSettleOneContactPeriod);
+  EXPECT_NE(absent.resolved_toml.find("fragment_settle_steps = 'auto'"), std::string::npos)
+      << absent.resolved_toml;
+  const LoadedCase word =
+      load_case_text("name = \"x\"\n[breakage]\nfragment_settle_steps = \"auto\"\n", "case.toml", {});
+  EXPECT_EQ(word.value.breakage.fragment_settle_steps, coupling::kSettleOneContactPeriod);
+  EXPECT_EQ(word.resolved_toml, absent.resolved_toml);
+  const LoadedCase zero = load_case_text("name = \"x\"\n", "case.toml", {"breakage.fragment_settle_steps=0"});
+  EXPECT_EQ(zero.value.breakage.fragment_settle_steps, 0);
+  const LoadedCase n = load_case_text("[breakage]\nfragment_settle_steps = 30\n", "case.toml", {});
+  EXPECT_EQ(n.value.breakage.fragment_settle_steps, 30);
+  EXPECT_EQ(load_case_text(n.resolved_toml, "config.resolved.toml", {}).value.breakage.fragment_settle_steps,
+            30);
+}
