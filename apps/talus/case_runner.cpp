@@ -100,6 +100,11 @@ nlohmann::ordered_json summary(const protocols::Case& c, const protocols::RunOut
   s["seed"] = c.sample.seed;
   s["status"] = outcome.completed ? "completed" : outcome.failed ? "failed" : "interrupted";
   s["stop_reason"] = outcome.stop_reason;
+  if (outcome.failed) {
+    s["failure_cause"] = protocols::to_string(outcome.failure_cause);
+  } else {
+    s["failure_cause"] = nullptr;
+  }
   s["steps"] = outcome.steps;
   s["wall_time_s"] = obs.wall_time_s();
   s["threads"] = c.threads;
@@ -183,9 +188,13 @@ int run_case_into(const protocols::Case& c, const std::filesystem::path& out, bo
   if (outcome.failed) {
     // Always said, --quiet or not: the run did not do what was asked.
     const bool kept = std::filesystem::exists(out / "checkpoint" / "state.bin");
+    const std::int64_t every = c.output.checkpoint_every;
     fmt::print(stderr, "talus: error: the run failed at {}; {}\n", outcome.stop_reason,
-               kept ? "the last good checkpoint is " + (out / "checkpoint" / "state.bin").string()
-                    : std::string("no checkpoint was written (output.checkpoint_every = 0)"));
+               kept         ? "the last good checkpoint is " + (out / "checkpoint" / "state.bin").string()
+               : every == 0 ? std::string("no checkpoint was written (output.checkpoint_every = 0)")
+                            : fmt::format("no checkpoint was written (the first was due at step {}, "
+                                          "output.checkpoint_every)",
+                                          every));
   } else if (s.contains("quasi_static") && !s["quasi_static"].get<bool>() && outcome.completed) {
     // Always said: the figures of this run carry the sample's inertia, not only the material's.
     fmt::print(stderr,

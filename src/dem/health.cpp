@@ -15,7 +15,7 @@ bool finite(Vec2 v) {
   return std::isfinite(v.x) && std::isfinite(v.y);
 }
 
-// The likely cause named in every message: the time step against the stiffness and the masses.
+// The likely cause the state itself shows: the time step against the stiffness and the masses.
 std::string cause(const World& w) {
   return fmt::format(
       "time step {:.3g} s too large for kn = {:.3g} N/m and the lightest particle "
@@ -31,16 +31,18 @@ std::optional<HealthIssue> check_health(const World& w) {
   for (std::size_t i = 0; i < p.size_n(); ++i) {
     if (!finite(p.position[i]) || !finite(p.velocity[i]) || !std::isfinite(p.omega[i]) ||
         !finite(p.force[i])) {
-      return HealthIssue{step, fmt::format("particle {} has a non-finite position, velocity or force; likely "
-                                           "cause: {}",
-                                           p.id[i], cause(w))};
+      return HealthIssue{
+          step, fmt::format("particle {} has a non-finite position, velocity or force", p.id[i]), cause(w)};
     }
     const double travel =
         (std::hypot(p.velocity[i].x, p.velocity[i].y) + std::abs(p.omega[i]) * p.radius[i]) * w.dt();
     if (travel > 0.25 * p.size[i]) {
-      return HealthIssue{step, fmt::format("particle {} moves {:.3g} m in one step, more than a quarter of "
-                                           "its size {:.3g} m (runaway kinetic energy); likely cause: {}",
-                                           p.id[i], travel, p.size[i], cause(w))};
+      return HealthIssue{
+          step,
+          fmt::format("particle {} moves {:.3g} m in one step, more than a quarter of its size "
+                      "{:.3g} m (runaway kinetic energy)",
+                      p.id[i], travel, p.size[i]),
+          cause(w)};
     }
   }
   for (const Contact& c : w.contacts()) {
@@ -48,10 +50,9 @@ std::optional<HealthIssue> check_health(const World& w) {
     const bool boundary = is_boundary(p.motion[c.i]) || is_boundary(p.motion[c.j]);
     if (ratio > (boundary ? kBoundaryDepthLimit : kDepthLimit)) {
       return HealthIssue{step,
-                         fmt::format("particles {} and {} overlap by {:.0f} % of the smaller one's size; "
-                                     "likely cause: {}{}",
-                                     c.id_i, c.id_j, 100.0 * ratio, cause(w),
-                                     boundary ? " (or a particle caught between boundary particles)" : "")};
+                         fmt::format("particles {} and {} overlap by {:.0f} % of the smaller one's size",
+                                     c.id_i, c.id_j, 100.0 * ratio),
+                         cause(w) + (boundary ? " (or a particle caught between boundary particles)" : "")};
     }
   }
   for (const WallContact& c : w.wall_contacts()) {
@@ -60,9 +61,9 @@ std::optional<HealthIssue> check_health(const World& w) {
       const std::string what = is_membrane_code(c.wall)
                                    ? fmt::format("membrane segment {}", segment_of(c.wall))
                                    : fmt::format("wall {}", c.wall);
-      return HealthIssue{step, fmt::format("particle {} overlaps {} by {:.0f} % of its size; likely cause: "
-                                           "{} (or a wall or servo speed too high)",
-                                           c.id, what, 100.0 * ratio, cause(w))};
+      return HealthIssue{
+          step, fmt::format("particle {} overlaps {} by {:.0f} % of its size", c.id, what, 100.0 * ratio),
+          cause(w) + " (or a wall or servo speed too high)"};
     }
   }
   return std::nullopt;

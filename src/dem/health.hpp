@@ -19,7 +19,10 @@ namespace talus::dem {
 
 struct HealthIssue {
   std::int64_t step = 0;
-  std::string what;  // one line: what went wrong, which particles, the likely cause
+  std::string what;   // what went wrong and which particles
+  std::string cause;  // the likely cause this state shows: the time step against kn and the masses
+  // One line: what, then "; likely cause: " and the cause.
+  std::string message() const { return what + "; likely cause: " + cause; }
 };
 
 // The first problem of the world's current state, if any. O(particles + contacts).

@@ -203,7 +203,7 @@ LoadedCase load(TomlDocument doc, const std::vector<std::string>& overrides) {
   c.output.every = output.integer("every", 1000, 1);
   c.output.every_strain = output.number("every_strain", Dim::kFraction, 0.001, Range::positive());
   c.output.vtk_every = output.integer("vtk_every", 0, 0);
-  c.output.checkpoint_every = output.integer("checkpoint_every", 0, 0);
+  c.output.checkpoint_every = output.integer("checkpoint_every", protocols::kDefaultCheckpointEvery, 0);
   output.finish();
   TomlView run = root.table("run");
   c.threads = static_cast<int>(run.integer("threads", 1, 1, 1024));

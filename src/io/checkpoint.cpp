@@ -12,7 +12,7 @@ namespace {
 
 constexpr char kMagic[8] = {'T', 'A', 'L', 'U', 'S', 'C', 'K', 'P'};
 // 2-4: ring anchors, motion references, the membrane; 5: field lists; 6: particles' birth steps, the
-// observer's fragment lifetimes
+// observer's fragment lifetimes, the recent break steps
 constexpr std::uint32_t kVersion = 6;
 
 std::uint64_t fnv1a(const std::string& s) {

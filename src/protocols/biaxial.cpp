@@ -159,7 +159,8 @@ constexpr std::int64_t kEscapeCheckEvery = 50;
 void check_escape(Run& r) {
   if (r.w.step_count() % kEscapeCheckEvery != 0) return;
   if (auto escape = find_escape(r.w))
-    r.stepper.fail("step " + std::to_string(r.w.step_count()) + ": " + *escape);
+    r.stepper.fail("step " + std::to_string(r.w.step_count()) + ": " + *escape,
+                   FailureCause::kParticleLeftSpecimen);
 }
 
 // Steps once, reports, and says whether the run may go on.

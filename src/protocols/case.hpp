@@ -67,11 +67,16 @@ struct TestParams {
   double membrane_stiffness = 0.01;
 };
 
+// Steps between checkpoints by default: a run the health check stops keeps a state at most this many
+// steps old to resume from (a 200-particle checkpoint is about 140 kB, written in milliseconds; the
+// reference's 500-particle sample takes about 65,000 steps).
+inline constexpr std::int64_t kDefaultCheckpointEvery = 10000;
+
 struct OutputParams {
-  std::int64_t every = 1000;          // steps between history rows
-  double every_strain = 0.001;        // loading stage: also a row at every such increment of axial strain
-  std::int64_t vtk_every = 0;         // steps between VTK snapshots (0: first and last only)
-  std::int64_t checkpoint_every = 0;  // steps between checkpoints (0: none)
+  std::int64_t every = 1000;    // steps between history rows
+  double every_strain = 0.001;  // loading stage: also a row at every such increment of axial strain
+  std::int64_t vtk_every = 0;   // steps between VTK snapshots (0: first and last only)
+  std::int64_t checkpoint_every = kDefaultCheckpointEvery;  // steps between checkpoints (0: none)
 };
 
 struct Case {

@@ -8,6 +8,7 @@
 #include "coupling/crusher.hpp"
 #include "dem/world.hpp"
 #include "protocols/case.hpp"
+#include "protocols/failure_cause.hpp"
 #include "protocols/state.hpp"
 
 namespace talus::protocols {
@@ -40,7 +41,8 @@ class Observer {
 
 struct RunOutcome {
   bool completed = false;
-  bool failed = false;  // stopped by the numerical health check; stop_reason says why
+  bool failed = false;  // stopped by the numerical health check or a protocol's check; stop_reason says why
+  FailureCause failure_cause = FailureCause::kNone;
   std::int64_t steps = 0;
   std::int64_t n_break_events = 0;
   std::int64_t n_vetoed_splits = 0;

@@ -48,6 +48,9 @@ struct ProtocolState {
   bool breakage_on = true;
   std::int64_t n_break_events = 0;
   coupling::CrusherState crusher;
+  // The steps of the breakage events of the last two avalanche windows, one entry per event
+  // (failure_cause.hpp: note_breaks), for naming the likely cause of a failure.
+  std::vector<std::int64_t> recent_break_steps;
 };
 
 // Every field once, with its name, in the order checkpoints store them (io/binary.hpp).
@@ -70,6 +73,7 @@ void fields(S& s, F&& f) {
   f("breakage_on", s.breakage_on);
   f("n_break_events", s.n_break_events);
   f("crusher", s.crusher);
+  f("recent_break_steps", s.recent_break_steps);
 }
 
 }  // namespace talus::protocols

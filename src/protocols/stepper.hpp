@@ -5,6 +5,7 @@
 #include <string>
 
 #include "dem/health.hpp"
+#include "protocols/failure_cause.hpp"
 #include "protocols/run.hpp"
 #include "protocols/state.hpp"
 
@@ -28,6 +29,7 @@ class Stepper {
       const std::vector<BreakEvent> events = crusher_->check(world, axial_strain);
       if (!events.empty()) {
         st_.n_break_events += static_cast<std::int64_t>(events.size());
+        note_breaks(st_.recent_break_steps, world.step_count(), static_cast<std::int64_t>(events.size()));
         obs.on_breaks(world, events);
       }
     }
@@ -35,13 +37,17 @@ class Stepper {
   // Reports the step to the observer, checks the numerical health every kHealthEvery steps, hands the
   // observer a checkpoint when one is due or the run is asked to stop (at the end of the step, with the
   // state complete), and says whether the run may go on. A failed health check stops the run without a
-  // checkpoint: the last one written is the last good state.
+  // checkpoint: the last one written is the last good state. Its message names a breakage avalanche as
+  // the likely cause when the recent breakage events show one, else the cause the state shows.
   bool report(const dem::World& world, Observer& obs, const StepInfo& info) {
     obs.on_step(world, info);
     if (!failure_.empty()) return false;
     if (world.step_count() % kHealthEvery == 0) {
       if (auto issue = dem::check_health(world)) {
-        failure_ = "step " + std::to_string(issue->step) + ": " + issue->what;
+        const auto avalanche = detect_avalanche(st_.recent_break_steps, world.step_count());
+        failure_ = "step " + std::to_string(issue->step) + ": " + issue->what +
+                   "; likely cause: " + (avalanche ? avalanche_cause(*avalanche) : issue->cause);
+        cause_ = avalanche ? FailureCause::kBreakageAvalanche : FailureCause::kTimeStep;
         return false;
       }
     }
@@ -55,7 +61,10 @@ class Stepper {
   }
   // Ends the run as failed for `why` (a protocol's own check, e.g. a particle that left the specimen):
   // the next report() stops it, and finish() reports it as the health check's failures are.
-  void fail(std::string why) { failure_ = std::move(why); }
+  void fail(std::string why, FailureCause cause) {
+    failure_ = std::move(why);
+    cause_ = cause;
+  }
   // Starts the next stage of the protocol.
   void next_stage() {
     ++st_.stage;
@@ -68,6 +77,7 @@ class Stepper {
     out.failed = !failure_.empty();
     out.completed = !out.failed && reason != "interrupted";
     out.stop_reason = out.failed ? failure_ : std::move(reason);
+    out.failure_cause = out.failed ? cause_ : FailureCause::kNone;
     out.steps = world.step_count();
     out.n_break_events = st_.n_break_events;
     out.n_vetoed_splits = crusher_ ? crusher_->n_vetoed() : 0;
@@ -83,6 +93,7 @@ class Stepper {
   const Case& c_;
   ProtocolState& st_;
   std::string failure_;
+  FailureCause cause_ = FailureCause::kNone;
   std::unique_ptr<coupling::Crusher> crusher_;
 };
 

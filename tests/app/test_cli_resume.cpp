@@ -205,7 +205,20 @@ TEST_F(CliResume, UnstableRunFailsWithAMessageNamingStepAndParticles) {
   EXPECT_NE(msg.find("failed at step"), std::string::npos) << msg;
   EXPECT_NE(msg.find("particle"), std::string::npos) << msg;
   EXPECT_NE(msg.find("time step"), std::string::npos) << msg;
-  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "summary.json"))["status"], "failed");
+  const nlohmann::json summary = nlohmann::json::parse(slurp(dir / "summary.json"));
+  EXPECT_EQ(summary["status"], "failed");
+  EXPECT_EQ(summary["failure_cause"], "time_step");  // nothing breaks in the compaction
+  // It fails after step 10000, so the default checkpoint interval left a checkpoint of the last good
+  // state, and the message names it. Resumed from it, the run fails again at the same step, the same way.
+  ASSERT_GT(summary["steps"].get<std::int64_t>(), 10000);
+  EXPECT_TRUE(fs::exists(dir / "checkpoint" / "state.bin"));
+  EXPECT_NE(msg.find("the last good checkpoint is " + (dir / "checkpoint" / "state.bin").string()),
+            std::string::npos)
+      << msg;
+  EXPECT_EQ(talus_test::talus("resume " + dir.string() + " --quiet", base_ / "unstable_resume.log"), 1);
+  const nlohmann::json again = nlohmann::json::parse(slurp(dir / "summary.json"));
+  EXPECT_EQ(again["stop_reason"], summary["stop_reason"]);
+  EXPECT_EQ(again["failure_cause"], "time_step");
 }
 
 TEST_F(CliResume, ResumeRefusesACompletedRun) {

@@ -48,5 +48,6 @@ TEST(Health, AFragmentSqueezedByABoundaryParticleFailsOnlyBeyondAWholeSize) {
   const auto issue = check_health(deep);
   ASSERT_TRUE(issue.has_value());
   EXPECT_NE(issue->what.find("overlap by 120 %"), std::string::npos) << issue->what;
-  EXPECT_NE(issue->what.find("caught between boundary particles"), std::string::npos) << issue->what;
+  EXPECT_NE(issue->message().find("caught between boundary particles"), std::string::npos)
+      << issue->message();
 }

@@ -290,7 +290,7 @@ TEST_P(GoldenCase, MatchesStoredData) {
 
   // What makes the case worth keeping: contacts at the Coulomb cap, a dense assembly, a sane state
   // (and, with breakage, at least one break).
-  ASSERT_FALSE(dem::check_health(run.world())) << dem::check_health(run.world())->what;
+  ASSERT_FALSE(dem::check_health(run.world())) << dem::check_health(run.world())->message();
   EXPECT_GT(total(now, "sliding_contact_steps"), 0.0) << "no contact reached the Coulomb cap";
   EXPECT_GT(total(now, "contacts"), 1.5 * total(now, "particles")) << "not a dense assembly";
   if (gc.breakage) {

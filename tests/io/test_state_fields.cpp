@@ -199,7 +199,8 @@ TEST(StateFields, EveryStateStructSurvivesTheRoundTrip) {
 
 TEST(StateFields, TheProtocolStateBytesAreThoseOfFormatVersionOne) {
   // Version 1 wrote the protocol state field by field, in this order (the unmeshable ids as the vector of
-  // ids and the vector of failure counts); the field list writes the same bytes. (The observer's state and
+  // ids and the vector of failure counts); the field list writes the same bytes, followed by the recent
+  // break steps version 6 appended. (The observer's state and
   // the particles have gained fields since, which the format version says.)
   protocols::ProtocolState s;
   Fill{}.set(s);
@@ -232,6 +233,7 @@ TEST(StateFields, TheProtocolStateBytesAreThoseOfFormatVersionOne) {
   for (const auto& [id, n] : s.crusher.unmeshable_ids) ids.push_back(id), failures.push_back(n);
   v1.put_vector(ids);
   v1.put_vector(failures);
+  v1.put_vector(s.recent_break_steps);  // appended by format version 6
   io::BinaryWriter now;
   now.put_fields(s);
   EXPECT_EQ(now.bytes(), v1.bytes());
