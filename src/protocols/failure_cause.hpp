@@ -13,9 +13,9 @@ namespace talus::protocols {
 
 // What stopped a failed run (summary.json `failure_cause`).
 enum class FailureCause {
-  kNone,                // the run did not fail
-  kTimeStep,            // the health check, with no breakage avalanche: the time step against kn and masses
-  kBreakageAvalanche,   // the health check, right after a sharp rise of the breakage events
+  kNone,                  // the run did not fail
+  kTimeStep,              // the health check, with no breakage avalanche: the time step against kn and masses
+  kBreakageAvalanche,     // the health check, right after a sharp rise of the breakage events
   kParticleLeftSpecimen,  // a protocol's own check: a particle outside the specimen
 };
 const char* to_string(FailureCause c);  // "", "time_step", "breakage_avalanche", "particle_left_specimen"

@@ -1,10 +1,15 @@
 // The likely cause of a failed run from its recent breakage events (protocols/failure_cause.hpp): a
 // sharp rise names a breakage avalanche, a steady rate or a few events do not; the window the events are
-// kept over, and the message's knobs.
+// kept over, and the message's knobs; and the Stepper's failure with and without such a history.
 #include <gtest/gtest.h>
 
-#include "protocols/failure_cause.hpp"
+#include <cmath>
+#include <limits>
 
+#include "protocols/failure_cause.hpp"
+#include "protocols/stepper.hpp"
+
+using namespace talus;
 using namespace talus::protocols;
 
 namespace {
@@ -32,7 +37,8 @@ TEST(FailureCause, ASharpRiseOfBreakageEventsIsAnAvalanche) {
   EXPECT_NE(why.find("breakage avalanche (812 breakage events in the last 1000 steps against 10"),
             std::string::npos)
       << why;
-  for (const char* knob : {"breakage.fragment_settle_steps", "breakage.min_fragment_size", "test.inertial_number"})
+  for (const char* knob :
+       {"breakage.fragment_settle_steps", "breakage.min_fragment_size", "test.inertial_number"})
     EXPECT_NE(why.find(knob), std::string::npos) << knob;
 }
 
@@ -69,4 +75,51 @@ TEST(FailureCause, TheHistoryKeepsOnlyTheTwoWindows) {
   EXPECT_GT(recent.front(), 100000 - 2 * kAvalancheWindow);
   EXPECT_EQ(std::string(to_string(FailureCause::kBreakageAvalanche)), "breakage_avalanche");
   EXPECT_EQ(std::string(to_string(FailureCause::kTimeStep)), "time_step");
+}
+
+namespace {
+
+struct Quiet : Observer {
+  void on_step(const dem::World&, const StepInfo&) override {}
+};
+
+// A world whose health check fails at step 50 (a particle at a non-finite position), reported to a
+// Stepper whose state holds `recent` as its recent break steps.
+RunOutcome fail_at_step_50(std::vector<std::int64_t> recent) {
+  dem::Particles p;
+  dem::NewParticle np;
+  np.shape_world = rectangle(0.003, 0.001, {0.0, 0.0});
+  np.id = 0;
+  dem::append_particle(p, np, 2500.0, 0.01);
+  dem::World w(dem::DemParams{}, std::move(p), {});
+  dem::WorldRestart r = w.restart_data();
+  r.step = 50;  // a step of the health check
+  w.restore(std::move(r));
+  w.particles().position[0].x = std::numeric_limits<double>::quiet_NaN();
+  Case c;
+  ProtocolState st;
+  st.recent_break_steps = std::move(recent);
+  Stepper stepper(c, st);
+  Quiet obs;
+  EXPECT_FALSE(stepper.report(w, obs, {"shear"}));
+  return stepper.finish(w, "strain reached");
+}
+
+}  // namespace
+
+TEST(FailureCause, TheStepperNamesTheAvalancheOrTheTimeStep) {
+  std::vector<std::int64_t> avalanche;
+  note_breaks(avalanche, 40, 30);  // 30 events at step 40, none before
+  const RunOutcome a = fail_at_step_50(avalanche);
+  EXPECT_TRUE(a.failed);
+  EXPECT_EQ(a.failure_cause, FailureCause::kBreakageAvalanche);
+  EXPECT_NE(a.stop_reason.find("step 50: particle 0 has a non-finite position"), std::string::npos)
+      << a.stop_reason;
+  EXPECT_NE(a.stop_reason.find("likely cause: a breakage avalanche (30 breakage events"), std::string::npos)
+      << a.stop_reason;
+  const RunOutcome t = fail_at_step_50({});
+  EXPECT_TRUE(t.failed);
+  EXPECT_EQ(t.failure_cause, FailureCause::kTimeStep);
+  EXPECT_NE(t.stop_reason.find("likely cause: time step"), std::string::npos) << t.stop_reason;
+  EXPECT_EQ(t.stop_reason.find("avalanche"), std::string::npos) << t.stop_reason;
 }
