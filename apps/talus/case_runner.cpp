@@ -70,6 +70,27 @@ void add_quasi_static(const QuasiStaticRecord& q, nlohmann::ordered_json& s) {
                       std::abs(mean(q.target_gaps)) <= kMaxGap && std::abs(mean(q.boundary_gaps)) <= kMaxGap;
 }
 
+// The distribution of the fragments' lifetimes (steps from birth to their own break): count, min, the
+// nearest-rank median and 90th percentile (the smallest value at least that share of lifetimes reach),
+// max (null without any), and how many broke within kQuickBreak steps of birth (the fragments that
+// break on the load they inherited, METHOD.md 9).
+constexpr std::int64_t kQuickBreak = 10;
+void add_fragment_lifetimes(std::vector<std::int64_t> t, nlohmann::ordered_json& s) {
+  std::sort(t.begin(), t.end());
+  auto rank = [&](double q) -> nlohmann::ordered_json {
+    if (t.empty()) return nullptr;
+    const auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(t.size())));
+    return t[std::clamp<std::size_t>(k, 1, t.size()) - 1];
+  };
+  s["fragment_lifetime_count"] = t.size();
+  s["fragment_lifetime_min_steps"] = rank(0.0);
+  s["fragment_lifetime_median_steps"] = rank(0.5);
+  s["fragment_lifetime_p90_steps"] = rank(0.9);
+  s["fragment_lifetime_max_steps"] = rank(1.0);
+  s["fragment_breaks_within_10_steps"] =
+      std::count_if(t.begin(), t.end(), [](std::int64_t v) { return v <= kQuickBreak; });
+}
+
 // summary.json (INTERFACE.md): the figures of the run.
 nlohmann::ordered_json summary(const protocols::Case& c, const protocols::RunOutcome& outcome,
                                const CaseObserver& obs, const dem::World& world) {
@@ -79,6 +100,11 @@ nlohmann::ordered_json summary(const protocols::Case& c, const protocols::RunOut
   s["seed"] = c.sample.seed;
   s["status"] = outcome.completed ? "completed" : outcome.failed ? "failed" : "interrupted";
   s["stop_reason"] = outcome.stop_reason;
+  if (outcome.failed) {
+    s["failure_cause"] = protocols::to_string(outcome.failure_cause);
+  } else {
+    s["failure_cause"] = nullptr;
+  }
   s["steps"] = outcome.steps;
   s["wall_time_s"] = obs.wall_time_s();
   s["threads"] = c.threads;
@@ -114,6 +140,7 @@ nlohmann::ordered_json summary(const protocols::Case& c, const protocols::RunOut
   s["n_particles_final"] = world.particles().size_n();
   s["n_break_events"] = outcome.n_break_events;
   s["n_vetoed_splits"] = outcome.n_vetoed_splits;
+  add_fragment_lifetimes(obs.fragment_lifetimes(), s);
   s["n_unmeshable_particles"] = outcome.n_mesh_failures;
   s["solid_area_initial_m2"] = obs.solid_area_initial();
   double solid_area_final = 0.0;
@@ -161,9 +188,13 @@ int run_case_into(const protocols::Case& c, const std::filesystem::path& out, bo
   if (outcome.failed) {
     // Always said, --quiet or not: the run did not do what was asked.
     const bool kept = std::filesystem::exists(out / "checkpoint" / "state.bin");
+    const std::int64_t every = c.output.checkpoint_every;
     fmt::print(stderr, "talus: error: the run failed at {}; {}\n", outcome.stop_reason,
-               kept ? "the last good checkpoint is " + (out / "checkpoint" / "state.bin").string()
-                    : std::string("no checkpoint was written (output.checkpoint_every = 0)"));
+               kept         ? "the last good checkpoint is " + (out / "checkpoint" / "state.bin").string()
+               : every == 0 ? std::string("no checkpoint was written (output.checkpoint_every = 0)")
+                            : fmt::format("no checkpoint was written (the first was due at step {}, "
+                                          "output.checkpoint_every)",
+                                          every));
   } else if (s.contains("quasi_static") && !s["quasi_static"].get<bool>() && outcome.completed) {
     // Always said: the figures of this run carry the sample's inertia, not only the material's.
     fmt::print(stderr,
