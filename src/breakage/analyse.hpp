@@ -1,5 +1,5 @@
 #pragma once
-// Breakage analysis of one body (METHOD.md sections 5-8): contact loads -> FE stresses -> Hoek-Brown
+// Breakage analysis of one body (docs/fem.md): contact loads -> FE stresses -> Hoek-Brown
 // safety factors -> plastic elements, Rat, Ind, breakage line -> decision. The analysis of one body:
 //
 //   talus::fem::BodyModel model(polygon_in_body_frame, options);   // once per particle (cache it)

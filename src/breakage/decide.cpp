@@ -54,7 +54,7 @@ int first_smallest(int n, const double* sf) {
 }
 
 // The plastic elements (SF < 1) in ascending order, with their centroids and weights
-// 1 / max(SF, weight_floor) (METHOD.md section 8): a
+// 1 / max(SF, weight_floor) (docs/fem.md): a
 // branch-free pass marks them in a bit mask, and only the marked ones are visited (a branch per element
 // mispredicts at every plastic one, and a branch-free compaction chains every store to the previous
 // comparison).

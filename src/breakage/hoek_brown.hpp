@@ -1,5 +1,5 @@
 #pragma once
-// Failure of one element by the Hoek-Brown criterion for intact rock (METHOD.md section 6).
+// Failure of one element by the Hoek-Brown criterion for intact rock (docs/fem.md).
 // Compression positive, sigma1 >= sigma3, Pa. Pure functions. safety() is the one evaluation of the
 // criterion: the analysis calls it for every element of every check (decide.cpp, in a vectorised loop),
 // and the single-element form below is the same kernel with strength factor 1.

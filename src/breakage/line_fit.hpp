@@ -1,5 +1,5 @@
 #pragma once
-// The breakage line through the plastic elements (METHOD.md section 8): weighted least-squares Y-fit
+// The breakage line through the plastic elements (docs/fem.md): weighted least-squares Y-fit
 // y = m x + b and X-fit x = m' y + b' in centred form, the choice by the first plastic element's failure
 // directions, and the degenerate cases. Lengths in m, angles in rad. Pure functions.
 #include <optional>

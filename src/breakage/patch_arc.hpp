@@ -1,5 +1,5 @@
 #pragma once
-// The arc of the boundary a contact's load is spread over (METHOD.md section 5: a uniform traction over
+// The arc of the boundary a contact's load is spread over (docs/fem.md: a uniform traction over
 // the contact zone). Between the contact's two crossing points there are two arcs; the patch is the one
 // whose middle is nearer the overlap centroid (the first when both are as near), and a point contact's is
 // the boundary point nearest its force's point. Lengths are arc positions, m.

@@ -1,5 +1,5 @@
 #pragma once
-// The breakage configuration of a DEM run (METHOD.md sections 5-9): the criterion, the particles' FE
+// The breakage configuration of a DEM run (docs/fem.md): the criterion, the particles' FE
 // model and the rules of the split. Plain data, free of Eigen, so that case descriptions can hold it.
 #include <array>
 #include <cstdint>
@@ -20,7 +20,7 @@ struct BreakageConfig {
   double min_fragment_size = 0.0005;  // comminution limit: smallest min Feret width of a fragment, m
   int max_vertices = 24;              // a fragment with more vertices vetoes the split
   int min_contacts = 2;               // particles with fewer contacts are not analysed
-  // Steps a fragment is integrated after its birth before it is first analysed (METHOD.md 9): it inherits
+  // Steps a fragment is integrated after its birth before it is first analysed (docs/fem.md): it inherits
   // its parent's overlaps, so the load that broke the parent needs time to be carried away. >= 0: that many
   // steps (0 and 1: from the next check on); kSettleOneContactPeriod: one contact period of the fragment
   // (contact_period_steps, crusher.hpp).

@@ -15,7 +15,7 @@ namespace talus::coupling {
 namespace {
 
 // Whether a cut may replace its parent: both parts at least the comminution limit wide and within the
-// vertex cap (METHOD.md section 9).
+// vertex cap (docs/fem.md).
 bool cut_allowed(const std::optional<SplitResult>& cut, const BreakageConfig& config) {
   return cut && min_feret_width(cut->left) >= config.min_fragment_size &&
          min_feret_width(cut->right) >= config.min_fragment_size &&

@@ -1,5 +1,5 @@
 #pragma once
-// The DEM-FE coupling (METHOD.md sections 5-9): at each check every loaded particle of the DEM world is
+// The DEM-FE coupling (docs/fem.md): at each check every loaded particle of the DEM world is
 // analysed by its own FE model under its current contact forces, and the particles that meet the
 // criterion are split along their breakage line. A check is one sequence:
 //   1. gather    each candidate's contacts (World::contacts_of: the free particles with at least

@@ -14,7 +14,7 @@
 
 namespace talus::dem {
 
-// How a particle moves. The kinematic kinds are the members of a boundary ring (METHOD.md section 3): they
+// How a particle moves. The kinematic kinds are the members of a boundary ring (docs/method.md): they
 // follow the world's affine boundary field and do not rotate. A member of the left or right side follows
 // it only in x and is free along the side, held to where the field carries it by a soft tether, so that
 // two members converging along the shortening side cannot pinch a free particle between them (the bottom

@@ -1,5 +1,5 @@
 #pragma once
-// The cached per-body FE model (METHOD.md section 5). Everything that depends only on the body's geometry
+// The cached per-body FE model (docs/fem.md). Everything that depends only on the body's geometry
 // and elasticity is computed once in the constructor and never changes afterwards: the mesh, the sparse
 // Cholesky factorisation of the stiffness with three rigid-body DOFs fixed, the element stress matrices
 // D B, the boundary parametrisation (fem::Boundary), the body-force patterns and (optionally) the

@@ -73,7 +73,7 @@ void read_dem(TomlView t, dem::DemParams& d, protocols::TestKind kind) {
   t.finish();
 }
 
-// The biaxial test's own keys (METHOD.md section 10).
+// The biaxial test's own keys (docs/method.md).
 void read_biaxial(TomlView& t, protocols::TestParams& p) {
   using protocols::Boundary;
   const std::string boundary = t.choice("boundary", {"particles", "walls", "membrane"}, "particles");

@@ -1,5 +1,5 @@
 #pragma once
-// Lab tests for `talus calibrate` (METHOD.md section 10): each is turned into an FE spec loaded at its
+// Lab tests for `talus calibrate` (docs/lab-tests.md): each is turned into an FE spec loaded at its
 // failure load, and the Rat and Ind there are the calibration data.
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// The four-stage biaxial test of METHOD.md section 10: compaction, relaxation, isotropic confining and
+// The four-stage biaxial test of docs/method.md: compaction, relaxation, isotropic confining and
 // shear at constant lateral stress, with a ring of kinematic boundary particles (the reference), four
 // rigid walls, or a membrane between two platens (protocols/membrane_boundary.hpp).
 #include <optional>

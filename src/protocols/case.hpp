@@ -12,7 +12,7 @@ namespace talus::protocols {
 
 enum class TestKind { kDeposition, kCompression, kBiaxial };
 
-// Boundary of a biaxial sample (METHOD.md section 3): a ring of kinematic particles (the reference), four
+// Boundary of a biaxial sample (docs/method.md): a ring of kinematic particles (the reference), four
 // rigid walls, or a flexible membrane between two rigid platens (protocols/membrane_boundary.hpp).
 enum class Boundary { kParticles, kWalls, kMembrane };
 
@@ -38,7 +38,7 @@ struct TestParams {
   double confining_pressure = 0.0;
   double compaction_friction = -1.0;  // < 0: the material's friction
 
-  // biaxial (METHOD.md section 10): compaction by the four walls to compaction_stress (<= 0: the
+  // biaxial (docs/method.md): compaction by the four walls to compaction_stress (<= 0: the
   // confining pressure), relaxation, isotropic confining by the servo, shear at axial strain_rate (or the
   // rate of the target inertial_number when strain_rate <= 0) to axial_strain_max with the lateral stress
   // held at confining_pressure.
@@ -85,7 +85,7 @@ struct Case {
   dem::DemParams dem;
   TestParams test;
   OutputParams output;
-  coupling::BreakageConfig breakage;  // breakage inside the DEM (METHOD.md sections 5-9)
+  coupling::BreakageConfig breakage;  // breakage inside the DEM (docs/fem.md)
   int threads = 1;
 };
 

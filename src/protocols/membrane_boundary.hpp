@@ -1,5 +1,5 @@
 #pragma once
-// The membrane boundary of the biaxial test (test.boundary = "membrane", METHOD.md section 10). The sample
+// The membrane boundary of the biaxial test (test.boundary = "membrane", docs/method.md). The sample
 // is compacted and relaxed in the box of four walls; at the start of confining the side walls give way to
 // a flexible membrane (dem/membrane.hpp) laid along the sample's sides where they stood. The membrane
 // carries the confining pressure (constant); the platens (the bottom and top walls) are servo-controlled

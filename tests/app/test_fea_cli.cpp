@@ -95,7 +95,7 @@ TEST(FeaCli, EveryExampleRunsAndItsOutputsParse) {
 
 TEST(FeaCli, TheParticleUnderItsThreeSupports) {
   // examples/fea/particle_*.toml: one particle and one set of contact forces under paper (two pins),
-  // paper-roller (a pin and a roller) and equilibrium supports. Rat as measured (METHOD.md section 5
+  // paper-roller (a pin and a roller) and equilibrium supports. Rat as measured (docs/fem.md
   // quotes 0.516, about 0.59 and 0.339).
   const std::pair<const char*, double> cases[] = {
       {"particle_paper", 0.516}, {"particle_paper_roller", 0.594}, {"particle_equilibrium", 0.339}};

@@ -1,4 +1,4 @@
-// The line fit's weight floor (METHOD.md section 8): a Brazilian disc splits along its loaded diameter
+// The line fit's weight floor (docs/fem.md): a Brazilian disc splits along its loaded diameter
 // through the centre from the load at which its centre first fails to twice that load, at the particle
 // default mesh and a fine one; the weights are 1 / max(SF, weight_floor) while the reported SF keeps the
 // 1e-3 floor.

@@ -1,4 +1,4 @@
-// The `paper-roller` support (METHOD.md section 5): the weakest contact pinned, the second weakest on a
+// The `paper-roller` support (docs/fem.md): the weakest contact pinned, the second weakest on a
 // roller along the line joining them, the others loads. Statically determinate, so the FE solve's
 // reactions must be the statics' hand solution; with two contacts it is `paper`'s pin and roller.
 #include <gtest/gtest.h>

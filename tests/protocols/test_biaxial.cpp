@@ -1,4 +1,4 @@
-// The biaxial protocol (METHOD.md section 10): the stress servo against hand values and a toy model, and
+// The biaxial protocol (docs/method.md): the stress servo against hand values and a toy model, and
 // small four-stage runs with a particle ring and with walls, watched step by step by a test observer that
 // measures the sample itself (the boundary stress, the Rothenburg stress of the contact network, the
 // outline) rather than trusting what the protocol reports.
