@@ -9,6 +9,10 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The libraries are linked into the Python module talus._core (python/CMakeLists.txt) as well as into the
+# program, so they are position-independent in every tree (the same code whether or not the module is
+# built); -fno-semantic-interposition (cmake/TalusWarnings.cmake) keeps the inlining of a non-PIC build.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(TALUS_WERROR "Treat warnings as errors" OFF)
 option(TALUS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)

@@ -10,6 +10,10 @@ target_compile_options(talus_options INTERFACE
 # (src/fem/simd.hpp: an AVX-512 clone has FMA, the AVX2 and baseline clones do not), i.e. on the machine;
 # with contraction on, the AVX-512 clone rounds differently and a run's breakage events diverge.
 target_compile_options(talus_options INTERFACE -ffp-contract=off)
+# Position-independent code (CMAKE_POSITION_INDEPENDENT_CODE) lets GCC assume by default that a global
+# function may be replaced at load time, and so not inline it into its callers; nothing in Talus is
+# replaced that way, so it may inline as it does without -fPIC.
+target_compile_options(talus_options INTERFACE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
 if(TALUS_WERROR)
   target_compile_options(talus_options INTERFACE -Werror)
 endif()

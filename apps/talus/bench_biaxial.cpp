@@ -85,9 +85,10 @@ nlohmann::ordered_json run_one(const std::vector<std::string>& overrides, int th
   std::int64_t particle_steps = 0;
   for (const auto& s : clock.stages) {
     // on_step is also called once before the shear's first step (its initial state): that call is no step.
-    j["stages"][s.name] = {{"steps", s.steps},
-                           {"wall_s", s.wall_s},
-                           {"particle_steps_per_s", s.wall_s > 0 ? static_cast<double>(s.particle_steps) / s.wall_s : 0.0}};
+    j["stages"][s.name] = {
+        {"steps", s.steps},
+        {"wall_s", s.wall_s},
+        {"particle_steps_per_s", s.wall_s > 0 ? static_cast<double>(s.particle_steps) / s.wall_s : 0.0}};
     particle_steps += s.particle_steps;
   }
   j["particle_steps_per_s"] = wall > 0 ? static_cast<double>(particle_steps) / wall : 0.0;
@@ -112,7 +113,8 @@ nlohmann::ordered_json run_biaxial_nb_bench(int threads) {
   j["particle_steps_per_s"] = current["particle_steps_per_s"];
   j["current_defaults"] = current;
   j["previous_rate_and_damping"] = previous;
-  const double shear_now = current["stages"].value("shear", nlohmann::ordered_json::object()).value("steps", 0.0);
+  const double shear_now =
+      current["stages"].value("shear", nlohmann::ordered_json::object()).value("steps", 0.0);
   const double shear_before =
       previous["stages"].value("shear", nlohmann::ordered_json::object()).value("steps", 0.0);
   j["shear_steps_ratio"] = shear_before > 0 ? shear_now / shear_before : 0.0;

@@ -142,14 +142,14 @@ std::string stop_message(const protocols::RunOutcome& outcome, const CaseObserve
 
 }  // namespace
 
-int run_case_into(const protocols::Case& c, const std::filesystem::path& out, bool quiet,
-                  io::Checkpoint* resume) {
+CaseEnd run_case_into(const protocols::Case& c, const std::filesystem::path& out, const RunHooks& hooks,
+                      io::Checkpoint* resume) {
   omp_set_num_threads(c.threads);
   // 1. The world and the observer: new, or restored from the checkpoint.
   std::optional<ObserverState> restored;
   if (resume) restored = decode_observer_state(resume->observer);
   dem::World world = resume ? io::restore_world(*resume) : protocols::build_world(c);
-  CaseObserver obs(c, out, quiet, restored ? &*restored : nullptr);
+  CaseObserver obs(c, out, hooks, restored ? &*restored : nullptr);
   // 2. The protocol, from its start or from where the checkpoint left it.
   const protocols::RunOutcome outcome =
       protocols::run_case(c, world, obs, resume ? &resume->protocol : nullptr);
@@ -158,12 +158,15 @@ int run_case_into(const protocols::Case& c, const std::filesystem::path& out, bo
   io::write_file_atomic(out / "particles_final.csv", io::particles_csv(world.particles()));
   const nlohmann::ordered_json s = summary(c, outcome, obs, world);
   io::write_file_atomic(out / "summary.json", s.dump(2) + "\n");
+  CaseEnd end{outcome.completed ? 0 : 1, {}};
   if (outcome.failed) {
     // Always said, --quiet or not: the run did not do what was asked.
     const bool kept = std::filesystem::exists(out / "checkpoint" / "state.bin");
-    fmt::print(stderr, "talus: error: the run failed at {}; {}\n", outcome.stop_reason,
-               kept ? "the last good checkpoint is " + (out / "checkpoint" / "state.bin").string()
-                    : std::string("no checkpoint was written (output.checkpoint_every = 0)"));
+    end.error =
+        fmt::format("the run failed at {}; {}", outcome.stop_reason,
+                    kept ? "the last good checkpoint is " + (out / "checkpoint" / "state.bin").string()
+                         : std::string("no checkpoint was written (output.checkpoint_every = 0)"));
+    fmt::print(stderr, "talus: error: {}\n", end.error);
   } else if (s.contains("quasi_static") && !s["quasi_static"].get<bool>() && outcome.completed) {
     // Always said: the figures of this run carry the sample's inertia, not only the material's.
     fmt::print(stderr,
@@ -183,8 +186,8 @@ int run_case_into(const protocols::Case& c, const std::filesystem::path& out, bo
         outcome.n_boundary_particles, c.sample.n_particles,
         100.0 * s["boundary_particle_share"].get<double>(), 100.0 * kMaxBoundaryShare);
   }
-  if (!outcome.failed && !quiet) fmt::print(stderr, "{}\n", stop_message(outcome, obs, out));
-  return outcome.completed ? 0 : 1;
+  if (!outcome.failed && !hooks.quiet) fmt::print(stderr, "{}\n", stop_message(outcome, obs, out));
+  return end;
 }
 
 }  // namespace talus::app

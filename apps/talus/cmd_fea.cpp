@@ -6,9 +6,7 @@
 #include <string>
 
 #include "commands.hpp"
-#include "fea_run.hpp"
-#include "io/fea_spec.hpp"
-#include "io/files.hpp"
+#include "run_files.hpp"
 
 namespace {
 
@@ -20,12 +18,8 @@ struct FeaOptions {
 };
 
 void run_fea_command(const FeaOptions& o) {
-  namespace fs = std::filesystem;
-  const talus::io::FeaSpec spec = talus::io::read_fea_spec(o.spec);
-  const fs::path out = o.out.empty() ? fs::path("out") / fs::path(o.spec).stem() : fs::path(o.out);
-  talus::io::prepare_output_dir(out, o.force);
-  const talus::app::FeaOutcome r = talus::app::run_fea(spec);
-  talus::app::write_fea_outputs(spec, r, out);
+  const std::filesystem::path out = talus::app::output_folder(o.out, o.spec);
+  const talus::app::FeaOutcome r = talus::app::run_fea_into(o.spec, out, o.force);
   if (!o.quiet)
     fmt::print(stderr, "talus fea: {} elements, {} plastic, Rat {:.3f}, Ind {:.3f}, {}; results in {}\n",
                r.decision.n_elements, r.decision.n_plastic, r.decision.rat, r.decision.ind,

@@ -60,7 +60,7 @@ int resume(const ResumeOptions& o) {
   if (!note.empty() && !o.quiet)
     fmt::print(stderr, "talus resume: using the previous checkpoint ({})\n", note);
   if (!o.quiet) fmt::print(stderr, "talus resume: continuing from step {}\n", cp.restart.step);
-  return app::run_case_into(loaded.value, dir, o.quiet, &cp);
+  return app::run_case_into(loaded.value, dir, app::program_hooks(o.quiet), &cp).exit_status;
 }
 
 }  // namespace

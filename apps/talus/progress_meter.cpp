@@ -17,9 +17,10 @@ constexpr double kWindow = 10.0;
 constexpr double kSampleEvery = 0.25;  // s
 }  // namespace
 
-ProgressMeter::ProgressMeter(const protocols::Case& c, bool quiet, double wall_before)
+ProgressMeter::ProgressMeter(const protocols::Case& c, const RunHooks& hooks, double wall_before)
     : case_(c),
-      quiet_(quiet),
+      quiet_(hooks.quiet),
+      on_progress_(hooks.on_progress),
       tty_(isatty(STDERR_FILENO) != 0),
       wall_before_(wall_before),
       start_(std::chrono::steady_clock::now()) {}
@@ -79,7 +80,7 @@ RunMeasurements ProgressMeter::measurements(const dem::World& w, const protocols
 
 void ProgressMeter::on_step(const dem::World& w, const protocols::StepInfo& info, double strain,
                             std::int64_t n_events, bool force) {
-  if (quiet_) return;
+  if (quiet_ && !on_progress_) return;
   const double now = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   if (info.stage != stage_) {
     stage_ = std::string(info.stage);
@@ -96,6 +97,8 @@ void ProgressMeter::on_step(const dem::World& w, const protocols::StepInfo& info
     window_.push_back({now, w.step_count(), stage_seq_, measure(w, info, strain).value});
     while (window_.size() > 2 && now - window_.front().t > kWindow) window_.erase(window_.begin());
   }
+  if (on_progress_) report(w, info, strain, n_events);
+  if (quiet_) return;
   if (!force && last_print_ >= 0.0 && now - last_print_ < (tty_ ? kSampleEvery : 5.0)) return;
   if (!force && last_print_ < 0.0 && !tty_ && now < 5.0) return;
   last_print_ = now;
@@ -118,6 +121,15 @@ std::string ProgressMeter::line(const dem::World& w, const protocols::StepInfo& 
   if (e.known && e.eta_known)
     out += fmt::format("  ETA {}{}", e.eta_lower_bound ? "> " : "", format_duration(e.eta_s));
   return out;
+}
+
+// The progress line's figures to the hooks' callback.
+void ProgressMeter::report(const dem::World& w, const protocols::StepInfo& info, double strain,
+                           std::int64_t n_events) const {
+  const bool loading = info.stage == "shear" || info.stage == "compression";
+  const double loading_strain = info.axial_strain >= 0.0 ? info.axial_strain : strain;
+  on_progress_({info.stage, w.step_count(), loading ? loading_strain : std::nan(""), w.particles().size_n(),
+                n_events});
 }
 
 void ProgressMeter::finish() {

@@ -2,7 +2,7 @@
 // The progress line of `talus run` and `talus resume` on stderr (INTERFACE.md): stage, overall percentage,
 // step, strain, particles, breaks, the current rate, elapsed time and the ETA across all stages
 // (progress_estimate.hpp says how it is formed). A status line redrawn on a terminal, a line every few
-// seconds otherwise, none when quiet.
+// seconds otherwise, none when quiet; and the hooks' progress callback at every sample.
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -12,13 +12,14 @@
 #include "progress_estimate.hpp"
 #include "protocols/case.hpp"
 #include "protocols/run.hpp"
+#include "run_hooks.hpp"
 
 namespace talus::app {
 
 class ProgressMeter {
  public:
   // `wall_before`: seconds the run took before the interruption it resumes (0 for a new run).
-  ProgressMeter(const protocols::Case& c, bool quiet, double wall_before);
+  ProgressMeter(const protocols::Case& c, const RunHooks& hooks, double wall_before);
   // After every step: samples the progress a few times a second and prints a line when one is due (now,
   // with `force`). `strain` is the loading stage's strain of the last history row.
   void on_step(const dem::World& w, const protocols::StepInfo& info, double strain, std::int64_t n_events,
@@ -33,9 +34,12 @@ class ProgressMeter {
   RunMeasurements measurements(const dem::World& w, const protocols::StepInfo& info, double strain) const;
   std::string line(const dem::World& w, const protocols::StepInfo& info, double strain,
                    std::int64_t n_events) const;
+  void report(const dem::World& w, const protocols::StepInfo& info, double strain,
+              std::int64_t n_events) const;
 
   const protocols::Case& case_;
   bool quiet_;
+  std::function<void(const ProgressReport&)> on_progress_;
   bool tty_;
   double wall_before_;
   std::chrono::steady_clock::time_point start_;

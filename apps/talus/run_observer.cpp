@@ -63,14 +63,15 @@ io::AtomicStream open_breaks(const std::filesystem::path& out, const ObserverSta
 }
 }  // namespace
 
-CaseObserver::CaseObserver(const protocols::Case& c, const std::filesystem::path& out, bool quiet,
+CaseObserver::CaseObserver(const protocols::Case& c, const std::filesystem::path& out, const RunHooks& hooks,
                            const ObserverState* resume)
     : case_(c),
       out_(out),
       history_(open_history(out, resume)),
       breaks_(open_breaks(out, resume)),
       vtk_(out / "vtk"),
-      meter_(c, quiet, resume ? resume->wall_time_s : 0.0) {
+      meter_(c, hooks, resume ? resume->wall_time_s : 0.0),
+      stop_requested_(hooks.stop_requested) {
   if (resume) {
     const ObserverState& r = *resume;
     vtk_.restore(r.snapshots);
@@ -92,8 +93,11 @@ CaseObserver::CaseObserver(const protocols::Case& c, const std::filesystem::path
         << "step,axial_strain,parent_id,child_a_id,child_b_id,rat,ind,first_mode,first_sf,line_px,line_py,"
            "line_dx,line_dy,area_parent_m2,area_a_m2,area_b_m2,generation\n";
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  // A caller that polls for itself (the Python module) keeps its own signal handlers.
+  if (!stop_requested_) {
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+  }
 }
 
 double CaseObserver::wall_time_s() const {
@@ -126,7 +130,7 @@ void CaseObserver::on_checkpoint(const dem::World& w, const protocols::ProtocolS
 }
 
 bool CaseObserver::stop_requested() {
-  return g_stop != 0;
+  return stop_requested_ ? stop_requested_() : g_stop != 0;
 }
 
 void CaseObserver::add_grading_columns(const dem::World& w, analysis::HistoryRow& r) {

@@ -13,6 +13,7 @@
 #include "progress_meter.hpp"
 #include "protocols/case.hpp"
 #include "protocols/run.hpp"
+#include "run_hooks.hpp"
 
 namespace talus::app {
 
@@ -121,7 +122,8 @@ ObserverState decode_observer_state(const std::string& bytes);
 class CaseObserver : public protocols::Observer {
  public:
   // A new run, or (with `resume`) the continuation of the run whose checkpoint held `resume`.
-  CaseObserver(const protocols::Case& c, const std::filesystem::path& out, bool quiet,
+  // `hooks` say how progress is reported and when to stop (run_hooks.hpp).
+  CaseObserver(const protocols::Case& c, const std::filesystem::path& out, const RunHooks& hooks,
                const ObserverState* resume = nullptr);
   void on_checkpoint(const dem::World& w, const protocols::ProtocolState& st) override;
   void on_step(const dem::World& w, const protocols::StepInfo& info) override;
@@ -167,6 +169,7 @@ class CaseObserver : public protocols::Observer {
   std::int64_t n_events_ = 0;
   std::int64_t last_vtk_ = -1;
   ProgressMeter meter_;
+  std::function<bool()> stop_requested_;  // empty: SIGINT or SIGTERM
 };
 
 // psd_*.csv: sieve_size_m, percent_passing.

@@ -17,7 +17,7 @@ import os
 import sys
 
 from .results import Run
-from .sweep import Sweep
+from .sweeps import Sweep
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 FIGURE_TYPES = {".png": "image/png"}  # the PNGs of talus plot (shear.gif: the viewer shows the same)

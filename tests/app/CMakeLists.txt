@@ -39,6 +39,4 @@ target_compile_definitions(test_cli_bad_input PRIVATE TALUS_BIN="$<TARGET_FILE:t
 add_dependencies(test_cli_bad_input talus)
 
 # The progress line's percentage, ETA and rate as pure functions of what the observer measured.
-talus_add_test(test_progress_estimate SOURCES test_progress_estimate.cpp ${PROJECT_SOURCE_DIR}/apps/talus/progress_estimate.cpp
-               LIBS talus_protocols fmt::fmt)
-target_include_directories(test_progress_estimate PRIVATE ${PROJECT_SOURCE_DIR}/apps/talus)
+talus_add_test(test_progress_estimate SOURCES test_progress_estimate.cpp LIBS talus_runner)

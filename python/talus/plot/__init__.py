@@ -12,7 +12,7 @@ import os
 import sys
 
 from ..results import Run
-from ..sweep import Sweep
+from ..sweeps import Sweep
 from . import case, common
 
 KINDS = (("sweep.csv", "sweep"), ("result.json", "fea"), ("calibration.csv", "calibration"),
