@@ -19,7 +19,7 @@ DEB_PACKAGES := g++ cmake ninja-build make git pkg-config \
   libgtest-dev libgmock-dev googletest libbenchmark-dev libomp-dev \
   libopenmpi-dev openmpi-bin clang libclang-rt-dev clang-format \
   python3 python3-numpy python3-matplotlib python3-pil python3-pandas python3-pytest chromium \
-  pybind11-dev python3-dev
+  pybind11-dev python3-dev python3-nbconvert python3-ipykernel
 
 .PHONY: deps build build-asan build-fuzz test test-release test-asan demo bench fuzz format format-check clean \
   update-golden
