@@ -13,13 +13,13 @@
 namespace talus::app {
 
 struct CaseRequest {
-  std::string case_file;   // the case config file (TOML); when empty, `case_text` is the config
-  std::string case_text;   // a config's text, named `case_name` in error messages
+  std::string case_file;  // the case config file (TOML); when empty, `case_text` is the config
+  std::string case_text;  // a config's text, named `case_name` in error messages
   std::string case_name;
-  std::string out;         // the result folder; empty: out/<case file stem>
-  int threads = 0;         // > 0: overrides run.threads
+  std::string out;                     // the result folder; empty: out/<case file stem>
+  int threads = 0;                     // > 0: overrides run.threads
   std::vector<std::string> overrides;  // KEY=VALUE, as --set gives them
-  bool force = false;      // overwrite a folder that already holds results
+  bool force = false;                  // overwrite a folder that already holds results
 };
 
 // The folder a command writes into: `out`, or out/<stem of `file`> when `out` is empty.

@@ -34,4 +34,5 @@ PYBIND11_MODULE(_core, m) {
     }
   });
   talus::python::add_running(m);
+  talus::python::add_simulation(m);
 }

@@ -36,7 +36,8 @@ app::RunHooks python_hooks(PythonProgress& p) {
     py::gil_scoped_acquire gil;
     try {
       if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-      if (!p.callback.is_none()) p.callback(std::string(r.stage), r.step, r.axial_strain, r.n_particles, r.n_breaks);
+      if (!p.callback.is_none())
+        p.callback(std::string(r.stage), r.step, r.axial_strain, r.n_particles, r.n_breaks);
     } catch (...) {
       p.error = std::current_exception();
       p.stop = true;
@@ -49,9 +50,9 @@ app::RunHooks python_hooks(PythonProgress& p) {
 // Returns the result folder and the exit status of `talus run` (0 completed, 1 interrupted); raises
 // talus.InputError for bad input, talus.RunError for a failed run, and the callback's exception or
 // KeyboardInterrupt for a run it stopped.
-std::pair<std::string, int> run_case(const std::string& case_file, const std::string& case_text, const std::string& case_name,
-             const std::vector<std::string>& overrides, const std::string& out, int threads, bool force,
-             py::object progress) {
+std::pair<std::string, int> run_case(const std::string& case_file, const std::string& case_text,
+                                     const std::string& case_name, const std::vector<std::string>& overrides,
+                                     const std::string& out, int threads, bool force, py::object progress) {
   app::CaseRequest request{case_file, case_text, case_name, out, threads, overrides, force};
   PythonProgress p;
   p.callback = std::move(progress);

@@ -9,13 +9,14 @@
 `python3 -m talus.plot DIR` draws the figures of a folder (what `talus plot DIR` runs). docs/python.md
 describes the package, how `import talus` finds it, and every attribute with its unit.
 
-The compiled part (`talus._core`: running cases in-process) is built by the project's CMake into the
+The compiled part (`talus._core`: running cases in-process, talus.Simulation) is built by the project's CMake into the
 build tree's copy of this package; without it, this package reads and draws results only, and
 `talus.core_available()` is False.
 """
 from .errors import InputError, RunError
 from .results import Run, Snapshot, load
 from .running import fea, run, sweep
+from .simulation import Simulation
 from .sweeps import Sweep, load_sweep
 
 try:  # the compiled core, when the build tree provides it (docs/python.md)
@@ -23,8 +24,8 @@ try:  # the compiled core, when the build tree provides it (docs/python.md)
 except ImportError:
     _core = None
 
-__all__ = ["InputError", "Run", "RunError", "Snapshot", "Sweep", "core_available", "fea", "load", "load_sweep",
-           "run", "sweep"]
+__all__ = ["InputError", "Run", "RunError", "Simulation", "Snapshot", "Sweep", "core_available", "fea", "load",
+           "load_sweep", "run", "sweep"]
 
 
 def core_available():
