@@ -13,6 +13,7 @@
 #include "progress_meter.hpp"
 #include "protocols/case.hpp"
 #include "protocols/run.hpp"
+#include "run_hooks.hpp"
 
 namespace talus::app {
 
@@ -123,7 +124,8 @@ ObserverState decode_observer_state(const std::string& bytes);
 class CaseObserver : public protocols::Observer {
  public:
   // A new run, or (with `resume`) the continuation of the run whose checkpoint held `resume`.
-  CaseObserver(const protocols::Case& c, const std::filesystem::path& out, bool quiet,
+  // `hooks` say how progress is reported and when to stop (run_hooks.hpp).
+  CaseObserver(const protocols::Case& c, const std::filesystem::path& out, const RunHooks& hooks,
                const ObserverState* resume = nullptr);
   void on_checkpoint(const dem::World& w, const protocols::ProtocolState& st) override;
   void on_step(const dem::World& w, const protocols::StepInfo& info) override;
@@ -172,6 +174,7 @@ class CaseObserver : public protocols::Observer {
   std::vector<std::int64_t> fragment_lifetimes_;
   std::int64_t last_vtk_ = -1;
   ProgressMeter meter_;
+  std::function<bool()> stop_requested_;  // empty: SIGINT or SIGTERM
 };
 
 // psd_*.csv: sieve_size_m, percent_passing.
