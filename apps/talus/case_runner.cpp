@@ -125,6 +125,8 @@ nlohmann::ordered_json summary(const protocols::Case& c, const protocols::RunOut
     add_quasi_static(obs.quasi_static(), s);
     s["void_ratio_start_of_shear"] = peak.void_ratio_start;
     s["specific_volume_start_of_shear"] = peak.specific_volume_start;
+    s["breakage_percent_start_of_shear"] = peak.breakage_percent_start;
+    s["marsal_bg_start_of_shear"] = peak.marsal_bg_start;
   }
   s["breakage_percent_final"] = peak.breakage_percent;
   s["marsal_bg_final"] = peak.marsal_bg;

@@ -164,8 +164,8 @@ void CaseObserver::row(const dem::World& w, const protocols::StepInfo& info) {
       analysis::add_box_columns(w, ref_ ? ref_->width : o.width, ref_ ? ref_->height : o.height, r);
     }
   }
-  if (loading) record_loading_row(w, info, r);
   add_grading_columns(w, r);
+  if (loading) record_loading_row(w, info, r);
   history_.write(r);
   last_row_ = w.step_count();
   peak_.breakage_percent = r[Col::kBreakagePercent].value_or(0.0);
@@ -216,6 +216,8 @@ void CaseObserver::record_loading_row(const dem::World& w, const protocols::Step
   if (peak_.void_ratio_start < 0.0 && r[Col::kVoidRatio]) {
     peak_.void_ratio_start = *r[Col::kVoidRatio];
     peak_.specific_volume_start = r[Col::kSpecificVolume].value_or(0.0);
+    peak_.breakage_percent_start = r[Col::kBreakagePercent].value_or(0.0);
+    peak_.marsal_bg_start = r[Col::kMarsalBg].value_or(0.0);
   }
   const double sp = r[Col::kSinPhi].value_or(0.0);
   if (sp > peak_.sin_phi_max) {

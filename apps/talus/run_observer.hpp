@@ -30,6 +30,8 @@ struct PeakFigures {
   double sin_phi_max_boundary = -1;
   double void_ratio_start = -1;  // at the first row of the loading stage (< 0: none yet)
   double specific_volume_start = -1;
+  double breakage_percent_start = 0;  // there: breakage in the stages before (breakage.stages), %
+  double marsal_bg_start = 0;
 };
 
 // How quasi-static the shear stage is (METHOD.md 10), from its history rows: the effective inertial
@@ -57,6 +59,8 @@ void fields(S& s, F&& f) {
   f("sin_phi_max_boundary", s.sin_phi_max_boundary);
   f("void_ratio_start", s.void_ratio_start);
   f("specific_volume_start", s.specific_volume_start);
+  f("breakage_percent_start", s.breakage_percent_start);
+  f("marsal_bg_start", s.marsal_bg_start);
 }
 
 template <MaybeConst<QuasiStaticRecord> S, class F>

@@ -152,7 +152,7 @@ TEST_F(CliBiaxial, SummaryAgreesWithHistoryAndBreaks) {
   EXPECT_GE(s["mass_scaling_factor_final"].get<double>(), 1.0);
 }
 
-// The quasi-static figures of summary.json recomputed from history.csv (METHOD.md 10): the largest and
+// The quasi-static figures of summary.json recomputed from history.csv (docs/method.md): the largest and
 // the mean effective inertial number over the shear rows, and past 1 % axial strain the mean and the 95th
 // percentile of |gap| of the internal lateral stress from the confining pressure and from the boundary's.
 TEST_F(CliBiaxial, QuasiStaticFiguresFollowFromTheHistory) {
@@ -202,7 +202,7 @@ TEST_F(CliBiaxial, QuasiStaticFiguresFollowFromTheHistory) {
   }
 }
 
-// The grading files and Marsal's Bg recomputed from their definitions (METHOD.md section 4): sieving
+// The grading files and Marsal's Bg recomputed from their definitions (docs/method.md): sieving
 // particles_final.csv by min Feret width with mass proportional to area, and Bg = sum max(dW, 0) over the
 // percent retained on each sieve and in the pan.
 TEST_F(CliBiaxial, GradingAndMarsalFromDefinitions) {
@@ -242,7 +242,7 @@ TEST_F(CliBiaxial, GradingAndMarsalFromDefinitions) {
   EXPECT_NEAR(s["marsal_bg_final"].get<double>(), bg, 1e-9);
 }
 
-// breakage.stages (METHOD.md 10): with "compaction" listed a weak rock breaks while the walls close in;
+// breakage.stages (docs/method.md): with "compaction" listed a weak rock breaks while the walls close in;
 // by default (confining and shear) nothing breaks before the confining stage. Walls throughout (a
 // ring needs more particles, and the fragments of so weak a rock slip out of a small one). The first step of
 // each stage is read from history.csv's first row of it.
@@ -266,6 +266,19 @@ TEST(CliBiaxialStages, BreakageInCompactionOnlyWhenListed) {
     const Table b = read_table(dir / name / "breaks.csv");
     int in_compaction = 0;
     for (std::size_t r = 0; r < b.rows.size(); ++r) in_compaction += b.num(r, "step") < relaxation_start;
+    // The breakage at the start of shear in summary.json is that of the first shear row.
+    const auto s = nlohmann::json::parse(slurp(dir / name / "summary.json"));
+    std::size_t first_shear = 0;
+    while (first_shear < h.rows.size() && h.rows[first_shear][h.col("stage")] != "shear") ++first_shear;
+    EXPECT_LT(first_shear, h.rows.size());
+    if (first_shear < h.rows.size()) {
+      EXPECT_DOUBLE_EQ(s["breakage_percent_start_of_shear"].get<double>(),
+                       h.num(first_shear, "breakage_percent"));
+      EXPECT_DOUBLE_EQ(s["marsal_bg_start_of_shear"].get<double>(), h.num(first_shear, "marsal_bg"));
+      if (in_compaction > 0) {
+        EXPECT_GT(s["breakage_percent_start_of_shear"].get<double>(), 0.0);
+      }
+    }
     return in_compaction;
   };
   fs::create_directories(dir);
