@@ -49,7 +49,7 @@ double mean(const std::vector<double>& x) {
   return x.empty() ? 0.0 : s / static_cast<double>(x.size());
 }
 
-// The quasi-static figures of a biaxial shear stage (METHOD.md 10) and their verdict: the effective
+// The quasi-static figures of a biaxial shear stage (docs/method.md) and their verdict: the effective
 // inertial number at most kMaxInertial on every row, and past 1 % axial strain the mean gap of the internal
 // lateral stress within kMaxGap of the confining pressure and of the boundary's lateral stress.
 constexpr double kMaxInertial = 1e-3;
@@ -73,7 +73,7 @@ void add_quasi_static(const QuasiStaticRecord& q, nlohmann::ordered_json& s) {
 // The distribution of the fragments' lifetimes (steps from birth to their own break): count, min, the
 // nearest-rank median and 90th percentile (the smallest value at least that share of lifetimes reach),
 // max (null without any), and how many broke within kQuickBreak steps of birth (the fragments that
-// break on the load they inherited, METHOD.md 9).
+// break on the load they inherited, docs/fem.md).
 constexpr std::int64_t kQuickBreak = 10;
 void add_fragment_lifetimes(std::vector<std::int64_t> t, nlohmann::ordered_json& s) {
   std::sort(t.begin(), t.end());

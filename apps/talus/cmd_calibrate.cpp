@@ -1,6 +1,6 @@
 // `talus calibrate LABTESTS.toml [--out DIR] [--force] [--no-plot]`: Rat and Ind at the failure load of
 // each lab test, their means per test type and straight-line trends against nu, sigma_c and the
-// deviatoric stress (METHOD.md sections 7 and 10). Figures by the Python package (talus.plot.calibration).
+// deviatoric stress (docs/lab-tests.md). Figures by the Python package (talus.plot.calibration).
 #include <fmt/format.h>
 
 #include <cmath>

@@ -247,7 +247,7 @@ void CaseObserver::on_step(const dem::World& w, const protocols::StepInfo& info)
   const std::int64_t s = w.step_count();
   if (last_row_ < 0) {
     for (double a : w.particles().area) solid_area_initial_ += a;
-    // The sieve series covers the original sample down to the comminution limit (METHOD.md 4).
+    // The sieve series covers the original sample down to the comminution limit (docs/method.md).
     sieves_ = analysis::default_sieves(w.particles().size, case_.breakage.min_fragment_size);
     initial_grading_ = analysis::grading_curve(
         analysis::sieve_particles(sieves_, w.particles(), w.params().thickness, case_.dem.density));

@@ -34,7 +34,7 @@ struct PeakFigures {
   double marsal_bg_start = 0;
 };
 
-// How quasi-static the shear stage is (METHOD.md 10), from its history rows: the effective inertial
+// How quasi-static the shear stage is (docs/method.md), from its history rows: the effective inertial
 // number of every row, and past 1 % axial strain the gaps of the internal lateral stress from the target
 // (the confining pressure) and from the boundary's lateral stress, each relative to the target.
 struct QuasiStaticRecord {
