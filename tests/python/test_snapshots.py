@@ -219,8 +219,13 @@ def test_pvpython_renders_the_run(run, tmp_path):
     # status 1, "GLXBadContext"), so the test judges the picture, not the exit status.
     shot = tmp_path / "run.png"
     display = [] if os.environ.get("DISPLAY") else ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24"]
-    r = subprocess.run(display + ["pvpython", SCRIPT, run.folder, "--screenshot", str(shot)],
-                       capture_output=True, text=True)
+    # A virtual display that is not yet accepting connections when ParaView starts ("bad X server
+    # connection", seen on a loaded machine) is the environment's failure, not the script's: try again.
+    for _ in range(3):
+        r = subprocess.run(display + ["pvpython", SCRIPT, run.folder, "--screenshot", str(shot)],
+                           capture_output=True, text=True)
+        if not display or "bad X server connection" not in r.stderr:
+            break
     assert "opened" in r.stdout + r.stderr, r.stderr
     assert r.returncode == 0 or "GLXBadContext" in r.stderr, r.stderr
     assert shot.exists() and shot.stat().st_size > 10000, r.stderr
