@@ -22,10 +22,17 @@
 
 namespace talus::io {
 
+// A visitor that accepts any member: the probe of HasFields (a named type, not a lambda, which clang does
+// not accept in a concept's requirement).
+struct AnyField {
+  template <class M>
+  void operator()(const char*, M&) const {}
+};
+
 // A type with a field list (found by argument-dependent lookup).
 template <class T>
 concept HasFields = requires(T& t) {
-  fields(t, [](const char*, auto&) {});
+  fields(t, AnyField{});
 };
 
 template <class T>
