@@ -21,7 +21,7 @@ nlohmann::ordered_json run_dem_scaling_bench(int threads, int rounds);
 // their ratio (the FE models are built before timing).
 nlohmann::ordered_json run_breakage_bench(int n_particles, int threads, int steps);
 
-// One whole biaxial test of the reference set-up without breakage (500 particles, particle ring, 2 MPa, to
+// One whole biaxial test of the reference set-up without breakage (500 particles, walls, 2 MPa, to
 // 20 % axial strain), timed per stage, at the current defaults and then at the previous rate and damping:
 // steps, wall time and particle-steps per second of each stage, and the ratios of shear steps and time.
 nlohmann::ordered_json run_biaxial_nb_bench(int threads);

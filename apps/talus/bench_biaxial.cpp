@@ -1,5 +1,7 @@
 // `talus bench --scenario biaxial-nb-500`: one whole biaxial test of the reference set-up without breakage,
 // timed stage by stage, at the current defaults and at the previous rate and damping, one after the other.
+#include <omp.h>
+
 #include <chrono>
 #include <string>
 #include <vector>
@@ -12,8 +14,8 @@ namespace talus::app {
 
 namespace {
 
-// The reference set-up (examples/biaxial_paper.toml's sample, material and rock) without breakage; the test
-// keys are left at their defaults.
+// The reference set-up of the study (examples/biaxial_paper.toml's sample and material, between walls)
+// without breakage; the other test keys are left at their defaults.
 constexpr const char* kCase = R"(name = "biaxial-nb-500"
 [sample]
 n_particles = 500
@@ -33,7 +35,7 @@ target_dt = "2e-6 s"
 enabled = false
 [test]
 kind = "biaxial"
-boundary = "particles"
+boundary = "walls"
 confining_pressure = "2 MPa"
 axial_strain_max = 0.2
 [output]
@@ -98,6 +100,7 @@ nlohmann::ordered_json run_one(const std::vector<std::string>& overrides, int th
 }  // namespace
 
 nlohmann::ordered_json run_biaxial_nb_bench(int threads) {
+  omp_set_num_threads(threads);
   nlohmann::ordered_json j;
   j["scenario"] = "biaxial-nb-500";
   j["particles"] = 500;
