@@ -123,6 +123,3 @@ def test_load_sweep_cases_aggregates_and_runs(study):
         assert a["phi_max_deg_ci95_high"] == pytest.approx(phi.mean() + t2 * phi.std(ddof=1) / math.sqrt(3),
                                                            rel=1e-12)
 
-
-def test_core_is_not_built_yet():
-    assert talus.core_available() is False or hasattr(talus._core, "__name__")
