@@ -159,7 +159,7 @@ void add_simulation(py::module_& m) {
                              "A test scripted step by step (talus.Simulation documents it).");
   c.def(py::init(
             [](const std::string& file, const std::string& text, const std::vector<std::string>& overrides) {
-              return ScriptedTest(load(file, text, overrides));
+              return std::make_unique<ScriptedTest>(load(file, text, overrides));
             }),
         py::arg("case_file"), py::arg("case_text"), py::arg("overrides"));
   c.def("step", &step, py::arg("n"));
